@@ -24,7 +24,7 @@ effects:
   mode: cycle
   illumination: [0.2, 0.25]
   gradient: [0.7, 0.9]
-  glare_dn: [180, 255]
+  glare_dn: [400, 800]   # linear DN added to the exposure: saturates the pad locally
   read_noise_dn: [10, 12]
   shot_noise_dn: [12, 15]
   motion_blur_px: [8, 12]

@@ -229,13 +229,32 @@ void Effects::rain(const EffectParams& p, cv::Mat& img, Rng& rng) {
   }
 }
 
-void Effects::lighting(const EffectParams& p, cv::Mat& img) {
-  if (p.illumination == 1.0 && p.gradient == 0.0 && p.glare_dn == 0.0) return;
-  const int W = img.cols, H = img.rows, n = 3 * W;
-  if (p.gradient == 0.0 && p.glare_dn == 0.0) {  // a uniform gain: OpenCV's saturating scale
-    img.convertTo(img, -1, p.illumination, 0.0);
-    return;
+void Effects::to_exposure(const cv::Mat& img) {
+  // Output value -> linear exposure (camera_response.hpp), by table.
+  lin_.create(img.size(), CV_32FC3);
+  const auto& table = response_.exposure_of_u8();
+  const int n = 3 * img.cols;
+  for (int y = 0; y < img.rows; ++y) {
+    const std::uint8_t* px = img.ptr<std::uint8_t>(y);
+    float* e = lin_.ptr<float>(y);
+    for (int i = 0; i < n; ++i) e[i] = table[px[i]];
   }
+}
+
+void Effects::to_output(cv::Mat& img) const {
+  // Sensor saturation and tone curve, then 8-bit quantisation (rounding).
+  const int n = 3 * img.cols;
+  for (int y = 0; y < img.rows; ++y) {
+    const float* e = lin_.ptr<float>(y);
+    std::uint8_t* px = img.ptr<std::uint8_t>(y);
+    for (int i = 0; i < n; ++i) px[i] = static_cast<std::uint8_t>(static_cast<int>(response_.to_output_f(e[i]) + 0.5f));
+  }
+}
+
+void Effects::lighting(const EffectParams& p) {
+  if (p.illumination == 1.0 && p.gradient == 0.0 && p.glare_dn == 0.0) return;
+  cv::Mat& img = lin_;
+  const int W = img.cols, H = img.rows, n = 3 * W;
   const bool glare = p.glare_dn > 0.0;
   gx_.resize(static_cast<std::size_t>(n));
   gy_.resize(static_cast<std::size_t>(H));
@@ -248,7 +267,7 @@ void Effects::lighting(const EffectParams& p, cv::Mat& img) {
   }
   for (int y = 0; y < H; ++y) gy_[y] = glare ? static_cast<float>(std::exp(-0.5 * std::pow((y - cv_) / sigma, 2))) : 0.0f;
   // Gain g(u, v) = illumination (1 + gradient ((u - uc) cos a + (v - vc) sin a) / R), R = half
-  // diagonal: a per-column part plus a per-row constant.
+  // diagonal: a per-column part plus a per-row constant. The glare adds exposure (linear DN).
   const double R = 0.5 * std::hypot(W, H);
   const double ca = std::cos(p.gradient_angle_rad), sa = std::sin(p.gradient_angle_rad);
   for (int x = 0; x < W; ++x) {
@@ -258,19 +277,16 @@ void Effects::lighting(const EffectParams& p, cv::Mat& img) {
   for (int y = 0; y < H; ++y) {
     const float cy = static_cast<float>(p.illumination * (1.0 + p.gradient * (y - 0.5 * (H - 1)) * sa / R));
     const float gyv = gy_[y];
-    std::uint8_t* px = img.ptr<std::uint8_t>(y);
+    float* px = img.ptr<float>(y);
     const float* g = row_gain_.data();
     const float* gx = gx_.data();
-    for (int i = 0; i < n; ++i) {  // written to vectorise: widen, multiply-add, clamp, narrow
-      const float gain = std::max(0.0f, g[i] + cy);
-      const float v = std::min(255.0f, std::max(0.0f, static_cast<float>(px[i]) * gain + (gx[i] * gyv + 0.5f)));
-      px[i] = static_cast<std::uint8_t>(static_cast<int>(v));
-    }
+    for (int i = 0; i < n; ++i) px[i] = px[i] * std::max(0.0f, g[i] + cy) + gx[i] * gyv;
   }
 }
 
-void Effects::motion_blur(const EffectParams& p, cv::Mat& img) {
+void Effects::motion_blur(const EffectParams& p) {
   if (p.motion_blur_px < 0.05) return;
+  cv::Mat& img = lin_;
   // The PSF of a uniform motion of length L: a line segment, drawn anti-aliased (bilinear splats of
   // 8 samples per pixel) into a K x K kernel, then applied as a sparse sum of shifted rows (its
   // ~2L non-zero taps; OpenCV's filter2D would switch to a DFT for large kernels).
@@ -292,52 +308,44 @@ void Effects::motion_blur(const EffectParams& p, cv::Mat& img) {
   const float total = static_cast<float>(cv::sum(kernel_)[0]);
   if (K <= 9) {  // small kernels: OpenCV's direct filter (SIMD, CPU-dispatched) is fastest
     kernel_ /= total;
-    cv::filter2D(img, tmp_, -1, kernel_, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-    cv::swap(img, tmp_);
+    cv::filter2D(img, tmp_f_, -1, kernel_, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+    cv::swap(img, tmp_f_);
     return;
   }
   taps_.clear();
   for (int y = 0; y < K; ++y)
     for (int x = 0; x < K; ++x)
       if (kernel_.at<float>(y, x) > 1e-6f * total) taps_.push_back({x - half, y - half, kernel_.at<float>(y, x) / total});
-  cv::copyMakeBorder(img, padded_, half, half, half, half, cv::BORDER_REPLICATE);
-  padded_.convertTo(padded_f_, CV_32F);  // once, so that each tap is a plain multiply-add
-  tmp_.create(img.size(), img.type());
+  cv::copyMakeBorder(img, padded_f_, half, half, half, half, cv::BORDER_REPLICATE);
   const int n = 3 * img.cols;
-  acc_.resize(static_cast<std::size_t>(n));
   for (int y = 0; y < img.rows; ++y) {
-    std::fill(acc_.begin(), acc_.end(), 0.5f);
-    float* acc = acc_.data();
+    float* acc = img.ptr<float>(y);
+    std::fill_n(acc, n, 0.0f);
     for (const auto& t : taps_) {
       const float* src = padded_f_.ptr<float>(y + half + t.dy) + 3 * (half + t.dx);
       const float w = t.w;
       for (int i = 0; i < n; ++i) acc[i] += w * src[i];
     }
-    std::uint8_t* out = tmp_.ptr<std::uint8_t>(y);
-    for (int i = 0; i < n; ++i) out[i] = static_cast<std::uint8_t>(static_cast<int>(std::min(255.0f, acc[i])));
   }
-  cv::swap(img, tmp_);
 }
 
-void Effects::noise(const EffectParams& p, cv::Mat& img, Rng& rng) {
+void Effects::noise(const EffectParams& p, Rng& rng) {
   if (p.read_noise_dn <= 0.0 && p.shot_noise_dn <= 0.0) return;
-  // sigma^2(v) = read^2 + shot^2 v / 128: signal-dependent (shot) plus constant (read) noise, DN.
+  cv::Mat& img = lin_;
+  // sigma^2(E) = read^2 + shot^2 E / 128 on the exposure E (linear DN): signal-dependent (shot)
+  // plus constant (read) noise. Below the knee of the response this is the output's noise too.
   const float r2 = static_cast<float>(p.read_noise_dn * p.read_noise_dn);
   const float k2 = static_cast<float>(p.shot_noise_dn * p.shot_noise_dn / 128.0);
   for (int y = 0; y < img.rows; ++y) {
     std::size_t k = rng.below(kNormalTableSize);  // each row reads the table from a random place
-    std::uint8_t* px = img.ptr<std::uint8_t>(y);
+    float* px = img.ptr<float>(y);
     int i = 0;
     const int n = 3 * img.cols;
     while (i < n) {  // contiguous runs of the table
       const int run = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(n - i), kNormalTableSize - k));
       const float* z = normal_table_.data() + k;
-      std::uint8_t* q = px + i;
-      for (int j = 0; j < run; ++j) {
-        const float v = static_cast<float>(q[j]);
-        const float o = std::min(255.0f, std::max(0.0f, v + std::sqrt(r2 + k2 * v) * z[j] + 0.5f));
-        q[j] = static_cast<std::uint8_t>(static_cast<int>(o));
-      }
+      float* q = px + i;
+      for (int j = 0; j < run; ++j) q[j] += std::sqrt(r2 + k2 * std::max(q[j], 0.0f)) * z[j];
       i += run;
       k = (k + static_cast<std::size_t>(run)) & (kNormalTableSize - 1);
     }
@@ -353,14 +361,21 @@ void Effects::jpeg(const EffectParams& p, cv::Mat& img) {
 
 void Effects::apply(const EffectParams& p, cv::Mat& img, Rng& rng) {
   p.check();
-  rain(p, img, rng);
-  lighting(p, img);
-  motion_blur(p, img);
-  if (p.defocus_sigma_px > 0.05) {
-    cv::GaussianBlur(img, tmp_, cv::Size(0, 0), p.defocus_sigma_px, p.defocus_sigma_px, cv::BORDER_REPLICATE);
-    cv::swap(img, tmp_);
+  rain(p, img, rng);  // drops in front of the lens: part of the scene's radiance
+  const bool lit = p.illumination != 1.0 || p.gradient != 0.0 || p.glare_dn != 0.0;
+  const bool optics = p.motion_blur_px >= 0.05 || p.defocus_sigma_px > 0.05;
+  const bool noisy = p.read_noise_dn > 0.0 || p.shot_noise_dn > 0.0;
+  if (lit || optics || noisy) {  // in linear light: exposure, optics, sensor, then the response
+    to_exposure(img);
+    lighting(p);
+    motion_blur(p);
+    if (p.defocus_sigma_px > 0.05) {
+      cv::GaussianBlur(lin_, tmp_f_, cv::Size(0, 0), p.defocus_sigma_px, p.defocus_sigma_px, cv::BORDER_REPLICATE);
+      cv::swap(lin_, tmp_f_);
+    }
+    noise(p, rng);
+    to_output(img);
   }
-  noise(p, img, rng);
   jpeg(p, img);
 }
 

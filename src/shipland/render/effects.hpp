@@ -4,7 +4,13 @@
 // path), scene lighting (global illumination, gradient, specular glare), optics (motion blur,
 // defocus), the sensor (signal-dependent shot noise + read noise, 8-bit quantisation) and finally
 // compression (JPEG). Hard shadows and contamination/wear are deck-plane layers (scene_builder.hpp)
-// so they stay exact and move with the deck. Values are 8-bit DN of the linear camera response.
+// so they stay exact and move with the deck.
+//
+// Light. The rendered 8-bit values are the camera's output at illumination 1x; lighting, optics and
+// sensor noise act on the linear exposure E = T^-1(value) (camera_response.hpp: identity up to the
+// knee at 128 DN, a soft shoulder above it, saturation at 800 linear DN), and the response T maps the
+// result back to 8 bits. So 0.2x..2x stays visible (at 2x the grey pad reads 198 DN, the marks 255)
+// while a frame at 1x without effects is unchanged.
 //
 // Cost: all effects on a 640 x 480 frame about 2-5 ms on one core (bench/render_bench.cpp). No
 // allocation per frame after warm-up except inside OpenCV's JPEG codec.
@@ -18,6 +24,7 @@
 #include "shipland/core/helipad.hpp"
 #include "shipland/core/pose.hpp"
 #include "shipland/core/random.hpp"
+#include "shipland/render/camera_response.hpp"
 
 namespace shipland::render {
 
@@ -26,14 +33,14 @@ struct EffectParams {
   double illumination = 1.0;         ///< global gain on the scene radiance, 0.2 .. 2 (1 = none)
   double gradient = 0.0;             ///< gain change from the image centre to its corner, relative (0 .. 1)
   double gradient_angle_rad = 0.0;   ///< direction of increasing light in the image (0 = toward +u)
-  double glare_dn = 0.0;             ///< peak of a specular highlight added to the image, DN (0 .. 255)
+  double glare_dn = 0.0;             ///< peak of a specular highlight added to the exposure, linear DN (0 .. 1000)
   double glare_sigma_frac = 0.12;    ///< highlight's Gaussian radius / image width
   Vec2 glare_centre_frac{0.5, 0.5};  ///< highlight centre in image fractions (u / W, v / H)
   double motion_blur_px = 0.0;       ///< length of the blur path during the exposure, px (0 .. 40)
   double motion_blur_angle_rad = 0.0;  ///< its direction in the image
   double defocus_sigma_px = 0.0;     ///< Gaussian defocus PSF sigma, px (0 .. 10)
-  double read_noise_dn = 0.0;        ///< read noise sigma, DN
-  double shot_noise_dn = 0.0;        ///< shot noise sigma at signal 128 DN; scales as sqrt(signal / 128)
+  double read_noise_dn = 0.0;        ///< read noise sigma on the exposure, linear DN (= output DN below the knee)
+  double shot_noise_dn = 0.0;        ///< shot noise sigma at exposure 128 linear DN; scales as sqrt(E / 128)
   int jpeg_quality = 0;              ///< 0 = none, else JPEG quality 1 .. 100
   double occlusion_fraction = 0.0;   ///< fraction of the heliport square to hide behind an object (0 .. 0.9)
   int rain_streaks = 0;              ///< number of rain streaks
@@ -58,27 +65,33 @@ class Effects {
   double occlude(const EffectParams& params, const CameraModel& camera, const Pose& T_C_D,
                  const HelipadGeometry& geometry, cv::Mat& image_bgr, cv::Mat& occluder_mask, Rng& rng);
 
-  /// Step 2: rain, illumination, glare, motion blur, defocus, noise, JPEG, in that order.
+  /// Step 2: rain, then in linear light illumination/gradient/glare, motion blur, defocus, noise,
+  /// then the camera response (saturation, tone curve, 8-bit rounding), then JPEG.
   void apply(const EffectParams& params, cv::Mat& image_bgr, Rng& rng);
 
  private:
   void rain(const EffectParams& p, cv::Mat& img, Rng& rng);
-  void lighting(const EffectParams& p, cv::Mat& img);
-  void motion_blur(const EffectParams& p, cv::Mat& img);
-  void noise(const EffectParams& p, cv::Mat& img, Rng& rng);
+  void to_exposure(const cv::Mat& img);
+  void to_output(cv::Mat& img) const;
+  void lighting(const EffectParams& p);
+  void motion_blur(const EffectParams& p);
+  void noise(const EffectParams& p, Rng& rng);
   void jpeg(const EffectParams& p, cv::Mat& img);
 
+  CameraResponse response_ = CameraResponse::standard();
+  cv::Mat lin_;    ///< the frame's exposure, linear DN (CV_32FC3)
+  cv::Mat tmp_f_;
   std::vector<float> normal_table_;  ///< 2^18 N(0, 1) deviates from a fixed seed; rows start at random places
   cv::Mat tmp_;
   cv::Mat kernel_;
   cv::Mat streak_;
-  std::vector<float> gx_, gy_, row_gain_, acc_;
+  std::vector<float> gx_, gy_, row_gain_;
   struct Tap {
     int dx, dy;
     float w;
   };
   std::vector<Tap> taps_;
-  cv::Mat padded_, padded_f_;
+  cv::Mat padded_f_;
   std::vector<unsigned char> jpeg_buf_;
   std::vector<Vec2> grid_in_;
   std::vector<double> key_;

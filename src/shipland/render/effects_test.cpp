@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "shipland/render/camera_response.hpp"
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/render/scenario.hpp"
@@ -90,9 +91,28 @@ TEST(Effects, SameSeedSameImageOtherSeedOtherImage) {
   EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0.0);
 }
 
+/// Mean and sigma of round(T(E + sigma_E z)), z ~ N(0, 1), by quadrature on a fine grid of z.
+std::pair<double, double> expected_output_moments(double level, double read, double shot) {
+  const CameraResponse& resp = CameraResponse::standard();
+  const double E = resp.to_exposure(level);
+  const double s = std::sqrt(read * read + shot * shot * E / 128.0);
+  double w_sum = 0, m1 = 0, m2 = 0;
+  for (double z = -8.0; z <= 8.0; z += 1e-3) {
+    const double w = std::exp(-0.5 * z * z);
+    const double out = std::floor(resp.to_output(E + s * z) + 0.5);
+    w_sum += w;
+    m1 += w * out;
+    m2 += w * out * out;
+  }
+  m1 /= w_sum;
+  return {m1, std::sqrt(m2 / w_sum - m1 * m1)};
+}
+
 TEST(Effects, NoiseHasTheModelledMeanAndSigma) {
+  // The noise acts on the exposure (sigma_E^2 = read^2 + shot^2 E / 128), then the response and
+  // 8-bit rounding: below the knee sigma_out^2 = sigma_E^2 + 1/12; above it the shoulder compresses it.
   Effects fx;
-  for (int level : {32, 128, 200}) {
+  for (int level : {32, 100, 128, 200}) {
     cv::Mat img(480, 640, CV_8UC3, cv::Scalar(level, level, level));
     EffectParams p;
     p.read_noise_dn = 3;
@@ -101,39 +121,51 @@ TEST(Effects, NoiseHasTheModelledMeanAndSigma) {
     fx.apply(p, img, rng);
     cv::Scalar mean, sd;
     cv::meanStdDev(img.reshape(1), mean, sd);
-    const double expected = std::sqrt(9.0 + 16.0 * level / 128.0);
-    EXPECT_NEAR(mean[0], level, 0.05) << level;
-    // 8-bit rounding adds 1/12 DN^2 of variance.
-    EXPECT_NEAR(sd[0], std::sqrt(expected * expected + 1.0 / 12), 0.03) << level;
+    const auto [m, s] = expected_output_moments(level, 3.0, 4.0);
+    EXPECT_NEAR(mean[0], m, 0.05) << level;
+    EXPECT_NEAR(sd[0], s, 0.03) << level;
+    if (level == 32) {  // the linear part
+      EXPECT_NEAR(s, std::sqrt(9.0 + 16.0 * 32 / 128.0 + 1.0 / 12), 0.01);
+    }
+    if (level == 200) {  // the shoulder
+      EXPECT_LT(s, 0.5 * std::sqrt(9.0 + 16.0 * 200 / 128.0));
+    }
   }
 }
 
-TEST(Effects, IlluminationGainIsExactAndMotionBlurConservesLight) {
+TEST(Effects, IlluminationActsOnTheExposureAndMotionBlurConservesLight) {
+  const CameraResponse& resp = CameraResponse::standard();
   Effects fx;
   cv::Mat img(100, 100, CV_8UC3, cv::Scalar(100, 60, 20));
   EffectParams p;
   p.illumination = 1.5;
   Rng rng(1);
   fx.apply(p, img, rng);
-  EXPECT_EQ(img.at<cv::Vec3b>(50, 50), cv::Vec3b(150, 90, 30));
-  // A lone bright vertical line, blurred horizontally by 8 px: spread over ~9 columns, same sum.
-  cv::Mat line(60, 60, CV_8UC3, cv::Scalar(0, 0, 0));
-  line.col(30).setTo(cv::Scalar(240, 240, 240));
-  EffectParams b;
-  b.motion_blur_px = 8;
-  b.motion_blur_angle_rad = 0.0;
-  fx.apply(b, line, rng);
-  const cv::Mat row = line.row(30).reshape(1);
-  double sum = 0;
-  int lit = 0;
-  for (int x = 0; x < 60; ++x) {
-    const int v = line.at<cv::Vec3b>(30, x)[0];
-    sum += v;
-    lit += v > 0;
+  // 60 and 20 stay below the knee (exact gain); 100 -> exposure 150 -> the shoulder.
+  const auto expected_b = static_cast<std::uint8_t>(std::floor(resp.to_output(150.0) + 0.5));
+  EXPECT_LT(expected_b, 150);
+  EXPECT_EQ(img.at<cv::Vec3b>(50, 50), cv::Vec3b(expected_b, 90, 30));
+  // A lone bright vertical line, blurred horizontally by 8 px: spread over ~9 columns. The blur
+  // spreads the line's EXPOSURE (240 DN is exposure T^-1(240) = 521), which then lands in the
+  // linear part of the response: the row's sum is that exposure.
+  for (const int level : {120, 240}) {
+    cv::Mat line(60, 60, CV_8UC3, cv::Scalar(0, 0, 0));
+    line.col(30).setTo(cv::Scalar(level, level, level));
+    EffectParams b;
+    b.motion_blur_px = 8;
+    b.motion_blur_angle_rad = 0.0;
+    fx.apply(b, line, rng);
+    double sum = 0;
+    int lit = 0;
+    for (int x = 0; x < 60; ++x) {
+      const int v = line.at<cv::Vec3b>(30, x)[0];
+      sum += v;
+      lit += v > 0;
+    }
+    EXPECT_NEAR(sum, resp.to_exposure(level), 6.0) << level;  // rounding of ~9 pixels
+    EXPECT_GE(lit, 8);
+    EXPECT_LE(lit, 10);
   }
-  EXPECT_NEAR(sum, 240.0, 6.0);  // rounding of ~9 pixels
-  EXPECT_GE(lit, 8);
-  EXPECT_LE(lit, 10);
 }
 
 TEST(Effects, OcclusionReachesItsTargetAndTheTruthAgrees) {
@@ -224,8 +256,10 @@ TEST(Scenes, DecoysNeverTouchTheHeliportAndNegativesHaveNone) {
   EXPECT_FALSE(neg.decoys.empty());
 }
 
-TEST(Scenes, ShadowLayerDarkensByItsFactorExactly) {
-  // A shadow over the whole heliport at factor 0.5, fronto-parallel: the pad's channel sum halves.
+TEST(Scenes, ShadowLayerDarkensTheLightByItsFactorExactly) {
+  // A shadow over the whole heliport at factor 0.5, fronto-parallel. Below the knee (the pad, 128)
+  // the output halves; every pixel is T(0.5 T^-1(lit)) to within the 8-bit rounding of `lit`.
+  const CameraResponse& resp = CameraResponse::standard();
   const CameraModel cam = CameraModel::paper_default();
   Rasterizer raster(cam);
   HelipadGeometry g;
@@ -240,7 +274,32 @@ TEST(Scenes, ShadowLayerDarkensByItsFactorExactly) {
   shadow.add(DeckShape::rectangle(Vec2::Zero(), g.size_m, g.size_m));
   sc.layers.push_back(shadow);
   raster.render(T, sc, dark);
-  EXPECT_NEAR(cv::sum(dark)[1], 0.5 * cv::sum(lit)[1], 1e-3 * cv::sum(lit)[1]);
+  int pad_px = 0, mark_px = 0;
+  double worst = 0.0;
+  for (int y = 0; y < lit.rows; ++y)
+    for (int x = 0; x < lit.cols; ++x) {
+      const int l = lit.at<cv::Vec3b>(y, x)[1], d = dark.at<cv::Vec3b>(y, x)[1];
+      const double expected = resp.shade(l, 0.5);
+      // Rounding: 0.5 DN of `dark`, plus 0.5 DN of `lit` times d T(0.5 T^-1(v)) / dv.
+      const double tol = 0.5 + 0.25 * resp.slope(0.5 * resp.to_exposure(l)) / resp.slope(resp.to_exposure(l)) + 1e-9;
+      worst = std::max(worst, std::abs(d - expected) - tol);
+      if (l == 128) {
+        ++pad_px;
+        EXPECT_EQ(d, 64);
+      }
+      const bool inside = y > 0 && x > 0 && y + 1 < lit.rows && x + 1 < lit.cols && lit.at<cv::Vec3b>(y - 1, x)[1] == l &&
+                          lit.at<cv::Vec3b>(y + 1, x)[1] == l && lit.at<cv::Vec3b>(y, x - 1)[1] == l &&
+                          lit.at<cv::Vec3b>(y, x + 1)[1] == l;  // not an edge pixel that rounds to 235
+      if (l == 235 && inside) {
+        ++mark_px;
+        EXPECT_EQ(d, static_cast<int>(std::floor(resp.shade(235, 0.5) + 0.5)));
+      }
+    }
+  EXPECT_LE(worst, 0.0);
+  EXPECT_GT(pad_px, 1000);
+  EXPECT_GT(mark_px, 1000);
+  // In linear light the marks (exposure 466) in a half shadow read T(233) = 191, not the DN-space 117.
+  EXPECT_GT(resp.shade(235, 0.5), 170.0);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "shipland/render/camera_response.hpp"
 #include "shipland/render/coverage.hpp"
 
 namespace shipland::render {
@@ -16,6 +17,12 @@ constexpr int kLeaf = 4;       ///< blocks this small are done pixel by pixel fr
 enum : std::uint8_t { kOut = 0, kIn = 1, kMixed = 2 };
 
 std::uint8_t to_u8(double v) { return static_cast<std::uint8_t>(std::clamp(v + 0.5, 0.0, 255.0)); }
+
+/// A shadow acts on the light: the colour's exposure times the factor, through the camera response.
+Rgb shade(const Rgb& c, double factor) {
+  const CameraResponse& resp = CameraResponse::standard();
+  return {resp.shade(c.r, factor), resp.shade(c.g, factor), resp.shade(c.b, factor)};
+}
 }  // namespace
 
 struct Rasterizer::Footprint {
@@ -144,7 +151,7 @@ void Rasterizer::fill(int x0, int y0, int x1, int y1, const std::uint8_t* st) {
       if (st[l] != kIn) continue;
       const auto& layer = scene_->layers[l];
       if (layer.multiply >= 0.0) {
-        c = {c.r * layer.multiply, c.g * layer.multiply, c.b * layer.multiply};
+        c = shade(c, layer.multiply);
       } else {
         c = layer.colour;
       }
@@ -193,8 +200,7 @@ void Rasterizer::pixel_point_sample(int x, int y) {
     const auto& layer = scene_->layers[l];
     for (const auto& piece : layer.pieces)
       if (piece.contains(p)) {
-        c = layer.multiply >= 0.0 ? Rgb{c.r * layer.multiply, c.g * layer.multiply, c.b * layer.multiply}
-                                  : layer.colour;
+        c = layer.multiply >= 0.0 ? shade(c, layer.multiply) : layer.colour;
         if (static_cast<int>(l) == scene_->pad_layer) pad = 1.0;
         break;
       }
@@ -223,10 +229,11 @@ void Rasterizer::pixel_exact(int x, int y, const Footprint& f, const std::uint8_
     }
     if (cov <= 0.0) continue;
     if (layers[l].multiply >= 0.0) {
-      const double m = 1.0 - cov * (1.0 - layers[l].multiply);
-      b *= m;
-      g *= m;
-      r *= m;
+      const double m = 1.0 - cov * (1.0 - layers[l].multiply);  // the light reaching the footprint
+      const CameraResponse& resp = CameraResponse::standard();
+      b = resp.shade(b, m);
+      g = resp.shade(g, m);
+      r = resp.shade(r, m);
       continue;
     }
     const Rgb& col = layers[l].colour;

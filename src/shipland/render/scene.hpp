@@ -68,8 +68,9 @@ struct DeckLayer {
   std::string name;
   Rgb colour;
   std::vector<DeckShape> pieces;
-  /// >= 0: a shadow (or lighting) layer: instead of painting `colour` it multiplies what lies below
-  /// by this factor where it covers (0 = black, 1 = no change). < 0 (default): paints `colour`.
+  /// >= 0: a shadow (or lighting) layer: instead of painting `colour` it multiplies the LIGHT from
+  /// what lies below by this factor where it covers (0 = black, 1 = no change), i.e. the exposure
+  /// of camera_response.hpp: v -> T(factor T^-1(v)). < 0 (default): paints `colour`.
   double multiply = -1.0;
   Vec2 bbox_min = Vec2::Constant(1e300);
   Vec2 bbox_max = Vec2::Constant(-1e300);

@@ -60,7 +60,7 @@ struct SceneParams {
   double dirt_size_sizes = 0.12;       ///< typical dirt patch radius, S
   int scratches = 0;                   ///< tyre marks / scratches across the heliport
   int shadows = 0;                     ///< hard shadows across the heliport (straight-edged)
-  double shadow_factor = 0.45;         ///< brightness inside a shadow (0 black .. 1 none)
+  double shadow_factor = 0.45;         ///< light inside a shadow, relative (0 black .. 1 none); acts on the linear exposure
   /// Throws InputError naming the parameter and value.
   void check() const;
 };
