@@ -1,0 +1,158 @@
+// Private to the vision stage (not a public header): the detector's state and the declarations of
+// its steps, whose definitions are split by the paper's steps over zone_marks.cpp (steps 1-3),
+// classify.cpp (step 4), detector_pose.cpp (step 5, 5a-5d) and detector.cpp (attempts, tracking).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "shipland/vision/detector.hpp"
+
+namespace shipland::vision {
+namespace detail {
+
+using Clock = std::chrono::steady_clock;
+inline double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+struct Blob {
+  int contour = -1;
+  int hole = -1;            // the largest hole's contour (rings)
+  double area_px = 0;       // net area, working px^2 (outer minus holes)
+  cv::Moments moments;
+  cv::Point2f centroid;
+};
+
+struct HCandidate {
+  int blob = -1;
+  double p_h = 0;
+  std::array<cv::Point2f, 4> maxima{};  // working px, cyclic order of the contour
+  std::array<cv::Point2f, 4> minima{};
+  bool bars_first = true;
+  double diag_px = 0;  // mean distance between opposite maxima, working px
+};
+
+struct RingCandidate {
+  int blob = -1;
+  double p_ring = 0;
+};
+
+// Bilinear intensity (0..255, marks bright) of a BGR image at a full-resolution pixel; < 0 outside.
+double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks);
+
+// Decimation of an 8-bit BGR image by an integer factor d, each output pixel the mean of a d x d
+// block (what cv::resize(INTER_AREA) computes for integer factors, without its per-call set-up).
+void box_decimate(const cv::Mat& src, int d, cv::Mat& dst);
+
+// The marks' threshold of one zone's 256-bin intensity histogram. A zone may hold two grey
+// populations (the pad's ground and its marks) or three (a darker deck around the pad as well,
+// when both have the zone's colour). Otsu's three-class thresholds t1 < t2 are found; the upper
+// one separates the marks unless the middle class is within `min_step` of the upper class (then
+// it is part of the marks, and t1 is the threshold). Never below the zone's median + min_step.
+int marks_threshold(const int* hist, int min_step);
+
+// Edge location along a profile: the sub-pixel position of the steepest descent of `profile`
+// (samples at spacing `step` from -half to +half); returns false if the step is below `min_step`.
+bool steepest_descent(const double* profile, int n, double step, double half, double min_step, double& offset);
+
+// Total-least-squares line through points: centre c and unit direction d. Drops outliers once.
+bool fit_line(Vec2* pts, int n, Vec2& c, Vec2& d);
+
+bool intersect_lines(const Vec2& c1, const Vec2& d1, const Vec2& c2, const Vec2& d2, Vec2& p);
+
+}  // namespace detail
+
+struct Detector::Impl {
+  using Blob = detail::Blob;
+  using HCandidate = detail::HCandidate;
+  using RingCandidate = detail::RingCandidate;
+
+  DetectorParams params;
+  CameraModel camera;
+  MlpClassifier classifier;
+  bool keep_debug = false;
+  DebugImages debug;
+
+  // Working buffers (reused: allocated on the first frames only).
+  cv::Mat small_bgr, blurred, gray, gray_open, zone, zone_tmp, zone_labels, marks_in, marks, marks_tmp;
+  cv::Mat kernel_mean_open;
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  std::vector<std::vector<cv::Point>> zone_contours;
+  std::vector<cv::Vec4i> zone_hierarchy;
+  std::vector<Blob> blobs;
+  std::vector<HCandidate> h_cands;
+  std::vector<RingCandidate> ring_cands;
+  std::vector<cv::Point2f> resampled;
+  std::vector<double> signature, signature_work;
+  std::array<std::array<int, 256>, 256> zone_hist{};
+  std::array<int, 256> zone_threshold{};
+  std::vector<Vec2> edge_pts;
+  std::vector<double> profile;
+  PoseObservations obs;
+
+  // Tracking state.
+  bool has_previous = false;
+  Pose previous_T_C_D;
+  std::array<Vec2, 4> previous_corners{};
+  double previous_stroke_px = 0;
+
+  // Per-level scratch of the current attempt.
+  int furthest = -3;  // -2 no zone, -1 no marks, >= 0 the furthest classification level reached
+  bool finer_may_help = false;  // this level saw blobs too small to classify, or shapes failing levels 1-3
+  int decimation = 1;
+  cv::Rect roi;
+
+  // ------------------------------------------------------------------------------------------
+  Vec2 full_from_working(cv::Point2f p) const {
+    return {(static_cast<double>(p.x) + 0.5) * decimation - 0.5 + roi.x, (static_cast<double>(p.y) + 0.5) * decimation - 0.5 + roi.y};
+  }
+  // Distorted image pixel <-> undistorted pixel (the pinhole image the homography lives in).
+  Vec2 undistorted_px(const Vec2& uv) const {
+    if (!camera.has_distortion()) return uv;
+    const Vec2 xn = camera.normalized_from_pixel(uv);
+    return {camera.fx_px * xn.x() + camera.cx_px, camera.fy_px * xn.y() + camera.cy_px};
+  }
+  Vec2 image_px(const Vec2& und) const {
+    if (!camera.has_distortion()) return und;
+    Vec2 uv;
+    camera.project(Vec3((und.x() - camera.cx_px) / camera.fx_px, (und.y() - camera.cy_px) / camera.fy_px, 1.0), uv);
+    return uv;
+  }
+  double stroke_from_diag(double diag_px) const {
+    const auto& g = params.helipad;
+    return g.h_stroke_frac / std::hypot(g.h_height_frac, g.h_width_frac) * diag_px;
+  }
+
+  void reach(int level) { furthest = std::max(furthest, level); }
+
+  // Steps 1-3 (zone_marks.cpp).
+  void preprocess(const cv::Mat& bgr);
+  int extract_zone();
+  int extract_marks(int n_zones);
+
+  // Step 4 (classify.cpp).
+  void classify_blobs(Detection& det);
+  bool signature_of(const Blob& b, HCandidate& hc);
+  int pair_with_ring(const HCandidate& hc, Detection& det);
+
+  // Step 5 (detector_pose.cpp).
+  std::array<Vec2, 4> outer_corners(const HCandidate& hc) const;
+  int refine_h_corners(const cv::Mat& bgr, const Mat3& Hu, double stroke_px, std::array<Vec2, 12>& corners_und, std::array<bool, 12>& valid);
+  int collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, double ring_width_px);
+  bool model_check(const cv::Mat& bgr, const Pose& T, bool ring_found);
+  Pose choose_yaw_branch(const Pose& T) const;
+  int reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool ring_found, Detection& det);
+
+  // Attempts and tracking (detector.cpp).
+  bool attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detection& det);
+  void save_blob_debug(const HCandidate& hc, int ring_blob);
+  int coarsest_decimation(int width) const;
+  Detection detect(const cv::Mat& bgr);
+};
+
+}  // namespace shipland::vision

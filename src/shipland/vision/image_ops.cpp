@@ -1,0 +1,185 @@
+// Small image operations of the detector's steps: bilinear sampling, box decimation, the marks'
+// threshold, edge location along a profile, line fits (declared in detector_impl.hpp).
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+#include "shipland/vision/detector_impl.hpp"
+
+namespace shipland::vision::detail {
+
+// Bilinear intensity (0..255, marks bright) of a BGR image at a full-resolution pixel; < 0 outside.
+double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks) {
+  const double x = uv.x(), y = uv.y();
+  if (!(x >= 0.0 && y >= 0.0 && x <= bgr.cols - 1.001 && y <= bgr.rows - 1.001)) return -1.0;
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const double ax = x - x0, ay = y - y0;
+  const auto grey = [&](int xx, int yy) {
+    const cv::Vec3b& p = bgr.at<cv::Vec3b>(yy, xx);
+    return 0.114 * p[0] + 0.587 * p[1] + 0.299 * p[2];
+  };
+  const double v = (1 - ay) * ((1 - ax) * grey(x0, y0) + ax * grey(x0 + 1, y0)) +
+                  ay * ((1 - ax) * grey(x0, y0 + 1) + ax * grey(x0 + 1, y0 + 1));
+  return dark_marks ? 255.0 - v : v;
+}
+
+// Decimation of an 8-bit BGR image by an integer factor d, each output pixel the mean of a d x d
+// block (what cv::resize(INTER_AREA) computes for integer factors, without its per-call set-up).
+namespace {
+
+template <int D>
+void box_decimate_fixed(const cv::Mat& src, cv::Mat& dst) {
+  const int w = src.cols / D, h = src.rows / D;
+  dst.create(h, w, CV_8UC3);
+  constexpr int kN = D * D, kHalf = kN / 2;
+  std::array<int, 3 * 4096> acc{};  // one output row's sums (w <= 4096)
+  for (int y = 0; y < h; ++y) {
+    std::fill(acc.begin(), acc.begin() + 3 * w, 0);
+    for (int j = 0; j < D; ++j) {
+      const uchar* p = src.ptr<uchar>(y * D + j);
+      for (int x = 0; x < w; ++x, p += 3 * D) {
+        int* a = acc.data() + 3 * x;
+        for (int i = 0; i < D; ++i) {
+          a[0] += p[3 * i];
+          a[1] += p[3 * i + 1];
+          a[2] += p[3 * i + 2];
+        }
+      }
+    }
+    uchar* out = dst.ptr<uchar>(y);
+    for (int k = 0; k < 3 * w; ++k) out[k] = static_cast<uchar>((acc[static_cast<std::size_t>(k)] + kHalf) / kN);
+  }
+}
+
+}  // namespace
+
+void box_decimate(const cv::Mat& src, int d, cv::Mat& dst) {
+  if (d == 2) box_decimate_fixed<2>(src, dst);
+  else if (d == 4) box_decimate_fixed<4>(src, dst);
+  else cv::resize(src, dst, cv::Size(src.cols / d, src.rows / d), 0, 0, cv::INTER_AREA);
+}
+
+// The marks' threshold of one zone's 256-bin intensity histogram. A zone may hold two grey
+// populations (the pad's ground and its marks) or three (a darker deck around the pad as well,
+// when both have the zone's colour). Otsu's three-class thresholds t1 < t2 are found; the upper
+// one separates the marks unless the middle class is within `min_step` of the upper class (then
+// it is part of the marks, and t1 is the threshold). Never below the zone's median + min_step.
+int marks_threshold(const int* hist, int min_step) {
+  std::array<double, 257> w{}, mu{};  // prefix sums of counts and of value x count
+  for (int i = 0; i < 256; ++i) {
+    w[static_cast<std::size_t>(i + 1)] = w[static_cast<std::size_t>(i)] + hist[i];
+    mu[static_cast<std::size_t>(i + 1)] = mu[static_cast<std::size_t>(i)] + static_cast<double>(i) * hist[i];
+  }
+  const double total = w[256];
+  if (total <= 0) return 255;
+  // Class [a, b): between-class term mu^2 / w (the total mean's term is constant).
+  const auto term = [&](int a, int b) {
+    const double ww = w[static_cast<std::size_t>(b)] - w[static_cast<std::size_t>(a)];
+    const double mm = mu[static_cast<std::size_t>(b)] - mu[static_cast<std::size_t>(a)];
+    return ww > 0 ? mm * mm / ww : 0.0;
+  };
+  const auto mean = [&](int a, int b) {
+    const double ww = w[static_cast<std::size_t>(b)] - w[static_cast<std::size_t>(a)];
+    return ww > 0 ? (mu[static_cast<std::size_t>(b)] - mu[static_cast<std::size_t>(a)]) / ww : 0.5 * (a + b);
+  };
+  // Coarse search on 8-level steps, then the exact optimum within +-8 levels of the coarse one
+  // (the criterion is smooth in the thresholds; 1/30 of the exhaustive search's cost).
+  double best = -1;
+  int t1 = 0, t2 = 0;
+  for (int a = 1; a <= 254; a += 8) {
+    const double ta = term(0, a);
+    for (int b = a + 1; b <= 255; b += 8) {
+      const double v = ta + term(a, b) + term(b, 256);
+      if (v > best) {
+        best = v;
+        t1 = a;
+        t2 = b;
+      }
+    }
+  }
+  const int c1 = t1, c2 = t2;
+  for (int a = std::max(1, c1 - 8); a <= std::min(254, c1 + 8); ++a) {
+    const double ta = term(0, a);
+    for (int b = std::max(a + 1, c2 - 8); b <= std::min(255, c2 + 8); ++b) {
+      const double v = ta + term(a, b) + term(b, 256);
+      if (v > best) {
+        best = v;
+        t1 = a;
+        t2 = b;
+      }
+    }
+  }
+  const bool middle_is_marks = mean(t2, 256) - mean(t1, t2) < min_step;
+  int t = middle_is_marks ? t1 : t2;
+  // Median + min_step floor: a zone without marks gives no mark pixels.
+  double acc = 0;
+  int median = 255;
+  for (int i = 0; i < 256; ++i) {
+    acc += hist[i];
+    if (2 * acc >= total) {
+      median = i;
+      break;
+    }
+  }
+  return std::max(t - 1, median + min_step);  // pixels > threshold are marks; t is the class's first value
+}
+
+// Edge location along a profile: the sub-pixel position of the steepest descent of `profile`
+// (samples at spacing `step` from -half to +half); returns false if the step is below `min_step`.
+bool steepest_descent(const double* profile, int n, double step, double half, double min_step, double& offset) {
+  int best = -1;
+  double best_g = 0;
+  for (int i = 1; i + 1 < n; ++i) {
+    if (profile[i - 1] < 0 || profile[i + 1] < 0) return false;
+    const double g = profile[i - 1] - profile[i + 1];
+    if (g > best_g) {
+      best_g = g;
+      best = i;
+    }
+  }
+  if (best < 2 || best > n - 3) return false;
+  const double hi = *std::max_element(profile, profile + best), lo = *std::min_element(profile + best, profile + n);
+  if (hi - lo < min_step) return false;
+  const double gm = profile[best - 2] - profile[best];
+  const double g0 = best_g;
+  const double gp = profile[best] - profile[best + 2];
+  const double den = gm - 2 * g0 + gp;
+  const double frac = std::abs(den) > 1e-9 ? std::clamp(0.5 * (gm - gp) / den, -0.5, 0.5) : 0.0;
+  offset = -half + (best + frac) * step;
+  return true;
+}
+
+// Total-least-squares line through points: centre c and unit direction d. Drops outliers once.
+bool fit_line(Vec2* pts, int n, Vec2& c, Vec2& d) {
+  for (int pass = 0; pass < 2; ++pass) {
+    if (n < 3) return false;
+    c = Vec2::Zero();
+    for (int i = 0; i < n; ++i) c += pts[i];
+    c /= n;
+    Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+    for (int i = 0; i < n; ++i) S += (pts[i] - c) * (pts[i] - c).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(S);
+    d = es.eigenvectors().col(1);
+    if (pass == 1) break;
+    const Vec2 nrm(-d.y(), d.x());
+    int k = 0;
+    for (int i = 0; i < n; ++i)
+      if (std::abs(nrm.dot(pts[i] - c)) <= 0.75) pts[k++] = pts[i];
+    if (k == n) break;
+    n = k;
+  }
+  return true;
+}
+
+bool intersect_lines(const Vec2& c1, const Vec2& d1, const Vec2& c2, const Vec2& d2, Vec2& p) {
+  const double den = d1.x() * d2.y() - d1.y() * d2.x();
+  if (std::abs(den) < 0.2) return false;  // nearly parallel (< ~12 degrees)
+  const Vec2 w = c2 - c1;
+  const double s = (w.x() * d2.y() - w.y() * d2.x()) / den;
+  p = c1 + s * d1;
+  return true;
+}
+
+}  // namespace shipland::vision::detail

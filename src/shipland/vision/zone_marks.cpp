@@ -1,0 +1,162 @@
+// Steps 1-3 of the paper's pipeline: preprocessing, the heliport zone, the marks' blobs.
+#include "shipland/vision/detector_impl.hpp"
+
+#include <cmath>
+
+#include "shipland/vision/shape.hpp"
+
+namespace shipland::vision {
+
+using namespace detail;
+
+// Step 1. Acquisition and preprocessing: the (decimated) image and its mean filter; from it, in
+// one pass, the intensity and the HSV test of step 2 (the HSV image itself is never stored: each
+// pixel's V = max(R, G, B), S = (V - min) / V and, if the hue range is restricted, H are computed
+// and compared on the spot, as cv::cvtColor(COLOR_BGR2HSV) + cv::inRange would); the intensity is
+// then opened. (The paper also opens the HSV image; here the opening is applied to the zone mask
+// in step 2, which removes the same small specks at a fraction of the cost.)
+void Detector::Impl::preprocess(const cv::Mat& bgr) {
+  const cv::Mat src = bgr(roi);
+  if (decimation > 1)
+    box_decimate(src, decimation, small_bgr);
+  else
+    src.copyTo(small_bgr);
+  if (params.mean_kernel_px > 1)
+    cv::blur(small_bgr, blurred, cv::Size(params.mean_kernel_px, params.mean_kernel_px));
+  else
+    small_bgr.copyTo(blurred);
+  gray.create(blurred.size(), CV_8UC1);
+  zone.create(blurred.size(), CV_8UC1);
+  const HsvRange& c = params.zone_hsv;
+  const int s_lo = static_cast<int>(std::lround(c.sat_min * 255)), s_hi = static_cast<int>(std::lround(c.sat_max * 255));
+  const int v_lo = static_cast<int>(std::ceil(c.val_min * 255 - 1e-9)), v_hi = static_cast<int>(std::floor(c.val_max * 255 + 1e-9));
+  const bool any_hue = c.hue_min_deg <= 0.0 && c.hue_max_deg >= 360.0;
+  const bool wrap = c.hue_min_deg > c.hue_max_deg;
+  const bool dark = params.polarity == Polarity::kDarkMarks;
+  for (int y = 0; y < blurred.rows; ++y) {
+    const uchar* p = blurred.ptr<uchar>(y);
+    uchar* g = gray.ptr<uchar>(y);
+    uchar* z = zone.ptr<uchar>(y);
+    for (int x = 0; x < blurred.cols; ++x, p += 3) {
+      const int B = p[0], G = p[1], R = p[2];
+      const int v = std::max(B, std::max(G, R)), mn = std::min(B, std::min(G, R));
+      const int gv = (B * 1868 + G * 9617 + R * 4899 + 8192) >> 14;  // Rec. 601 luma, as COLOR_BGR2GRAY
+      g[x] = static_cast<uchar>(dark ? 255 - gv : gv);
+      // S in 0..255 is 255 (v - mn) / v; compare without dividing.
+      const int sn = 255 * (v - mn);
+      bool in = v >= v_lo && v <= v_hi && sn >= s_lo * v && sn <= s_hi * v;
+      if (in && !any_hue) {
+        double h = 0;
+        const int d = v - mn;
+        if (d > 0) {
+          if (v == R) h = 60.0 * (G - B) / d;
+          else if (v == G) h = 120.0 + 60.0 * (B - R) / d;
+          else h = 240.0 + 60.0 * (R - G) / d;
+          if (h < 0) h += 360.0;
+        }
+        in = wrap ? (h >= c.hue_min_deg || h <= c.hue_max_deg) : (h >= c.hue_min_deg && h <= c.hue_max_deg);
+      }
+      z[x] = in ? 255 : 0;
+    }
+  }
+  if (params.opening_kernel_px > 1)
+    cv::morphologyEx(gray, gray_open, cv::MORPH_OPEN, kernel_mean_open);
+  else
+    gray.copyTo(gray_open);
+}
+
+// Step 2. Heliport zone: the HSV threshold of step 1 for the pad's colour, median + opening,
+// blobs with the small ones removed, filled; their union (labelled 1..n) is the candidate mask,
+// the marks included.
+int Detector::Impl::extract_zone() {
+  if (params.zone_median_kernel_px > 1) {
+    cv::medianBlur(zone, zone_tmp, params.zone_median_kernel_px);
+    std::swap(zone, zone_tmp);
+  }
+  if (params.opening_kernel_px > 1) cv::morphologyEx(zone, zone, cv::MORPH_OPEN, kernel_mean_open);
+  cv::findContours(zone, zone_contours, zone_hierarchy, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  zone_labels.create(zone.size(), CV_8UC1);
+  zone_labels.setTo(0);
+  const double min_area = params.min_zone_area_px / (decimation * decimation);
+  int label = 0;
+  for (std::size_t i = 0; i < zone_contours.size() && label < 255; ++i) {
+    if (cv::contourArea(zone_contours[i]) < min_area) continue;
+    ++label;
+    cv::drawContours(zone_labels, zone_contours, static_cast<int>(i), cv::Scalar(label), cv::FILLED);
+  }
+  return label;
+}
+
+// Step 3. Marks: the intensity times the zone mask, thresholded for the marks (Otsu per zone
+// blob, never below the blob's median + min_mark_contrast), median + opening, blobs with the
+// small ones removed (the blob list feeds step 4).
+int Detector::Impl::extract_marks(int n_zones) {
+  // The intensity times the binary zone mask (figure 14), and each zone's histogram.
+  marks_in.create(gray_open.size(), CV_8UC1);
+  for (int z = 0; z <= n_zones; ++z) zone_hist[static_cast<std::size_t>(z)].fill(0);
+  for (int y = 0; y < gray_open.rows; ++y) {
+    const uchar* g = gray_open.ptr<uchar>(y);
+    const uchar* l = zone_labels.ptr<uchar>(y);
+    uchar* mi = marks_in.ptr<uchar>(y);
+    for (int x = 0; x < gray_open.cols; ++x) {
+      mi[x] = l[x] ? g[x] : 0;
+      ++zone_hist[l[x]][g[x]];
+    }
+  }
+  zone_threshold[0] = 256;  // outside every zone: never a mark
+  for (int z = 1; z <= n_zones; ++z) {
+    zone_threshold[static_cast<std::size_t>(z)] = marks_threshold(
+        zone_hist[static_cast<std::size_t>(z)].data(), static_cast<int>(std::lround(params.min_mark_contrast * 255.0)));
+  }
+  marks.create(gray_open.size(), CV_8UC1);
+  for (int y = 0; y < gray_open.rows; ++y) {
+    const uchar* g = gray_open.ptr<uchar>(y);
+    const uchar* l = zone_labels.ptr<uchar>(y);
+    uchar* m = marks.ptr<uchar>(y);
+    for (int x = 0; x < gray_open.cols; ++x) m[x] = g[x] > zone_threshold[l[x]] ? 255 : 0;
+  }
+  const int raw_mark_pixels = cv::countNonZero(marks);
+  if (params.marks_median_kernel_px > 1) {
+    cv::medianBlur(marks, marks_tmp, params.marks_median_kernel_px);
+    std::swap(marks, marks_tmp);
+  }
+  if (params.opening_kernel_px > 1) cv::morphologyEx(marks, marks, cv::MORPH_OPEN, kernel_mean_open);
+  if (keep_debug) marks.copyTo(debug.marks);
+  cv::findContours(marks, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+  blobs.clear();
+  const double min_area = params.min_mark_area_px / (decimation * decimation);
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    if (hierarchy[i][3] >= 0) continue;  // a hole; visited with its outer contour
+    const double outer_area = cv::contourArea(contours[i]);
+    if (outer_area < min_area) {
+      finer_may_help |= outer_area >= 0.2 * min_area;
+      continue;
+    }
+    Blob b;
+    b.contour = static_cast<int>(i);
+    b.moments = cv::moments(contours[i]);
+    b.area_px = outer_area;
+    double largest_hole = 0;
+    int significant_holes = 0;
+    for (int h = hierarchy[i][2]; h >= 0; h = hierarchy[static_cast<std::size_t>(h)][0]) {
+      const double a = cv::contourArea(contours[static_cast<std::size_t>(h)]);
+      b.area_px -= a;
+      b.moments = subtract_moments(b.moments, cv::moments(contours[static_cast<std::size_t>(h)]));
+      if (a >= params.min_hole_area_frac * outer_area) ++significant_holes;
+      if (a > largest_hole) {
+        largest_hole = a;
+        b.hole = h;
+      }
+    }
+    if (significant_holes > 1 || b.moments.m00 <= 0) b.hole = -2;  // Euler number < 0
+    else if (significant_holes == 0) b.hole = -1;                 // Euler number 1
+    b.centroid = cv::Point2f(static_cast<float>(b.moments.m10 / b.moments.m00),
+                             static_cast<float>(b.moments.m01 / b.moments.m00));
+    blobs.push_back(b);
+  }
+  // Marks that the cleaning erased entirely may be thin marks, resolved at a finer decimation.
+  if (blobs.empty() && raw_mark_pixels >= 0.5 * min_area) finer_may_help = true;
+  return static_cast<int>(blobs.size());
+}
+
+}  // namespace shipland::vision
