@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   renderer.render(look_at_pad(2.6 * pad.size_m, 0.35, 0.4, 0.3), pad, {}, clean);
   const cv::Rect crop(120, 40, 400, 400);
   const std::vector<double> gains{0.2, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0};
-  const int tile = 200, label_h = 22;
+  const int tile = 150, label_h = 20;
   cv::Mat sheet(2 * (tile + label_h), static_cast<int>(gains.size()) * tile, CV_8UC3, cv::Scalar(255, 255, 255));
   Effects fx;
   for (std::size_t i = 0; i < gains.size(); ++i) {
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
       const int y0 = row * (tile + label_h);
       small.copyTo(sheet(cv::Rect(static_cast<int>(i) * tile, y0 + label_h, tile, tile)));
       const std::string label = fmt::format("{}{:.2g}x", row == 0 ? "old 8-bit gain " : "response ", gains[i]);
-      cv::putText(sheet, label, cv::Point(static_cast<int>(i) * tile + 6, y0 + 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+      cv::putText(sheet, label, cv::Point(static_cast<int>(i) * tile + 6, y0 + 16), cv::FONT_HERSHEY_SIMPLEX, 0.36,
                   cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }
   }
