@@ -330,6 +330,380 @@ void Rasterizer::leaf(int x0, int y0, int x1, int y1, int depth) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Span path. Without distortion the deck-to-image map is a homography: the scene's convex polygons
+// are convex polygons in the image and its circles are ellipses. Each image row is then cut into
+// runs at the pixel columns where some piece starts or stops touching or wholly covering the row's
+// pixels; a run where no layer is partial is one colour (filled at once); pixels in the other runs
+// get exact coverage: the area of the pixel square inside a polygon (closed form for one edge,
+// clipping at corners) in the image, and for circles the deck-area coverage of the reference path.
+
+namespace {
+/// Area of the unit pixel square (centred) on the side a dx + b dy + s <= 0 of a line, (a, b) unit.
+double half_plane_pixel_area(double a, double b, double s) {
+  double A = std::abs(a), B = std::abs(b);
+  if (A < B) std::swap(A, B);
+  const double h1 = 0.5 * (A - B), h2 = 0.5 * (A + B), t = -s;
+  if (t <= -h2) return 0.0;
+  if (t >= h2) return 1.0;
+  if (B < 1e-9) return std::clamp(0.5 + t / A, 0.0, 1.0);
+  if (t < -h1) return (t + h2) * (t + h2) / (2.0 * A * B);
+  if (t <= h1) return 0.5 + t / A;
+  return 1.0 - (h2 - t) * (h2 - t) / (2.0 * A * B);
+}
+
+int clamp_index(double v, int W) { return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(W) + 1.0)); }
+
+/// Pixel ranges of a convex region in the row band [y0, y1]: xl(Y) is its convex left boundary, xr
+/// its concave right boundary, on its rows [ry0, ry1]; lm / rm its leftmost / rightmost points.
+template <class XL, class XR>
+void region_spans(double y0, double y1, double ry0, double ry1, const Vec2& lm, const Vec2& rm, XL xl, XR xr, int W,
+                  int& mix_lo, int& in_lo, int& in_hi, int& mix_hi) {
+  constexpr double kEps = 1e-7;
+  mix_lo = in_lo = in_hi = mix_hi = 0;
+  const double ya = std::max(y0, ry0), yb = std::min(y1, ry1);
+  if (!(ya < yb)) return;
+  double lmin = std::min(xl(ya), xl(yb)), rmax = std::max(xr(ya), xr(yb));
+  if (lm.y() > ya && lm.y() < yb) lmin = std::min(lmin, lm.x());
+  if (rm.y() > ya && rm.y() < yb) rmax = std::max(rmax, rm.x());
+  mix_lo = std::clamp(clamp_index(std::floor(lmin - 0.5 - kEps), W) + 1, 0, W);
+  mix_hi = std::clamp(clamp_index(std::ceil(rmax + 0.5 + kEps), W), 0, W);
+  if (ry0 <= y0 && ry1 >= y1) {  // the band lies within the region's rows: an interior may exist
+    const double lmax = std::max(xl(y0), xl(y1)), rmin = std::min(xr(y0), xr(y1));
+    in_lo = std::clamp(clamp_index(std::ceil(lmax + 0.5 + kEps), W), mix_lo, mix_hi);
+    in_hi = std::clamp(clamp_index(std::floor(rmin - 0.5 - kEps), W) + 1, in_lo, mix_hi);
+  }
+  if (mix_lo >= mix_hi) mix_lo = mix_hi = in_lo = in_hi = 0;
+}
+
+std::uint8_t span_state(const int s[4], int x) {
+  if (x < s[0] || x >= s[3]) return kOut;
+  return (x >= s[1] && x < s[2]) ? kIn : kMixed;
+}
+}  // namespace
+
+Rasterizer::Spans Rasterizer::polygon_spans(const ImagePiece& p, double y0, double y1) const {
+  const auto xl = [&](double Y) {
+    double v = -1e300;
+    for (int i = 0; i < p.nl; ++i) v = std::max(v, p.left[i].x() * Y + p.left[i].y());
+    return v;
+  };
+  const auto xr = [&](double Y) {
+    double v = 1e300;
+    for (int i = 0; i < p.nr; ++i) v = std::min(v, p.right[i].x() * Y + p.right[i].y());
+    return v;
+  };
+  Spans s;
+  region_spans(y0, y1, p.y_min, p.y_max, p.leftmost, p.rightmost, xl, xr, camera_.width_px, s.mix_lo, s.in_lo,
+               s.in_hi, s.mix_hi);
+  return s;
+}
+
+Rasterizer::Spans Rasterizer::ellipse_spans(const Ellipse& e, double y0, double y1) const {
+  // Row Y: A u^2 + (B Y + D) u + (C Y^2 + E Y + F) = 0.
+  const auto root = [&](double Y, double sign) {
+    const double b = e.B * Y + e.D, c = (e.C * Y + e.E) * Y + e.F;
+    const double disc = std::max(0.0, b * b - 4.0 * e.A * c);
+    return (-b + sign * std::sqrt(disc)) / (2.0 * e.A);
+  };
+  Spans s;
+  region_spans(y0, y1, e.y_min, e.y_max, e.leftmost, e.rightmost, [&](double Y) { return root(Y, -1.0); },
+               [&](double Y) { return root(Y, 1.0); }, camera_.width_px, s.mix_lo, s.in_lo, s.in_hi, s.mix_hi);
+  return s;
+}
+
+bool Rasterizer::setup_spans(const Pose& T_C_D) {
+  const int W = camera_.width_px, H = camera_.height_px;
+  // Every pixel must see the deck: the image's four corners do (the set of those that do is convex).
+  double z_min = 1e300;
+  const Mat3& R = T_C_D.R;
+  const Vec3& t = T_C_D.t;
+  for (const auto& [ix, iy] : {std::pair{0, 0}, std::pair{W, 0}, std::pair{W, H}, std::pair{0, H}}) {
+    Vec2 p;
+    if (!deck_point(normalized_corner(ix, iy), p)) return false;
+    z_min = std::min(z_min, R(2, 0) * p.x() + R(2, 1) * p.y() + t.z());
+  }
+  if (!(z_min > 0.0)) return false;
+  z_min *= 0.5;  // deck points nearer than this are out of view: clip there
+  const auto to_cam = [&](const Vec2& p) { return Vec3(R(0, 0) * p.x() + R(0, 1) * p.y() + t.x(),
+                                                       R(1, 0) * p.x() + R(1, 1) * p.y() + t.y(),
+                                                       R(2, 0) * p.x() + R(2, 1) * p.y() + t.z()); };
+  const auto to_img = [&](const Vec3& c) {
+    return Vec2(camera_.fx_px * c.x() / c.z() + camera_.cx_px, camera_.fy_px * c.y() / c.z() + camera_.cy_px);
+  };
+  // Deck -> image homography (homogeneous), for the circles' conics.
+  Mat3 Hm;
+  Hm.col(0) = R.col(0);
+  Hm.col(1) = R.col(1);
+  Hm.col(2) = t;
+  Hm = camera_.K() * Hm;
+  const Mat3 Hinv = Hm.inverse();
+  const auto ellipse = [&](const Vec2& c, double radius, Ellipse& e) {
+    Mat3 M;
+    M << 1, 0, -c.x(), 0, 1, -c.y(), -c.x(), -c.y(), c.squaredNorm() - radius * radius;
+    Mat3 Q = Hinv.transpose() * M * Hinv;
+    Q /= Q.norm();
+    e.A = Q(0, 0), e.B = 2 * Q(0, 1), e.C = Q(1, 1), e.D = 2 * Q(0, 2), e.E = 2 * Q(1, 2), e.F = Q(2, 2);
+    const double det = 4 * e.A * e.C - e.B * e.B;
+    if (!(e.A > 0.0 && e.C > 0.0 && det > 0.0)) return false;
+    const auto roots = [](double a, double b, double cc, double& r0, double& r1) {
+      const double disc = b * b - 4 * a * cc;
+      if (!(disc > 0.0)) return false;
+      const double sq = std::sqrt(disc);
+      r0 = (-b - sq) / (2 * a);
+      r1 = (-b + sq) / (2 * a);
+      return true;
+    };
+    if (!roots(det, 4 * e.A * e.E - 2 * e.B * e.D, 4 * e.A * e.F - e.D * e.D, e.y_min, e.y_max)) return false;
+    double u0, u1;
+    if (!roots(det, 4 * e.C * e.D - 2 * e.B * e.E, 4 * e.C * e.F - e.E * e.E, u0, u1)) return false;
+    e.leftmost = Vec2(u0, -(e.B * u0 + e.E) / (2 * e.C));
+    e.rightmost = Vec2(u1, -(e.B * u1 + e.E) / (2 * e.C));
+    return true;
+  };
+  pieces_.clear();
+  const auto& layers = scene_->layers;
+  std::size_t total = 0;  // capacity for every piece, so that later poses do not allocate
+  for (const auto& layer : layers) total += layer.pieces.size();
+  pieces_.reserve(total);
+  active_.reserve(total);
+  outer_spans_.reserve(total);
+  inner_spans_.reserve(total);
+  piece_state_.reserve(total);
+  breaks_.reserve(8 * total + 2);
+  for (std::size_t l = 0; l < layers.size(); ++l) {
+    for (const auto& shape : layers[l].pieces) {
+      ImagePiece ip;
+      ip.layer = static_cast<int>(l);
+      ip.shape = &shape;
+      if (shape.kind == DeckShape::Kind::kAnnulus) {
+        ip.annulus = true;
+        // The whole circle must be in front of the camera (its bounding square is).
+        const double Ro = shape.radius_outer_m;
+        for (const Vec2& d : {Vec2(-Ro, -Ro), Vec2(Ro, -Ro), Vec2(Ro, Ro), Vec2(-Ro, Ro)})
+          if (!(to_cam(shape.centre + d).z() > z_min)) return false;
+        if (!ellipse(shape.centre, Ro, ip.outer)) return false;
+        ip.has_inner = shape.radius_inner_m > 0.0;
+        if (ip.has_inner && !ellipse(shape.centre, shape.radius_inner_m, ip.inner)) return false;
+        ip.y_min = ip.outer.y_min;
+        ip.y_max = ip.outer.y_max;
+        if (ip.y_max < -1.0 || ip.y_min > H + 1.0 || ip.outer.rightmost.x() < -1.0 || ip.outer.leftmost.x() > W + 1.0)
+          continue;
+        pieces_.push_back(ip);
+        continue;
+      }
+      // Polygon: clipped to the near deck half-plane z_C >= z_min, then projected.
+      ClipPolygon poly;
+      poly.n = shape.n;
+      for (int i = 0; i < shape.n; ++i) poly.v[i] = shape.vertices[i];
+      clip_half_plane(poly, Vec2(-R(2, 0), -R(2, 1)), t.z() - z_min);
+      if (poly.n < 3) continue;
+      std::array<Vec2, kMaxClipVertices> v;
+      Vec2 centroid = Vec2::Zero();
+      for (int i = 0; i < poly.n; ++i) {
+        v[i] = to_img(to_cam(poly.v[i]));
+        centroid += v[i];
+      }
+      centroid /= poly.n;
+      ip.y_min = 1e300, ip.y_max = -1e300;
+      ip.leftmost = Vec2(1e300, 0), ip.rightmost = Vec2(-1e300, 0);
+      for (int i = 0; i < poly.n; ++i) {
+        ip.y_min = std::min(ip.y_min, v[i].y());
+        ip.y_max = std::max(ip.y_max, v[i].y());
+        if (v[i].x() < ip.leftmost.x()) ip.leftmost = v[i];
+        if (v[i].x() > ip.rightmost.x()) ip.rightmost = v[i];
+      }
+      if (ip.y_max < -1.0 || ip.y_min > H + 1.0 || ip.rightmost.x() < -1.0 || ip.leftmost.x() > W + 1.0) continue;
+      for (int i = 0; i < poly.n; ++i) {
+        const Vec2 d = v[(i + 1) % poly.n] - v[i];
+        const double len = d.norm();
+        if (!(len > 1e-9)) continue;
+        double a = d.y() / len, b = -d.x() / len, c = -(a * v[i].x() + b * v[i].y());
+        if (a * centroid.x() + b * centroid.y() + c > 0.0) a = -a, b = -b, c = -c;
+        ip.line[ip.n++] = {a, b, c, 0.5 * (std::abs(a) + std::abs(b))};
+        if (a > 1e-9) ip.right[ip.nr++] = Vec2(-b / a, -c / a);  // u <= m v + k
+        else if (a < -1e-9) ip.left[ip.nl++] = Vec2(-b / a, -c / a);  // u >= m v + k
+      }
+      if (ip.n < 3 || ip.nl == 0 || ip.nr == 0) continue;
+      pieces_.push_back(ip);
+    }
+  }
+  return true;
+}
+
+double Rasterizer::polygon_pixel_coverage(const ImagePiece& p, int x, int y) const {
+  std::array<int, 16> crossing;
+  int nc = 0;
+  for (int i = 0; i < p.n; ++i) {
+    const auto& L = p.line[i];
+    const double s = L[0] * x + L[1] * y + L[2];
+    if (s >= L[3]) return 0.0;
+    if (s > -L[3]) crossing[nc++] = i;
+  }
+  if (nc == 0) return 1.0;
+  if (nc == 1) {
+    const auto& L = p.line[crossing[0]];
+    return half_plane_pixel_area(L[0], L[1], L[0] * x + L[1] * y + L[2]);
+  }
+  ClipPolygon q;  // a corner: clip the pixel square (local coordinates) by each crossing edge
+  q.n = 4;
+  q.v[0] = Vec2(-0.5, -0.5), q.v[1] = Vec2(0.5, -0.5), q.v[2] = Vec2(0.5, 0.5), q.v[3] = Vec2(-0.5, 0.5);
+  for (int k = 0; k < nc; ++k) {
+    const auto& L = p.line[crossing[k]];
+    clip_half_plane(q, Vec2(L[0], L[1]), -(L[0] * x + L[1] * y + L[2]));
+  }
+  return std::clamp(signed_area(q), 0.0, 1.0);
+}
+
+void Rasterizer::span_fill(int y, int xa, int xb, const std::uint8_t* st) {
+  const std::size_t L = scene_->layers.size();
+  const bool pad_in = scene_->pad_layer >= 0 && st[scene_->pad_layer] == kIn;
+  std::array<std::uint8_t, 3> c;
+  if (has_multiply_) {
+    Rgb col = scene_->background;
+    for (std::size_t l = 0; l < L; ++l) {
+      if (st[l] != kIn) continue;
+      const auto& layer = scene_->layers[l];
+      col = layer.multiply >= 0.0 ? shade(col, layer.multiply) : layer.colour;
+    }
+    c = {to_u8(col.b), to_u8(col.g), to_u8(col.r)};
+  } else {
+    std::size_t top = L;
+    for (std::size_t l = 0; l < L; ++l)
+      if (st[l] == kIn) top = l;
+    c = layer_bgr_[top];
+  }
+  std::uint8_t* row = image_->ptr<std::uint8_t>(y) + 3 * xa;
+  const int n = xb - xa;
+  if (c[0] == c[1] && c[1] == c[2]) {
+    std::memset(row, c[0], 3 * static_cast<std::size_t>(n));
+  } else {
+    std::uint8_t* pattern = run_row_.data();
+    if (pattern[0] != c[0] || pattern[1] != c[1] || pattern[2] != c[2])
+      for (int i = 0; i < camera_.width_px; ++i) std::memcpy(pattern + 3 * i, c.data(), 3);
+    std::memcpy(row, pattern, 3 * static_cast<std::size_t>(n));
+  }
+  if (cov_) std::fill_n(cov_ + static_cast<std::size_t>(y) * cov_stride_ + xa, n, pad_in ? 1.0f : 0.0f);
+  if (pad_in) stats_.pad_area_px += n;
+  ++stats_.uniform_tiles;
+}
+
+void Rasterizer::span_pixel_exact(int x, int y, const std::uint8_t* st) {
+  const auto& layers = scene_->layers;
+  double b = scene_->background.b, g = scene_->background.g, r = scene_->background.r, pad = 0.0;
+  bool have_quad = false;
+  ClipPolygon quad;
+  double area = 0.0;
+  Footprint f;
+  std::size_t k = 0;
+  for (std::size_t l = 0; l < layers.size(); ++l) {
+    double cov = 0.0;
+    const std::size_t k0 = k;
+    while (k < active_.size() && pieces_[static_cast<std::size_t>(active_[k])].layer == static_cast<int>(l)) ++k;
+    if (st[l] == kIn) {
+      cov = 1.0;
+    } else if (st[l] == kMixed) {
+      for (std::size_t j = k0; j < k; ++j) {
+        if (piece_state_[j] != kMixed) continue;
+        const ImagePiece& p = pieces_[static_cast<std::size_t>(active_[j])];
+        if (!p.annulus) {
+          cov += polygon_pixel_coverage(p, x, y);
+          continue;
+        }
+        if (!have_quad) {  // the pixel's deck footprint, as in the reference path
+          have_quad = true;
+          const Corners c{corner(x, y), corner(x + 1, y), corner(x + 1, y + 1), corner(x, y + 1)};
+          if (!footprint(c, f)) return pixel_point_sample(x, y);
+          quad.n = 4;
+          for (int q = 0; q < 4; ++q) quad.v[q] = f.q[q];
+          area = signed_area(quad);
+          if (!(std::abs(area) > 0.0)) return pixel_point_sample(x, y);
+        }
+        cov += piece_coverage(*p.shape, quad, area, f.c, f.r);
+      }
+      cov = std::clamp(cov, 0.0, 1.0);
+    }
+    if (cov <= 0.0) continue;
+    if (layers[l].multiply >= 0.0) {
+      const double m = 1.0 - cov * (1.0 - layers[l].multiply);
+      const CameraResponse& resp = CameraResponse::standard();
+      b = resp.shade(b, m);
+      g = resp.shade(g, m);
+      r = resp.shade(r, m);
+      continue;
+    }
+    const Rgb& col = layers[l].colour;
+    b += cov * (col.b - b);
+    g += cov * (col.g - g);
+    r += cov * (col.r - r);
+    if (static_cast<int>(l) == scene_->pad_layer) pad = cov;
+  }
+  stats_.pad_area_px += pad;
+  ++stats_.exact_pixels;
+  write_pixel(x, y, b, g, r, pad);
+}
+
+void Rasterizer::render_spans() {
+  const int W = camera_.width_px, H = camera_.height_px;
+  const std::size_t L = scene_->layers.size();
+  run_row_.resize(3 * static_cast<std::size_t>(W));
+  std::memset(run_row_.data(), 0, run_row_.size());
+  std::uint8_t* st = states_.data();
+  for (int y = 0; y < H; ++y) {
+    const double y0 = y - 0.5, y1 = y + 0.5;
+    active_.clear();
+    outer_spans_.clear();
+    inner_spans_.clear();
+    breaks_.clear();
+    breaks_.push_back(0);
+    breaks_.push_back(W);
+    for (std::size_t i = 0; i < pieces_.size(); ++i) {
+      const ImagePiece& p = pieces_[i];
+      if (p.y_max <= y0 || p.y_min >= y1) continue;
+      const Spans so = p.annulus ? ellipse_spans(p.outer, y0, y1) : polygon_spans(p, y0, y1);
+      if (so.mix_lo >= so.mix_hi) continue;
+      Spans si;
+      if (p.annulus && p.has_inner) si = ellipse_spans(p.inner, y0, y1);
+      active_.push_back(static_cast<int>(i));
+      outer_spans_.push_back(so);
+      inner_spans_.push_back(si);
+      for (int v : {so.mix_lo, so.in_lo, so.in_hi, so.mix_hi}) breaks_.push_back(v);
+      if (si.mix_lo < si.mix_hi)
+        for (int v : {si.mix_lo, si.in_lo, si.in_hi, si.mix_hi}) breaks_.push_back(v);
+    }
+    std::sort(breaks_.begin(), breaks_.end());
+    piece_state_.resize(active_.size());
+    for (std::size_t bi = 0; bi + 1 < breaks_.size(); ++bi) {
+      const int xa = breaks_[bi], xb = breaks_[bi + 1];
+      if (xa >= xb) continue;
+      std::fill_n(st, L, kOut);
+      bool mixed = false;
+      for (std::size_t j = 0; j < active_.size(); ++j) {
+        const Spans& so = outer_spans_[j];
+        const int o[4] = {so.mix_lo, so.in_lo, so.in_hi, so.mix_hi};
+        std::uint8_t s = span_state(o, xa);
+        if (s != kOut && pieces_[static_cast<std::size_t>(active_[j])].annulus) {
+          const Spans& si = inner_spans_[j];
+          const int in[4] = {si.mix_lo, si.in_lo, si.in_hi, si.mix_hi};
+          const std::uint8_t h = span_state(in, xa);  // the hole
+          if (h == kIn) s = kOut;
+          else if (h == kMixed) s = kMixed;
+        }
+        piece_state_[j] = s;
+        std::uint8_t& ls = st[pieces_[static_cast<std::size_t>(active_[j])].layer];
+        if (s == kIn) ls = kIn;
+        else if (s == kMixed && ls != kIn) ls = kMixed;
+      }
+      for (std::size_t l = 0; l < L; ++l) mixed = mixed || st[l] == kMixed;
+      if (!mixed) {
+        span_fill(y, xa, xb, st);
+      } else {
+        for (int x = xa; x < xb; ++x) span_pixel_exact(x, y, st);
+      }
+    }
+  }
+}
+
 RasterStats Rasterizer::render(const Pose& T_C_D, const DeckScene& scene, cv::Mat& image_bgr, cv::Mat* pad_coverage) {
   const int W = camera_.width_px, H = camera_.height_px;
   image_bgr.create(H, W, CV_8UC3);
@@ -358,6 +732,11 @@ RasterStats Rasterizer::render(const Pose& T_C_D, const DeckScene& scene, cv::Ma
     image_bgr.setTo(cv::Scalar(scene.sky.b, scene.sky.g, scene.sky.r));
     if (pad_coverage) pad_coverage->setTo(0.0);
     stats_.deck_visible = false;
+    return stats_;
+  }
+  used_spans_ = !distorted_ && !reference_only_ && setup_spans(T_C_D);
+  if (used_spans_) {
+    render_spans();
     return stats_;
   }
   for (int y = 0; y < H; y += kRootTile)

@@ -10,6 +10,18 @@
 // crosses a shape boundary need that; the image is walked as a quadtree of tiles (16 px down to
 // 1 px) and any tile whose footprint lies wholly inside or outside every layer is filled with one
 // colour. The cost is thus proportional to the image area / 256 plus the length of the edges.
+// This is the reference path, used with distortion or when the horizon is in view.
+//
+// Span path (no distortion and every pixel sees the deck: the usual case). The deck-to-image map is
+// then a homography, so the scene's convex polygons are convex polygons in the image (clipped first
+// to the part of the deck in front of the camera) and its circles are ellipses (conics). Each row
+// is cut into runs at the columns where a piece starts or stops touching, or wholly covering, the
+// row's pixels (from the polygons' edge lines and the ellipses' row chords); a run where every
+// layer is wholly in or out is one colour, written at once (memset). In the other runs each pixel
+// gets the exact area of its square inside each polygon, in the image (closed form when one edge
+// crosses it, clipping of the square at corners), and for circles the deck-area coverage of the
+// reference path. The two paths agree within 1 DN (mean 0.0002 DN; test
+// Rasterizer.ImageSpaceSpansAgreeWithTheReferencePathWithin1Dn).
 //
 // Exactness. The footprint's corners are exact; its edges are straight on the deck without
 // distortion (a homography maps lines to lines) and curve by a negligible second-order amount with
@@ -51,7 +63,43 @@ class Rasterizer {
   /// null it receives the pad layer's coverage per pixel (CV_32FC1, 0..1; all zero without one).
   RasterStats render(const Pose& T_C_D, const DeckScene& scene, cv::Mat& image_bgr, cv::Mat* pad_coverage = nullptr);
 
+  /// true: always use the reference path (every pixel footprint ray-cast onto the deck, as with
+  /// distortion) even where the image-space span path applies. For tests that compare the two.
+  void set_reference_only(bool on) { reference_only_ = on; }
+  /// Whether the last render() used the image-space span path.
+  bool last_used_spans() const { return used_spans_; }
+
  private:
+  /// A scene piece seen in the image (span path: no distortion, deck in view everywhere).
+  struct Ellipse {  ///< image conic A u^2 + B u v + C v^2 + D u + E v + F < 0 inside
+    double A = 0, B = 0, C = 0, D = 0, E = 0, F = 0;
+    double y_min = 0, y_max = 0;
+    Vec2 leftmost = Vec2::Zero(), rightmost = Vec2::Zero();
+  };
+  struct ImagePiece {
+    int layer = 0;
+    const DeckShape* shape = nullptr;
+    bool annulus = false;
+    int n = 0;                                   ///< polygon: half-planes a u + b v + c <= 0, (a, b) unit
+    std::array<std::array<double, 4>, 16> line{};  ///< a, b, c, e = (|a| + |b|) / 2 (pixel half-extent)
+    int nl = 0, nr = 0;                          ///< left / right bounding edges as u = m v + k
+    std::array<Vec2, 16> left{}, right{};
+    double y_min = 0, y_max = 0;
+    Vec2 leftmost = Vec2::Zero(), rightmost = Vec2::Zero();
+    Ellipse outer, inner;                        ///< annulus: its circles' images
+    bool has_inner = false;
+  };
+  struct Spans {  ///< pixel index ranges in one row: touched [mix_lo, mix_hi), wholly inside [in_lo, in_hi)
+    int mix_lo = 0, in_lo = 0, in_hi = 0, mix_hi = 0;
+  };
+  bool setup_spans(const Pose& T_C_D);
+  void render_spans();
+  Spans polygon_spans(const ImagePiece& p, double y0, double y1) const;
+  Spans ellipse_spans(const Ellipse& e, double y0, double y1) const;
+  double polygon_pixel_coverage(const ImagePiece& p, int x, int y) const;
+  void span_fill(int y, int xa, int xb, const std::uint8_t* states);
+  void span_pixel_exact(int x, int y, const std::uint8_t* states);
+
   struct Footprint;
   struct Corner {
     Vec2 p = Vec2::Zero();  ///< deck point of a pixel corner
@@ -83,6 +131,15 @@ class Rasterizer {
   std::vector<std::uint8_t> states_;  ///< per recursion depth, per layer: 0 out, 1 in, 2 mixed
   std::vector<std::array<std::uint8_t, 3>> layer_bgr_;  ///< 8-bit colour per layer; background last
   RasterStats stats_;
+  bool reference_only_ = false;
+  bool used_spans_ = false;
+  // Span path, per frame (reused: no allocation after warm-up).
+  std::vector<ImagePiece> pieces_;
+  std::vector<int> active_;                 ///< pieces meeting the current row, in layer order
+  std::vector<Spans> outer_spans_, inner_spans_;  ///< per active piece
+  std::vector<std::uint8_t> piece_state_;   ///< per active piece, on the current run
+  std::vector<int> breaks_;
+  std::vector<std::uint8_t> run_row_;       ///< one row of a uniform colour, BGR
 };
 
 }  // namespace shipland::render

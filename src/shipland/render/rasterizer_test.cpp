@@ -10,6 +10,8 @@
 
 #include "shipland/core/random.hpp"
 #include "shipland/render/helipad_renderer.hpp"
+#include "shipland/render/rasterizer.hpp"
+#include "shipland/render/scene_builder.hpp"
 
 namespace shipland::render {
 namespace {
@@ -310,6 +312,53 @@ TEST(HelipadRenderer, CameraBelowTheDeckSeesSky) {
   const auto truth = renderer.render(T, pad, {}, img);
   EXPECT_FALSE(renderer.last_stats().deck_visible);
   EXPECT_FALSE(truth.positive);
+}
+
+TEST(Rasterizer, ImageSpaceSpansAgreeWithTheReferencePathWithin1Dn) {
+  // The span path (no distortion: polygons and ellipses in the image) against the reference path
+  // (every pixel's footprint ray-cast onto the deck, exact deck-area coverage), on random poses
+  // and complete scenes: decoys of every kind, deck lines, grey regions, dirt, scratches, shadows.
+  // Image-area and deck-area coverage differ by the perspective change across one pixel (<= 1e-3).
+  const CameraModel cam = CameraModel::paper_default();
+  Rasterizer fast(cam), ref(cam);
+  ref.set_reference_only(true);
+  Rng rng(2024, 9);
+  HelipadGeometry g;
+  int used = 0;
+  double worst = 0.0, sum_abs = 0.0, n_ch = 0.0;
+  for (int i = 0; i < 40; ++i) {
+    SceneParams sp;
+    sp.decoys = static_cast<int>(rng.below(4));
+    sp.dirt_blobs = static_cast<int>(rng.below(3));
+    sp.scratches = static_cast<int>(rng.below(3));
+    sp.shadows = static_cast<int>(rng.below(3));
+    sp.wear = rng.uniform(0, 0.3);
+    sp.helipad = rng.uniform() < 0.85;
+    sp.look = i % 3 == 0 ? HelipadLook::paper() : (i % 3 == 1 ? HelipadLook::helideck_green() : HelipadLook::dark_on_light());
+    Rng srng(100 + static_cast<std::uint64_t>(i), 1);
+    const BuiltScene scene = build_scene(sp, g, srng);
+    const double sizes = i < 30 ? rng.uniform(2, 8) : rng.uniform(8, 30);
+    const Pose T = look_at_pad(sizes * g.size_m, rng.uniform(0, 55) * kDeg, rng.uniform(-3, 3), rng.uniform(-3, 3));
+    cv::Mat a, b, cov_a, cov_b;
+    const RasterStats sa = fast.render(T, scene.deck, a, &cov_a);
+    const RasterStats sb = ref.render(T, scene.deck, b, &cov_b);
+    used += fast.last_used_spans();
+    EXPECT_FALSE(ref.last_used_spans());
+    cv::Mat d;
+    cv::absdiff(a, b, d);
+    double mx = 0.0;
+    cv::minMaxLoc(d.reshape(1), nullptr, &mx);
+    worst = std::max(worst, mx);
+    sum_abs += cv::sum(d)[0] + cv::sum(d)[1] + cv::sum(d)[2];
+    n_ch += 3.0 * static_cast<double>(d.total());
+    EXPECT_LE(mx, 1.0) << "case " << i;
+    EXPECT_NEAR(sa.pad_area_px, sb.pad_area_px, 1e-3 * sb.pad_area_px + 0.5) << "case " << i;
+    EXPECT_LE(cv::norm(cov_a, cov_b, cv::NORM_INF), 0.01) << "case " << i;
+  }
+  std::printf("span path vs reference path, 40 scenes: worst %.0f DN, mean |diff| %.5f DN; span path used %d/40\n",
+              worst, sum_abs / n_ch, used);
+  EXPECT_EQ(used, 40);
+  EXPECT_LT(sum_abs / n_ch, 0.01);
 }
 
 }  // namespace
