@@ -198,6 +198,7 @@ Scenario parse_scenario(const fs::path& path) {
   read_range(fx, "read_noise_dn", p.read_noise_dn);
   read_range(fx, "shot_noise_dn", p.shot_noise_dn);
   read_range(fx, "jpeg_quality", p.jpeg_quality);
+  fx.read("jpeg_codec", p.jpeg_codec);
   read_range(fx, "occlusion_fraction", p.occlusion_fraction);
   read_range(fx, "rain_streaks", p.rain_streaks);
   read_range(fx, "rain_opacity", p.rain_opacity);

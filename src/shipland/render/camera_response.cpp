@@ -24,7 +24,8 @@ CameraResponse::CameraResponse(const CameraResponseParams& params) : params_(par
   c_ = h * xs / (xs - h);  // x_s / (1 + x_s / c) = h
   kneef_ = static_cast<float>(params_.knee_dn);
   inv_cf_ = static_cast<float>(1.0 / c_);
-  for (int v = 0; v < 256; ++v) exposure_of_u8_[static_cast<std::size_t>(v)] = static_cast<float>(to_exposure(v));
+  for (int v = 0; v < 256; ++v)
+    exposure_of_u8_[static_cast<std::size_t>(v)] = inverse_tone(static_cast<float>(v), kneef_, inv_cf_);
 }
 
 const CameraResponse& CameraResponse::standard() {

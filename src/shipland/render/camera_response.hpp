@@ -18,6 +18,7 @@
 // 1x without effects is therefore unchanged, and with the default parameters the white marks (235)
 // stand for E = 466: about 1.7 times more light fits before they saturate, and at 2x the grey pad
 // (128 -> E 256 -> 198 DN) stays far below them. The defaults are estimates (no camera measured).
+#include <algorithm>
 #include <array>
 
 namespace shipland::render {
@@ -46,12 +47,21 @@ class CameraResponse {
   /// Exposure of each 8-bit output value (table of to_exposure).
   const std::array<float, 256>& exposure_of_u8() const { return exposure_of_u8_; }
   /// The float form of to_output used in the per-pixel loops (vectorisable: no table, no branch).
-  float to_output_f(float exposure) const {
-    const float x = exposure > kneef_ ? exposure - kneef_ : 0.0f;
-    const float lin = exposure < kneef_ ? exposure : kneef_;
-    const float y = lin + x / (1.0f + x * inv_cf_);
-    return y < 0.0f ? 0.0f : (y > 255.0f ? 255.0f : y);
+  float to_output_f(float exposure) const { return tone(exposure, kneef_, inv_cf_); }
+  /// The same with the constants passed in (so that loops keep them in registers).
+  static float tone(float exposure, float knee, float inv_c) {
+    const float x = std::max(exposure - knee, 0.0f);
+    const float y = std::min(exposure, knee) + x / (1.0f + x * inv_c);
+    return std::min(std::max(y, 0.0f), 255.0f);
   }
+  /// Its inverse in float (output value 0..255 -> exposure), vectorisable; exposure_of_u8() holds
+  /// its values on the 256 integers.
+  static float inverse_tone(float v, float knee, float inv_c) {
+    const float y = std::max(v - knee, 0.0f);
+    return std::min(v, knee) + y / (1.0f - y * inv_c);
+  }
+  float knee_f() const { return kneef_; }
+  float inv_c_f() const { return inv_cf_; }
   /// Shadow or lighting factor m (>= 0) applied in linear light to an output value v: T(m T^-1(v)).
   double shade(double output_dn, double factor) const { return to_output(factor * to_exposure(output_dn)); }
 

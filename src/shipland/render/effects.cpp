@@ -58,7 +58,7 @@ nlohmann::json EffectParams::to_json() const {
   if (defocus_sigma_px > 0.0) j["defocus"] = {{"sigma_px", defocus_sigma_px}};
   if (read_noise_dn > 0.0 || shot_noise_dn > 0.0)
     j["noise"] = {{"read_sigma_dn", read_noise_dn}, {"shot_sigma_dn_at_128", shot_noise_dn}};
-  if (jpeg_quality > 0) j["jpeg"] = {{"quality", jpeg_quality}};
+  if (jpeg_quality > 0) j["jpeg"] = {{"quality", jpeg_quality}, {"method", jpeg_codec ? "codec" : "dct_model"}};
   if (occlusion_fraction > 0.0) j["occlusion"] = {{"target_fraction", occlusion_fraction}};
   if (rain_streaks > 0)
     j["rain"] = {{"streaks", rain_streaks}, {"opacity", rain_opacity}, {"angle_rad", rain_angle_rad}};
@@ -229,67 +229,73 @@ void Effects::rain(const EffectParams& p, cv::Mat& img, Rng& rng) {
   }
 }
 
-void Effects::to_exposure(const cv::Mat& img) {
-  // Output value -> linear exposure (camera_response.hpp), by table.
-  lin_.create(img.size(), CV_32FC3);
-  const auto& table = response_.exposure_of_u8();
-  const int n = 3 * img.cols;
-  for (int y = 0; y < img.rows; ++y) {
-    const std::uint8_t* px = img.ptr<std::uint8_t>(y);
-    float* e = lin_.ptr<float>(y);
-    for (int i = 0; i < n; ++i) e[i] = table[px[i]];
-  }
-}
-
-void Effects::to_output(cv::Mat& img) const {
-  // Sensor saturation and tone curve, then 8-bit quantisation (rounding).
-  const int n = 3 * img.cols;
-  for (int y = 0; y < img.rows; ++y) {
-    const float* e = lin_.ptr<float>(y);
-    std::uint8_t* px = img.ptr<std::uint8_t>(y);
-    for (int i = 0; i < n; ++i) px[i] = static_cast<std::uint8_t>(static_cast<int>(response_.to_output_f(e[i]) + 0.5f));
-  }
-}
-
-void Effects::lighting(const EffectParams& p) {
-  if (p.illumination == 1.0 && p.gradient == 0.0 && p.glare_dn == 0.0) return;
-  cv::Mat& img = lin_;
-  const int W = img.cols, H = img.rows, n = 3 * W;
+void Effects::prepare_lighting(const EffectParams& p, int W, int H) {
+  // Gain g(u, v) = illumination (1 + gradient ((u - uc) cos a + (v - vc) sin a) / R), R = half
+  // diagonal: a per-column part (col_gain_) plus a per-row constant (row_gain_). The glare adds
+  // exposure (linear DN): a separable Gaussian glare_col_(u) glare_row_(v).
+  const int n = 3 * W;
   const bool glare = p.glare_dn > 0.0;
-  gx_.resize(static_cast<std::size_t>(n));
-  gy_.resize(static_cast<std::size_t>(H));
-  row_gain_.resize(static_cast<std::size_t>(n));
+  col_gain_.resize(static_cast<std::size_t>(n));
+  glare_col_.resize(static_cast<std::size_t>(n));
+  row_gain_.resize(static_cast<std::size_t>(H));
+  glare_row_.resize(static_cast<std::size_t>(H));
   const double sigma = p.glare_sigma_frac * W;
   const double cu = p.glare_centre_frac.x() * W, cv_ = p.glare_centre_frac.y() * H;
-  for (int x = 0; x < W; ++x) {
-    const float gx = glare ? static_cast<float>(p.glare_dn * std::exp(-0.5 * std::pow((x - cu) / sigma, 2))) : 0.0f;
-    gx_[3 * x] = gx_[3 * x + 1] = gx_[3 * x + 2] = gx;
-  }
-  for (int y = 0; y < H; ++y) gy_[y] = glare ? static_cast<float>(std::exp(-0.5 * std::pow((y - cv_) / sigma, 2))) : 0.0f;
-  // Gain g(u, v) = illumination (1 + gradient ((u - uc) cos a + (v - vc) sin a) / R), R = half
-  // diagonal: a per-column part plus a per-row constant. The glare adds exposure (linear DN).
   const double R = 0.5 * std::hypot(W, H);
   const double ca = std::cos(p.gradient_angle_rad), sa = std::sin(p.gradient_angle_rad);
   for (int x = 0; x < W; ++x) {
+    const float gx = glare ? static_cast<float>(p.glare_dn * std::exp(-0.5 * std::pow((x - cu) / sigma, 2))) : 0.0f;
     const float g = static_cast<float>(p.illumination * p.gradient * (x - 0.5 * (W - 1)) * ca / R);
-    row_gain_[3 * x] = row_gain_[3 * x + 1] = row_gain_[3 * x + 2] = g;
+    for (int k = 0; k < 3; ++k) {
+      glare_col_[static_cast<std::size_t>(3 * x + k)] = gx;
+      col_gain_[static_cast<std::size_t>(3 * x + k)] = g;
+    }
   }
   for (int y = 0; y < H; ++y) {
-    const float cy = static_cast<float>(p.illumination * (1.0 + p.gradient * (y - 0.5 * (H - 1)) * sa / R));
-    const float gyv = gy_[y];
-    float* px = img.ptr<float>(y);
-    const float* g = row_gain_.data();
-    const float* gx = gx_.data();
-    for (int i = 0; i < n; ++i) px[i] = px[i] * std::max(0.0f, g[i] + cy) + gx[i] * gyv;
+    glare_row_[static_cast<std::size_t>(y)] =
+        glare ? static_cast<float>(std::exp(-0.5 * std::pow((y - cv_) / sigma, 2))) : 0.0f;
+    row_gain_[static_cast<std::size_t>(y)] =
+        static_cast<float>(p.illumination * (1.0 + p.gradient * (y - 0.5 * (H - 1)) * sa / R));
   }
+}
+
+void Effects::expose_row(const std::uint8_t* in, float* e, int n, int y) const {
+  // Output value -> exposure (camera_response.hpp, by table), times the light, plus the glare.
+  const float knee = response_.knee_f(), inv_c = response_.inv_c_f();
+  for (int i = 0; i < n; ++i) e[i] = CameraResponse::inverse_tone(static_cast<float>(in[i]), knee, inv_c);
+  const float cy = row_gain_[static_cast<std::size_t>(y)], gyv = glare_row_[static_cast<std::size_t>(y)];
+  const float* g = col_gain_.data();
+  const float* gx = glare_col_.data();
+  for (int i = 0; i < n; ++i) e[i] = e[i] * std::max(0.0f, g[i] + cy) + gx[i] * gyv;
+}
+
+void Effects::noise_row(float* e, int n, std::size_t k, float r2, float k2) const {
+  // sigma^2(E) = read^2 + shot^2 E / 128 on the exposure E (linear DN): signal-dependent (shot)
+  // plus constant (read) noise. Below the knee of the response this is the output's noise too.
+  // The deviates come from the fixed table, read from place k on (wrapping).
+  int i = 0;
+  while (i < n) {
+    const int run = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(n - i), kNormalTableSize - k));
+    const float* z = normal_table_.data() + k;
+    float* q = e + i;
+    for (int j = 0; j < run; ++j) q[j] += std::sqrt(r2 + k2 * std::max(q[j], 0.0f)) * z[j];
+    i += run;
+    k = (k + static_cast<std::size_t>(run)) & (kNormalTableSize - 1);
+  }
+}
+
+void Effects::output_row(const float* e, std::uint8_t* out, int n) const {
+  // Sensor saturation and tone curve, then 8-bit quantisation (rounding).
+  const float knee = response_.knee_f(), inv_c = response_.inv_c_f();
+  for (int i = 0; i < n; ++i)
+    out[i] = static_cast<std::uint8_t>(static_cast<int>(CameraResponse::tone(e[i], knee, inv_c) + 0.5f));
 }
 
 void Effects::motion_blur(const EffectParams& p) {
   if (p.motion_blur_px < 0.05) return;
-  cv::Mat& img = lin_;
   // The PSF of a uniform motion of length L: a line segment, drawn anti-aliased (bilinear splats of
   // 8 samples per pixel) into a K x K kernel, then applied as a sparse sum of shifted rows (its
-  // ~2L non-zero taps; OpenCV's filter2D would switch to a DFT for large kernels).
+  // ~2L non-zero taps), with the border replicated by clamping rows and columns.
   const double L = p.motion_blur_px;
   const int half = static_cast<int>(std::ceil(0.5 * L)) + 1, K = 2 * half + 1;
   kernel_.create(K, K, CV_32F);
@@ -306,54 +312,38 @@ void Effects::motion_blur(const EffectParams& p) {
     kernel_.at<float>(y + 1, x + 1) += fx * fy;
   }
   const float total = static_cast<float>(cv::sum(kernel_)[0]);
-  if (K <= 9) {  // small kernels: OpenCV's direct filter (SIMD, CPU-dispatched) is fastest
-    kernel_ /= total;
-    cv::filter2D(img, tmp_f_, -1, kernel_, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-    cv::swap(img, tmp_f_);
-    return;
-  }
   taps_.clear();
   for (int y = 0; y < K; ++y)
     for (int x = 0; x < K; ++x)
       if (kernel_.at<float>(y, x) > 1e-6f * total) taps_.push_back({x - half, y - half, kernel_.at<float>(y, x) / total});
-  cv::copyMakeBorder(img, padded_f_, half, half, half, half, cv::BORDER_REPLICATE);
-  const int n = 3 * img.cols;
-  for (int y = 0; y < img.rows; ++y) {
-    float* acc = img.ptr<float>(y);
+  const cv::Mat& src = lin_;
+  tmp_f_.create(src.size(), src.type());
+  const int W = src.cols, H = src.rows, n = 3 * W;
+  for (int y = 0; y < H; ++y) {
+    float* acc = tmp_f_.ptr<float>(y);
     std::fill_n(acc, n, 0.0f);
     for (const auto& t : taps_) {
-      const float* src = padded_f_.ptr<float>(y + half + t.dy) + 3 * (half + t.dx);
+      const float* s = src.ptr<float>(std::clamp(y + t.dy, 0, H - 1));
       const float w = t.w;
-      for (int i = 0; i < n; ++i) acc[i] += w * src[i];
+      // Interior columns: x + dx inside the image; the rest replicate the border column.
+      const int x0 = std::clamp(-t.dx, 0, W), x1 = std::clamp(W - t.dx, x0, W);
+      const float* sh = s + 3 * t.dx;
+      for (int i = 3 * x0; i < 3 * x1; ++i) acc[i] += w * sh[i];
+      for (int x = 0; x < x0; ++x)
+        for (int k = 0; k < 3; ++k) acc[3 * x + k] += w * s[k];
+      for (int x = x1; x < W; ++x)
+        for (int k = 0; k < 3; ++k) acc[3 * x + k] += w * s[3 * (W - 1) + k];
     }
   }
-}
-
-void Effects::noise(const EffectParams& p, Rng& rng) {
-  if (p.read_noise_dn <= 0.0 && p.shot_noise_dn <= 0.0) return;
-  cv::Mat& img = lin_;
-  // sigma^2(E) = read^2 + shot^2 E / 128 on the exposure E (linear DN): signal-dependent (shot)
-  // plus constant (read) noise. Below the knee of the response this is the output's noise too.
-  const float r2 = static_cast<float>(p.read_noise_dn * p.read_noise_dn);
-  const float k2 = static_cast<float>(p.shot_noise_dn * p.shot_noise_dn / 128.0);
-  for (int y = 0; y < img.rows; ++y) {
-    std::size_t k = rng.below(kNormalTableSize);  // each row reads the table from a random place
-    float* px = img.ptr<float>(y);
-    int i = 0;
-    const int n = 3 * img.cols;
-    while (i < n) {  // contiguous runs of the table
-      const int run = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(n - i), kNormalTableSize - k));
-      const float* z = normal_table_.data() + k;
-      float* q = px + i;
-      for (int j = 0; j < run; ++j) q[j] += std::sqrt(r2 + k2 * std::max(q[j], 0.0f)) * z[j];
-      i += run;
-      k = (k + static_cast<std::size_t>(run)) & (kNormalTableSize - 1);
-    }
-  }
+  cv::swap(lin_, tmp_f_);
 }
 
 void Effects::jpeg(const EffectParams& p, cv::Mat& img) {
   if (p.jpeg_quality <= 0) return;
+  if (!p.jpeg_codec) {
+    jpeg_model_.apply(img, p.jpeg_quality);
+    return;
+  }
   cv::imencode(".jpg", img, jpeg_buf_, {cv::IMWRITE_JPEG_QUALITY, p.jpeg_quality});
   cv::imdecode(jpeg_buf_, cv::IMREAD_COLOR, &tmp_);
   cv::swap(img, tmp_);
@@ -365,16 +355,31 @@ void Effects::apply(const EffectParams& p, cv::Mat& img, Rng& rng) {
   const bool lit = p.illumination != 1.0 || p.gradient != 0.0 || p.glare_dn != 0.0;
   const bool optics = p.motion_blur_px >= 0.05 || p.defocus_sigma_px > 0.05;
   const bool noisy = p.read_noise_dn > 0.0 || p.shot_noise_dn > 0.0;
-  if (lit || optics || noisy) {  // in linear light: exposure, optics, sensor, then the response
-    to_exposure(img);
-    lighting(p);
-    motion_blur(p);
-    if (p.defocus_sigma_px > 0.05) {
-      cv::GaussianBlur(lin_, tmp_f_, cv::Size(0, 0), p.defocus_sigma_px, p.defocus_sigma_px, cv::BORDER_REPLICATE);
-      cv::swap(lin_, tmp_f_);
+  if (lit || optics || noisy) {
+    // In linear light: exposure (lighting), optics, sensor noise, then the response. Without
+    // optics all of it is one pass over each row.
+    const int W = img.cols, H = img.rows, n = 3 * W;
+    prepare_lighting(p, W, H);
+    const float r2 = static_cast<float>(p.read_noise_dn * p.read_noise_dn);
+    const float k2 = static_cast<float>(p.shot_noise_dn * p.shot_noise_dn / 128.0);
+    if (optics) {
+      lin_.create(img.size(), CV_32FC3);
+      for (int y = 0; y < H; ++y) expose_row(img.ptr<std::uint8_t>(y), lin_.ptr<float>(y), n, y);
+      motion_blur(p);
+      if (p.defocus_sigma_px > 0.05) {
+        const int ks = 2 * static_cast<int>(std::ceil(3.0 * p.defocus_sigma_px)) + 1;  // +-3 sigma
+        cv::GaussianBlur(lin_, tmp_f_, cv::Size(ks, ks), p.defocus_sigma_px, p.defocus_sigma_px, cv::BORDER_REPLICATE);
+        cv::swap(lin_, tmp_f_);
+      }
+    } else {
+      row_.resize(static_cast<std::size_t>(n));
     }
-    noise(p, rng);
-    to_output(img);
+    for (int y = 0; y < H; ++y) {
+      float* e = optics ? lin_.ptr<float>(y) : row_.data();
+      if (!optics) expose_row(img.ptr<std::uint8_t>(y), e, n, y);
+      if (noisy) noise_row(e, n, rng.below(kNormalTableSize), r2, k2);  // each row from a random place
+      output_row(e, img.ptr<std::uint8_t>(y), n);
+    }
   }
   jpeg(p, img);
 }

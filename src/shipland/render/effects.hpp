@@ -25,6 +25,7 @@
 #include "shipland/core/pose.hpp"
 #include "shipland/core/random.hpp"
 #include "shipland/render/camera_response.hpp"
+#include "shipland/render/jpeg_model.hpp"
 
 namespace shipland::render {
 
@@ -42,6 +43,7 @@ struct EffectParams {
   double read_noise_dn = 0.0;        ///< read noise sigma on the exposure, linear DN (= output DN below the knee)
   double shot_noise_dn = 0.0;        ///< shot noise sigma at exposure 128 linear DN; scales as sqrt(E / 128)
   int jpeg_quality = 0;              ///< 0 = none, else JPEG quality 1 .. 100
+  bool jpeg_codec = false;           ///< true: OpenCV's real encoder + decoder; false: the DCT model (jpeg_model.hpp)
   double occlusion_fraction = 0.0;   ///< fraction of the heliport square to hide behind an object (0 .. 0.9)
   int rain_streaks = 0;              ///< number of rain streaks
   double rain_opacity = 0.35;        ///< streak opacity (0 .. 1)
@@ -71,11 +73,11 @@ class Effects {
 
  private:
   void rain(const EffectParams& p, cv::Mat& img, Rng& rng);
-  void to_exposure(const cv::Mat& img);
-  void to_output(cv::Mat& img) const;
-  void lighting(const EffectParams& p);
+  void prepare_lighting(const EffectParams& p, int W, int H);
+  void expose_row(const std::uint8_t* in, float* e, int n, int y) const;
+  void noise_row(float* e, int n, std::size_t k, float r2, float k2) const;
+  void output_row(const float* e, std::uint8_t* out, int n) const;
   void motion_blur(const EffectParams& p);
-  void noise(const EffectParams& p, Rng& rng);
   void jpeg(const EffectParams& p, cv::Mat& img);
 
   CameraResponse response_ = CameraResponse::standard();
@@ -85,14 +87,15 @@ class Effects {
   cv::Mat tmp_;
   cv::Mat kernel_;
   cv::Mat streak_;
-  std::vector<float> gx_, gy_, row_gain_;
+  std::vector<float> col_gain_, glare_col_, row_gain_, glare_row_;  ///< lighting: per column (x 3 channels), per row
+  std::vector<float> row_;  ///< one row of exposure (the pass without optics)
   struct Tap {
     int dx, dy;
     float w;
   };
   std::vector<Tap> taps_;
-  cv::Mat padded_f_;
   std::vector<unsigned char> jpeg_buf_;
+  JpegModel jpeg_model_;
   std::vector<Vec2> grid_in_;
   std::vector<double> key_;
   std::vector<cv::Point> poly_;

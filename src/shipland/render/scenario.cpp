@@ -161,6 +161,7 @@ FrameSpec ScenarioParams::sample(std::uint64_t seed, std::uint64_t index) const 
   }
   if (on("defocus")) e.defocus_sigma_px = defocus_sigma_px.sample(rng);
   if (on("jpeg")) e.jpeg_quality = jpeg_quality.sample_int(rng);
+  e.jpeg_codec = jpeg_codec;
   if (on("occlusion")) e.occlusion_fraction = occlusion_fraction.sample(rng);
   if (on("rain")) {
     e.rain_streaks = rain_streaks.sample_int(rng);

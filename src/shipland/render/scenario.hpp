@@ -53,6 +53,7 @@ struct ScenarioParams {
   Range read_noise_dn{0, 0};
   Range shot_noise_dn{0, 0};
   Range jpeg_quality{0, 0};
+  bool jpeg_codec = false;  ///< effects.jpeg_codec: OpenCV's real JPEG instead of the DCT model
   Range occlusion_fraction{0, 0};
   Range rain_streaks{0, 0};
   Range rain_opacity{0.35, 0.35};
