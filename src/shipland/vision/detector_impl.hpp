@@ -64,6 +64,43 @@ bool fit_line(Vec2* pts, int n, Vec2& c, Vec2& d);
 
 bool intersect_lines(const Vec2& c1, const Vec2& d1, const Vec2& c2, const Vec2& d2, Vec2& p);
 
+// ---- vfast (speed, allocations): image operations without per-call allocation (image_ops.cpp,
+// contours.cpp). Each writes into buffers that keep their size from frame to frame.
+
+// 3 x 3 mean of an 8-bit BGR image (cv::blur(3 x 3) with its default border).
+void mean3x3_bgr(const cv::Mat& src, cv::Mat& dst);
+// 3 x 3 opening (erosion, then dilation) of an 8-bit single-channel image, pixels outside the image
+// ignored (cv::morphologyEx(MORPH_OPEN, 3 x 3 rectangle)); tmp and tmp2 are scratch (not src/dst).
+void open3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2);
+// 3 x 3 median of a 0 / 255 mask (cv::medianBlur(3) on a binary image).
+void median3x3_binary(const cv::Mat& src, cv::Mat& dst);
+
+/// One border found by ContourTracer.
+struct ContourInfo {
+  bool is_hole = false;  ///< a hole's border (inside a component) or a component's outer border
+  int parent = -1;       ///< Suzuki's parent border (-1: the image frame); outer borders with -1 are RETR_EXTERNAL's
+  int outer = -1;        ///< for a hole: the outer border of its component (RETR_CCOMP's parent)
+};
+
+/// Border following of the nonzero pixels of an 8-bit mask (Suzuki & Abe 1985, the algorithm of
+/// cv::findContours, with CHAIN_APPROX_SIMPLE): every outer and hole border, the same vertices as
+/// findContours. Contours and infos are written to the first n entries of the vectors, which are
+/// grown but never shrunk (so their capacity is reused: no allocation once warmed up).
+class ContourTracer {
+ public:
+  /// Returns n, the number of borders; contours[i] and info[i] for i < n.
+  int trace(const cv::Mat& mask, std::vector<std::vector<cv::Point>>& contours, std::vector<ContourInfo>& info);
+
+ private:
+  static void follow(int* i0, const int* delta, int mark, cv::Point pt, bool hole, std::vector<cv::Point>& pts);
+  std::vector<int> work_;  // the padded label image
+};
+
+/// Sets to `value` every pixel of dst inside or on the closed polygon (a traced outer border), as
+/// cv::drawContours(FILLED) does; xs is scratch.
+void fill_contour(const std::vector<cv::Point>& poly, cv::Mat& dst, uchar value, std::vector<double>& xs);
+// ---- end vfast
+
 }  // namespace detail
 
 struct Detector::Impl {
@@ -94,6 +131,14 @@ struct Detector::Impl {
   std::vector<Vec2> edge_pts;
   std::vector<double> profile;
   PoseObservations obs;
+
+  // vfast: buffers of the allocation-free steps 1-3 (reused from frame to frame).
+  detail::ContourTracer tracer;
+  std::vector<detail::ContourInfo> contour_info, zone_info;
+  int n_contours = 0;  // contours[0, n_contours) are this attempt's mark borders
+  cv::Mat morph_tmp, morph_tmp2;
+  std::vector<double> fill_xs;
+  std::vector<int> first_hole, next_hole;  // per border: its blob's first hole, the next hole of the same blob
 
   // Tracking state.
   bool has_previous = false;
@@ -134,6 +179,7 @@ struct Detector::Impl {
   void preprocess(const cv::Mat& bgr);
   int extract_zone();
   int extract_marks(int n_zones);
+  void open_mask(const cv::Mat& src, cv::Mat& dst);  // vfast: the steps' opening, src -> dst
 
   // Step 4 (classify.cpp).
   void classify_blobs(Detection& det);

@@ -2,6 +2,7 @@
 // threshold, edge location along a profile, line fits (declared in detector_impl.hpp).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
@@ -27,38 +28,141 @@ double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks) {
 
 // Decimation of an 8-bit BGR image by an integer factor d, each output pixel the mean of a d x d
 // block (what cv::resize(INTER_AREA) computes for integer factors, without its per-call set-up).
+// Two passes per output row, both over contiguous memory so the compiler vectorises them: the d
+// source rows summed into 16-bit column sums (d <= 8: at most 8 x 255 per column), then d
+// neighbouring pixels' column sums added per channel. No allocation once dst has its size.
 namespace {
+
+constexpr int kMaxRowBytes = 3 * 4096;  // widest source row (pixels x 3 channels) handled here
 
 template <int D>
 void box_decimate_fixed(const cv::Mat& src, cv::Mat& dst) {
-  const int w = src.cols / D, h = src.rows / D;
+  const int w = src.cols / D, h = src.rows / D, n = 3 * w * D;
   dst.create(h, w, CV_8UC3);
   constexpr int kN = D * D, kHalf = kN / 2;
-  std::array<int, 3 * 4096> acc{};  // one output row's sums (w <= 4096)
+  std::array<std::uint16_t, kMaxRowBytes> col{};
   for (int y = 0; y < h; ++y) {
-    std::fill(acc.begin(), acc.begin() + 3 * w, 0);
-    for (int j = 0; j < D; ++j) {
-      const uchar* p = src.ptr<uchar>(y * D + j);
-      for (int x = 0; x < w; ++x, p += 3 * D) {
-        int* a = acc.data() + 3 * x;
-        for (int i = 0; i < D; ++i) {
-          a[0] += p[3 * i];
-          a[1] += p[3 * i + 1];
-          a[2] += p[3 * i + 2];
-        }
-      }
+    const uchar* r0 = src.ptr<uchar>(y * D);
+    for (int k = 0; k < n; ++k) col[static_cast<std::size_t>(k)] = r0[k];
+    for (int j = 1; j < D; ++j) {
+      const uchar* r = src.ptr<uchar>(y * D + j);
+      for (int k = 0; k < n; ++k) col[static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(col[static_cast<std::size_t>(k)] + r[k]);
     }
     uchar* out = dst.ptr<uchar>(y);
-    for (int k = 0; k < 3 * w; ++k) out[k] = static_cast<uchar>((acc[static_cast<std::size_t>(k)] + kHalf) / kN);
+    const std::uint16_t* c = col.data();
+    for (int x = 0; x < w; ++x, c += 3 * D, out += 3) {
+      int s0 = 0, s1 = 0, s2 = 0;
+      for (int i = 0; i < D; ++i) {
+        s0 += c[3 * i];
+        s1 += c[3 * i + 1];
+        s2 += c[3 * i + 2];
+      }
+      out[0] = static_cast<uchar>((s0 + kHalf) / kN);
+      out[1] = static_cast<uchar>((s1 + kHalf) / kN);
+      out[2] = static_cast<uchar>((s2 + kHalf) / kN);
+    }
   }
 }
 
 }  // namespace
 
 void box_decimate(const cv::Mat& src, int d, cv::Mat& dst) {
-  if (d == 2) box_decimate_fixed<2>(src, dst);
-  else if (d == 4) box_decimate_fixed<4>(src, dst);
+  const bool fits = 3 * src.cols <= kMaxRowBytes;
+  if (d == 2 && fits) box_decimate_fixed<2>(src, dst);
+  else if (d == 4 && fits) box_decimate_fixed<4>(src, dst);
+  else if (d == 8 && fits) box_decimate_fixed<8>(src, dst);
   else cv::resize(src, dst, cv::Size(src.cols / d, src.rows / d), 0, 0, cv::INTER_AREA);
+}
+
+// 3 x 3 mean of an 8-bit BGR image, rounded to nearest, borders reflected without repeating the
+// edge pixel (cv::blur's default BORDER_REFLECT_101). Vertical sums of three rows into 16-bit
+// column sums, then three neighbouring columns per channel.
+void mean3x3_bgr(const cv::Mat& src, cv::Mat& dst) {
+  dst.create(src.size(), CV_8UC3);
+  const int w = src.cols, h = src.rows, n = 3 * w;
+  if (w < 2 || h < 2 || n > kMaxRowBytes) {
+    cv::blur(src, dst, cv::Size(3, 3));
+    return;
+  }
+  std::array<std::uint16_t, kMaxRowBytes + 6> col{};
+  std::uint16_t* c = col.data() + 3;  // c[-3..-1] and c[n..n+2] hold the reflected columns
+  for (int y = 0; y < h; ++y) {
+    const uchar* a = src.ptr<uchar>(y == 0 ? 1 : y - 1);
+    const uchar* b = src.ptr<uchar>(y);
+    const uchar* e = src.ptr<uchar>(y == h - 1 ? h - 2 : y + 1);
+    for (int k = 0; k < n; ++k) c[k] = static_cast<std::uint16_t>(a[k] + b[k] + e[k]);
+    for (int ch = 0; ch < 3; ++ch) {
+      c[ch - 3] = c[3 + ch];
+      c[n + ch] = c[n - 6 + ch];
+    }
+    uchar* out = dst.ptr<uchar>(y);
+    for (int k = 0; k < n; ++k) out[k] = static_cast<uchar>((c[k - 3] + c[k] + c[k + 3] + 4) / 9);
+  }
+}
+
+// 3 x 3 erosion (minimum) or dilation (maximum) of an 8-bit single-channel image, pixels outside
+// the image ignored (what cv::erode / cv::dilate do with their default border), in place allowed
+// for dst != tmp. Separable: the row pass into tmp, the column pass into dst.
+namespace {
+
+template <bool kMax>
+inline uchar pick(uchar a, uchar b) {
+  return kMax ? std::max(a, b) : std::min(a, b);
+}
+
+template <bool kMax>
+void morph3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp) {
+  const int w = src.cols, h = src.rows;
+  tmp.create(src.size(), CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    const uchar* s = src.ptr<uchar>(y);
+    uchar* t = tmp.ptr<uchar>(y);
+    if (w == 1) {
+      t[0] = s[0];
+      continue;
+    }
+    t[0] = pick<kMax>(s[0], s[1]);
+    for (int x = 1; x + 1 < w; ++x) t[x] = pick<kMax>(pick<kMax>(s[x - 1], s[x]), s[x + 1]);
+    t[w - 1] = pick<kMax>(s[w - 2], s[w - 1]);
+  }
+  dst.create(src.size(), CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    const uchar* a = tmp.ptr<uchar>(y == 0 ? 0 : y - 1);
+    const uchar* b = tmp.ptr<uchar>(y);
+    const uchar* c = tmp.ptr<uchar>(y == h - 1 ? h - 1 : y + 1);
+    uchar* d = dst.ptr<uchar>(y);
+    for (int x = 0; x < w; ++x) d[x] = pick<kMax>(pick<kMax>(a[x], b[x]), c[x]);
+  }
+}
+
+}  // namespace
+
+void open3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
+  morph3x3<false>(src, tmp2, tmp);
+  morph3x3<true>(tmp2, dst, tmp);
+}
+
+// 3 x 3 median of a binary (0 / 255) mask: 255 where at least 5 of the 9 neighbours are set,
+// borders replicated (cv::medianBlur's border). Column counts of three rows, then three columns.
+void median3x3_binary(const cv::Mat& src, cv::Mat& dst) {
+  const int w = src.cols, h = src.rows;
+  dst.create(src.size(), CV_8UC1);
+  if (w > 4094) {
+    cv::medianBlur(src, dst, 3);
+    return;
+  }
+  std::array<uchar, 4096> col{};
+  uchar* c = col.data() + 1;  // c[-1] and c[w] replicate the edge columns
+  for (int y = 0; y < h; ++y) {
+    const uchar* a = src.ptr<uchar>(y == 0 ? 0 : y - 1);
+    const uchar* b = src.ptr<uchar>(y);
+    const uchar* e = src.ptr<uchar>(y == h - 1 ? h - 1 : y + 1);
+    for (int x = 0; x < w; ++x) c[x] = static_cast<uchar>((a[x] >> 7) + (b[x] >> 7) + (e[x] >> 7));
+    c[-1] = c[0];
+    c[w] = c[w - 1];
+    uchar* d = dst.ptr<uchar>(y);
+    for (int x = 0; x < w; ++x) d[x] = c[x - 1] + c[x] + c[x + 1] >= 5 ? 255 : 0;
+  }
 }
 
 // The marks' threshold of one zone's 256-bin intensity histogram. A zone may hold two grey

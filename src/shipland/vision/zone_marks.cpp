@@ -21,7 +21,9 @@ void Detector::Impl::preprocess(const cv::Mat& bgr) {
     box_decimate(src, decimation, small_bgr);
   else
     src.copyTo(small_bgr);
-  if (params.mean_kernel_px > 1)
+  if (params.mean_kernel_px == 3)
+    mean3x3_bgr(small_bgr, blurred);  // the default, without cv::blur's per-call allocations
+  else if (params.mean_kernel_px > 1)
     cv::blur(small_bgr, blurred, cv::Size(params.mean_kernel_px, params.mean_kernel_px));
   else
     small_bgr.copyTo(blurred);
@@ -59,32 +61,45 @@ void Detector::Impl::preprocess(const cv::Mat& bgr) {
       z[x] = in ? 255 : 0;
     }
   }
-  if (params.opening_kernel_px > 1)
-    cv::morphologyEx(gray, gray_open, cv::MORPH_OPEN, kernel_mean_open);
-  else
-    gray.copyTo(gray_open);
+  open_mask(gray, gray_open);
+
 }
 
 // Step 2. Heliport zone: the HSV threshold of step 1 for the pad's colour, median + opening,
 // blobs with the small ones removed, filled; their union (labelled 1..n) is the candidate mask,
 // the marks included.
 int Detector::Impl::extract_zone() {
-  if (params.zone_median_kernel_px > 1) {
+  if (params.zone_median_kernel_px == 3) {
+    median3x3_binary(zone, zone_tmp);
+    std::swap(zone, zone_tmp);
+  } else if (params.zone_median_kernel_px > 1) {
     cv::medianBlur(zone, zone_tmp, params.zone_median_kernel_px);
     std::swap(zone, zone_tmp);
   }
-  if (params.opening_kernel_px > 1) cv::morphologyEx(zone, zone, cv::MORPH_OPEN, kernel_mean_open);
-  cv::findContours(zone, zone_contours, zone_hierarchy, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  open_mask(zone, zone_tmp);
+  std::swap(zone, zone_tmp);
+  // The external blobs (outer borders not inside another blob's hole), filled.
+  const int n = tracer.trace(zone, zone_contours, zone_info);
   zone_labels.create(zone.size(), CV_8UC1);
   zone_labels.setTo(0);
   const double min_area = params.min_zone_area_px / (decimation * decimation);
   int label = 0;
-  for (std::size_t i = 0; i < zone_contours.size() && label < 255; ++i) {
-    if (cv::contourArea(zone_contours[i]) < min_area) continue;
+  for (int i = 0; i < n && label < 255; ++i) {
+    const ContourInfo& ci = zone_info[static_cast<std::size_t>(i)];
+    if (ci.is_hole || ci.parent >= 0) continue;
+    const auto& c = zone_contours[static_cast<std::size_t>(i)];
+    if (cv::contourArea(c) < min_area) continue;
     ++label;
-    cv::drawContours(zone_labels, zone_contours, static_cast<int>(i), cv::Scalar(label), cv::FILLED);
+    fill_contour(c, zone_labels, static_cast<uchar>(label), fill_xs);
   }
   return label;
+}
+
+// The opening of steps 1-3 (opening_kernel_px), src -> dst (distinct images).
+void Detector::Impl::open_mask(const cv::Mat& src, cv::Mat& dst) {
+  if (params.opening_kernel_px == 3) open3x3(src, dst, morph_tmp, morph_tmp2);
+  else if (params.opening_kernel_px > 1) cv::morphologyEx(src, dst, cv::MORPH_OPEN, kernel_mean_open);
+  else src.copyTo(dst);
 }
 
 // Step 3. Marks: the intensity times the zone mask, thresholded for the marks (Otsu per zone
@@ -116,29 +131,42 @@ int Detector::Impl::extract_marks(int n_zones) {
     for (int x = 0; x < gray_open.cols; ++x) m[x] = g[x] > zone_threshold[l[x]] ? 255 : 0;
   }
   const int raw_mark_pixels = cv::countNonZero(marks);
-  if (params.marks_median_kernel_px > 1) {
+  if (params.marks_median_kernel_px == 3) {
+    median3x3_binary(marks, marks_tmp);
+    std::swap(marks, marks_tmp);
+  } else if (params.marks_median_kernel_px > 1) {
     cv::medianBlur(marks, marks_tmp, params.marks_median_kernel_px);
     std::swap(marks, marks_tmp);
   }
-  if (params.opening_kernel_px > 1) cv::morphologyEx(marks, marks, cv::MORPH_OPEN, kernel_mean_open);
+  open_mask(marks, marks_tmp);
+  std::swap(marks, marks_tmp);
   if (keep_debug) marks.copyTo(debug.marks);
-  cv::findContours(marks, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+  // Every border (findContours RETR_CCOMP): outer borders, and each hole linked to its blob's.
+  n_contours = tracer.trace(marks, contours, contour_info);
+  first_hole.assign(static_cast<std::size_t>(n_contours), -1);
+  next_hole.assign(static_cast<std::size_t>(n_contours), -1);
+  for (int i = n_contours - 1; i >= 0; --i) {
+    const ContourInfo& ci = contour_info[static_cast<std::size_t>(i)];
+    if (!ci.is_hole || ci.outer < 0) continue;
+    next_hole[static_cast<std::size_t>(i)] = first_hole[static_cast<std::size_t>(ci.outer)];
+    first_hole[static_cast<std::size_t>(ci.outer)] = i;
+  }
   blobs.clear();
   const double min_area = params.min_mark_area_px / (decimation * decimation);
-  for (std::size_t i = 0; i < contours.size(); ++i) {
-    if (hierarchy[i][3] >= 0) continue;  // a hole; visited with its outer contour
-    const double outer_area = cv::contourArea(contours[i]);
+  for (int i = 0; i < n_contours; ++i) {
+    if (contour_info[static_cast<std::size_t>(i)].is_hole) continue;  // visited with its outer contour
+    const double outer_area = cv::contourArea(contours[static_cast<std::size_t>(i)]);
     if (outer_area < min_area) {
       finer_may_help |= outer_area >= 0.2 * min_area;
       continue;
     }
     Blob b;
-    b.contour = static_cast<int>(i);
-    b.moments = cv::moments(contours[i]);
+    b.contour = i;
+    b.moments = cv::moments(contours[static_cast<std::size_t>(i)]);
     b.area_px = outer_area;
     double largest_hole = 0;
     int significant_holes = 0;
-    for (int h = hierarchy[i][2]; h >= 0; h = hierarchy[static_cast<std::size_t>(h)][0]) {
+    for (int h = first_hole[static_cast<std::size_t>(i)]; h >= 0; h = next_hole[static_cast<std::size_t>(h)]) {
       const double a = cv::contourArea(contours[static_cast<std::size_t>(h)]);
       b.area_px -= a;
       b.moments = subtract_moments(b.moments, cv::moments(contours[static_cast<std::size_t>(h)]));
