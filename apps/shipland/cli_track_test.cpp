@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "cli_test_util.hpp"
@@ -154,6 +155,38 @@ TEST(CliTrack, RenderedPlatformChainRuns) {
   EXPECT_NE(s["input"].get<std::string>().find("vision stage's detector"), std::string::npos);
   EXPECT_GT(s["counts"]["fused"].get<int>(), 20);
   EXPECT_LT(s["rmse"]["z"]["measurement"].get<double>(), 0.01);  // mm-level detections at 1 m
+  // The measurements file keeps the detector's full covariance (cov_C_D_<i><j> columns), so a
+  // re-run from it with the same tracker settings reproduces the in-memory run.
+  const Table m = io::read_csv(dir / "o" / "measurements.csv");
+  EXPECT_TRUE(m.has("cov_C_D_00") && m.has("cov_C_D_35") && m.has("cov_C_D_55"));
+  const std::string prior = fmt::format("model: harmonic\nmotion:\n  sigma: {}\n  peak_frequency_hz_dof: {}\n",
+                                        s["motion_prior"]["sigma"].dump(), s["motion_prior"]["peak_frequency_hz_dof"].dump());
+  std::string osc = "harmonic:\n  frequencies_hz:\n";
+  for (const char* d : {"x", "y", "z", "roll", "pitch", "yaw"})
+    osc += fmt::format("    {}: {}\n", d, s["harmonic_oscillators"][d]["frequency_hz"].dump());
+  osc += "  damping_ratios:\n";
+  for (const char* d : {"x", "y", "z", "roll", "pitch", "yaw"})
+    osc += fmt::format("    {}: {}\n", d, s["harmonic_oscillators"][d]["damping_ratio"].dump());
+  osc += "  variance_shares:\n";
+  for (const char* d : {"x", "y", "z", "roll", "pitch", "yaw"})
+    osc += fmt::format("    {}: {}\n", d, s["harmonic_oscillators"][d]["variance_share"].dump());
+  const auto rc = (dir / "replay.yaml").string();
+  io::write_text_file(rc, prior + osc);
+  const auto r2 = testing::run_shipland("track --measurements " + (dir / "o" / "measurements.csv").string() +
+                                        " --config " + rc + " --out " + (dir / "p").string() + " --no-plots --json");
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  const auto s2 = nlohmann::json::parse(r2.out);
+  EXPECT_NEAR(s2["measurement_nees_mean"].get<double>(), s["measurement_nees_mean"].get<double>(), 1e-6);
+  const Table a = io::read_csv(dir / "o" / "track.csv"), b = io::read_csv(dir / "p" / "track.csv");
+  ASSERT_EQ(a.rows(), b.rows());
+  std::size_t compared = 0;
+  for (const char* d : {"x_est", "y_est", "z_est", "roll_est", "pitch_est", "yaw_est", "z_sigma"})
+    for (std::size_t i = 0; i < a.rows(); ++i) {
+      if (std::isnan(a.col(d)[i])) continue;
+      EXPECT_NEAR(a.col(d)[i], b.col(d)[i], 1e-7) << d << " row " << i;
+      ++compared;
+    }
+  EXPECT_GT(compared, 7u * 40u);
 }
 
 }  // namespace

@@ -30,6 +30,7 @@
 #include "shipland/sea/deck_motion.hpp"
 #include "shipland/sea/encounter.hpp"
 #include "shipland/sea/response.hpp"
+#include "shipland/sea/statistics.hpp"
 #include "shipland/platform/geometry.hpp"
 #include "shipland/platform/kinematics.hpp"
 #include "shipland/platform/pipeline.hpp"
@@ -67,6 +68,15 @@ struct ScenarioParams {
   /// Set the tracker's motion prior (sigma and peak frequency per DOF) from the sea state's response
   /// spectrum (sea::response_statistics), scaled as above.
   bool prior_from_sea_state = true;
+  /// With prior_from_sea_state, also fit the harmonic model's oscillators (frequency, damping and
+  /// variance share per DOF, estimation::fit_oscillators) to the Welch spectrum of an independent
+  /// calibration realisation of the same sea state (its own seed, never the scenario's), scaled.
+  bool spectrum_fit = true;
+  std::uint64_t spectrum_fit_seed = 1000003;  ///< seed of the calibration realisation
+  double spectrum_fit_duration_s = 1800.0;    ///< its length (s, 300..36000)
+  /// fit_oscillators bandwidth_factor: 0.43, tuned on held-out seeds 2-8 (docs/estimation.md "Tuning");
+  /// sqrt(3) would give the flat-band half-power width, which lets too much noise through.
+  double spectrum_fit_bandwidth_factor = 0.43;
   SinusoidMotionParams truth;
   MeasurementSimParams sim;
   ScenarioParams() {
@@ -126,6 +136,16 @@ void read_tracking_config(io::YamlMap& root, TrackRunParams& p) {
       f.finish();
     }
     m.read("damping_ratio", h.damping_ratio);
+    {
+      auto f = m.child("damping_ratios");
+      for (int j = 0; j < kDofs; ++j) read_array(f, kDofNames[j], h.damping_ratios[j]);
+      f.finish();
+    }
+    {
+      auto f = m.child("variance_shares");
+      for (int j = 0; j < kDofs; ++j) read_array(f, kDofNames[j], h.variance_shares[j]);
+      f.finish();
+    }
     m.read("bias_psd_factor", h.bias_psd_factor);
     m.read("estimate_frequency", h.estimate_frequency);
     m.read("frequency_window_s", h.frequency_window_s);
@@ -221,6 +241,20 @@ void read_scenario(io::YamlMap& root, ScenarioParams& s, std::uint64_t& seed) {
     t.read("scale_position", s.scale_position);
     t.read("scale_angle", s.scale_angle);
     t.read("prior_from_sea_state", s.prior_from_sea_state);
+    {
+      auto f = t.child("spectrum_fit");
+      f.read("enabled", s.spectrum_fit);
+      f.read("seed", s.spectrum_fit_seed);
+      f.read("duration_s", s.spectrum_fit_duration_s);
+      f.read("bandwidth_factor", s.spectrum_fit_bandwidth_factor);
+      f.finish();
+      if (!(s.spectrum_fit_duration_s >= 300.0 && s.spectrum_fit_duration_s <= 36000.0))
+        throw InputError(fmt::format("{}: expected 300 <= d <= 36000 s, got {}", f.where("duration_s"),
+                                     s.spectrum_fit_duration_s));
+      if (!(s.spectrum_fit_bandwidth_factor > 0.0 && s.spectrum_fit_bandwidth_factor <= 10.0))
+        throw InputError(fmt::format("{}: expected 0 < k <= 10, got {}", f.where("bandwidth_factor"),
+                                     s.spectrum_fit_bandwidth_factor));
+    }
     read_array6(t, "sigma", s.truth.sigma);
     read_array6(t, "mean", s.truth.mean);
     t.read("components", s.truth.components);
@@ -383,6 +417,35 @@ void prior_from_sea_state(const ScenarioParams& s, DeckMotionPrior& prior) {
   }
 }
 
+/// The harmonic model's oscillators fitted to the sea state's deck-motion spectrum: an independent
+/// calibration realisation of the sea stage (seed spectrum_fit_seed, not the scenario's), scaled like
+/// the truth, its Welch PSD per DOF (256 s Hann segments at 4 Hz) and fit_oscillators on 0-1 Hz.
+void harmonic_from_sea_spectrum(const ScenarioParams& s, HarmonicParams& h) {
+  sea::SeaScenario cal = s.sea;
+  cal.seed = s.spectrum_fit_seed;
+  constexpr double kRate = 4.0;
+  const sea::SeaMotion run = sea::simulate(cal, s.spectrum_fit_duration_s, kRate);
+  std::vector<double> x(run.samples.size()), f, psd;
+  for (int j = 0; j < kDofs; ++j) {
+    const double k = is_angle_dof(j) ? s.scale_angle : s.scale_position;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const auto& m = run.samples[i];
+      x[i] = k * (j < 3 ? m.T_W_D.t[j] : m.rpy_W_S[j - 3]);
+    }
+    sea::welch_psd(x, 1.0 / kRate, 256.0, f, psd);
+    std::vector<double> fb, pb;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (f[i] <= 1.0) {
+        fb.push_back(f[i]);
+        pb.push_back(psd[i]);
+      }
+    const OscillatorFit fit = fit_oscillators(fb, pb, s.spectrum_fit_bandwidth_factor);
+    h.frequencies_hz[j] = fit.frequency_hz;
+    h.damping_ratios[j] = fit.damping_ratio;
+    h.variance_shares[j] = fit.variance_share;
+  }
+}
+
 // ---- outputs -----------------------------------------------------------------------------------
 
 Table track_table(const std::vector<TrackInput>& in, const TrackRun& run, bool has_truth) {
@@ -484,12 +547,18 @@ nlohmann::json stats_json(const TrackStats& s, const TrackRunParams& p) {
   if (!s.has_truth) return j;
   j["nees_mean"] = s.nees_mean;
   j["measurement_nees_mean"] = s.meas_nees_mean;
+  j["measurement_variance_ratio"] = s.meas_variance_ratio;
+  j["measurement_variance_ratio_note"] = "per DOF x..yaw, mean of e_j^2 / R_jj of the measurements vs truth (1 = right)";
   j["measurement_nees_note"] = "mean of e^T R^-1 e of the measurements vs truth (6 = stated covariance right)";
   j["nees_dof"] = 6;
+  j["tracking_rows"] = s.n_est_tracking;
+  j["tracking_rows_note"] = "rows with a fused detection in the last 0.25 s and no gap > 0.5 s between fused detections "
+                            "in the last 1 s (latency counted): bursts and the recovery just after them are left out";
   j["nees_note"] = "6-D pose NEES (x, y, z, roll, pitch, yaw) at every row after the start-up";
   for (int d = 0; d < kDofs; ++d)
     j["rmse"][kDofNames[d]] = {{"measurement", s.rmse_meas[d]}, {"measurement_fused", s.rmse_meas_fused[d]},
                                {"estimate", s.rmse_est[d]}, {"estimate_at_fused_rows", s.rmse_est_fused[d]},
+                               {"estimate_at_tracking_rows", s.rmse_est_tracking[d]},
                                {"unit", is_angle_dof(d) ? "rad" : "m"}};
   nlohmann::json pr;
   pr["horizons_s"] = p.horizons_s;
@@ -640,6 +709,21 @@ nlohmann::json run_and_write(const Inputs& in, TrackRunParams p, const std::file
   summary["latency_s"] = p.latency_s;
   summary["gate_threshold"] = run.gate_threshold;
   summary["gate_probability"] = p.tracker.filter.gate_probability;
+  {
+    // The harmonic model's oscillators as used (fitted to the sea spectrum, configured or default).
+    const HarmonicModel hm(p.tracker.motion, p.tracker.harmonic);
+    nlohmann::json osc;
+    for (int j = 0; j < kDofs; ++j) {
+      std::vector<double> fq, z, v;
+      for (int k = 0; k < HarmonicModel::kOsc; ++k) {
+        fq.push_back(hm.frequencies_hz(j)[k]);
+        z.push_back(hm.damping_ratio(j, k));
+        v.push_back(hm.variance_share(j, k));
+      }
+      osc[kDofNames[j]] = {{"frequency_hz", fq}, {"damping_ratio", z}, {"variance_share", v}};
+    }
+    summary["harmonic_oscillators"] = osc;
+  }
   summary["motion_prior"] = {{"sigma", p.tracker.motion.sigma}, {"peak_frequency_hz", p.tracker.motion.peak_frequency_hz},
                              {"peak_frequency_hz_dof", p.tracker.motion.peak_frequency_hz_dof}};
   TrackRunParams p_table = p;
@@ -681,9 +765,9 @@ void print_human(const nlohmann::json& s, bool quiet) {
     const double k = ang ? kRadToDeg : 1000.0;
     const char* u = ang ? "deg" : "mm";
     say(false, fmt::format("  {:<5} RMSE measurement {:7.3f} {} (fused ones {:7.3f})  estimate {:7.3f} {} (at fused "
-                           "rows {:7.3f})", d, k * r["measurement"].get<double>(), u,
+                           "rows {:7.3f}, tracking rows {:7.3f})", d, k * r["measurement"].get<double>(), u,
                            k * r["measurement_fused"].get<double>(), k * r["estimate"].get<double>(), u,
-                           k * r["estimate_at_fused_rows"].get<double>()));
+                           k * r["estimate_at_fused_rows"].get<double>(), k * r["estimate_at_tracking_rows"].get<double>()));
   }
   say(false, fmt::format("  NEES mean {:.2f} (6-D pose, expected 6), NIS mean {:.2f} (expected 6)",
                          s["nees_mean"].get<double>(), s["nis_mean"].get<double>()));
@@ -705,7 +789,10 @@ int run_cmd(const TrackOptions& o) {
     read_scenario(cfg, sc, seed);
     if (o.seed_given) seed = o.common.seed;
     sc.sea.seed = seed;
-    if (sc.truth_source != "sinusoids" && sc.prior_from_sea_state) prior_from_sea_state(sc, p.tracker.motion);
+    if (sc.truth_source != "sinusoids" && sc.prior_from_sea_state) {
+      prior_from_sea_state(sc, p.tracker.motion);
+      if (sc.spectrum_fit) harmonic_from_sea_spectrum(sc, p.tracker.harmonic);
+    }
     read_tracking_config(cfg, p);  // an explicit motion: section overrides the sea-state prior
     cfg.finish();
   }
@@ -753,7 +840,10 @@ const bool registered_demo = register_demo_step(DemoStep{50, "track", [](const D
   auto cfg = io::YamlMap::load_file(std::filesystem::path(data_dir()) / "estimation" / "default_scenario.yaml");
   read_scenario(cfg, sc, seed);
   sc.sea.seed = ctx.seed;
-  if (sc.truth_source != "sinusoids" && sc.prior_from_sea_state) prior_from_sea_state(sc, p.tracker.motion);
+  if (sc.truth_source != "sinusoids" && sc.prior_from_sea_state) {
+    prior_from_sea_state(sc, p.tracker.motion);
+    if (sc.spectrum_fit) harmonic_from_sea_spectrum(sc, p.tracker.harmonic);
+  }
   read_tracking_config(cfg, p);
   cfg.finish();
   p.check();

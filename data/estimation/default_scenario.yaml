@@ -23,6 +23,11 @@ scenario:
     scale_position: 0.0111111  # the paper's platform scaling (1/90 positions, 1/3 angles) about the mean
     scale_angle: 0.333333
     prior_from_sea_state: true # tracker motion prior (sigma, peak frequency per DOF) from the response spectrum
+    spectrum_fit:              # harmonic oscillators fitted to the Welch PSD of an independent sea realisation
+      enabled: true
+      seed: 1000003            # the calibration realisation's own seed (never the scenario's)
+      duration_s: 1800
+      bandwidth_factor: 0.43   # tuned on held-out seeds 2-8 (docs/estimation.md "Tuning"), not on seed 1
   sim:                         # helicopter and (for measurements: simulated) detector noise model
     camera_height_m: 1.0
     hover_drift_m: 0.01
@@ -39,6 +44,9 @@ scenario:
     outlier_ang_rad: 0.35
     yaw_flip_probability: 0.1   # the H's 180 deg symmetry (simulated measurements only)
 model: harmonic                 # beyond the paper (bridges the 2 s bursts); poly5 = the paper's model
+filter:
+  gate_probability: 0.999999    # chi^2_6 gate 35.9 (tuned on held-out seeds 2-8: the 0.999 gate rejected good
+                                # detections after bursts and restarted the track; gross outliers still fail it)
 measurement:
   heli_sigma_pos_m: 0.001
   heli_sigma_ang_rad: 0.001

@@ -1,6 +1,8 @@
 #include "shipland/estimation/motion_models.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -51,6 +53,19 @@ void HarmonicParams::check() const {
                                      kDofNames[i], k, frequencies_hz[i][k]));
   if (!(damping_ratio > 0.0 && damping_ratio < 1.0))
     throw InputError(fmt::format("harmonic.damping_ratio: expected 0 < zeta < 1, got {}", damping_ratio));
+  for (int i = 0; i < kDofs; ++i) {
+    double sum = 0.0;
+    for (int k = 0; k < kOscillators; ++k) {
+      const double z = damping_ratios[i][k], v = variance_shares[i][k];
+      if (!(z >= 0.0 && z < 1.0))
+        throw InputError(fmt::format("harmonic.damping_ratios.{}[{}]: expected 0 <= zeta < 1 (0 = damping_ratio), got {}",
+                                     kDofNames[i], k, z));
+      if (!(v >= 0.0) || !std::isfinite(v))
+        throw InputError(fmt::format("harmonic.variance_shares.{}[{}]: expected >= 0, got {}", kDofNames[i], k, v));
+      sum += v;
+    }
+    if (!std::isfinite(sum)) throw InputError(fmt::format("harmonic.variance_shares.{}: not finite", kDofNames[i]));
+  }
   require_positive(bias_psd_factor, "harmonic.bias_psd_factor");
   require_positive(frequency_window_s, "harmonic.frequency_window_s");
   require_positive(frequency_update_s, "harmonic.frequency_update_s");
@@ -100,6 +115,62 @@ Eigen::Matrix2d oscillator_stationary_covariance(double w, double zeta, double q
   return P;
 }
 
+OscillatorFit fit_oscillators(const std::vector<double>& f, const std::vector<double>& psd, double bandwidth_factor,
+                              double zeta_min, double zeta_max) {
+  constexpr int K = HarmonicParams::kOscillators;
+  if (f.size() != psd.size() || f.size() < 2 * K + 1)
+    throw InputError(fmt::format("fit_oscillators: expected matching frequency and PSD arrays of >= {} points, got {} "
+                                 "and {}", 2 * K + 1, f.size(), psd.size()));
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (!(psd[i] >= 0.0) || !std::isfinite(psd[i]))
+      throw InputError(fmt::format("fit_oscillators: psd[{}] = {}, expected >= 0", i, psd[i]));
+    if (i > 0 && !(f[i] > f[i - 1]))
+      throw InputError(fmt::format("fit_oscillators: frequencies must increase, f[{}] = {} after {}", i, f[i], f[i - 1]));
+  }
+  if (!(bandwidth_factor > 0.0) || !(zeta_min > 0.0 && zeta_max > zeta_min && zeta_max < 1.0))
+    throw InputError(fmt::format("fit_oscillators: bad bandwidth_factor {} or zeta range [{}, {}]", bandwidth_factor,
+                                 zeta_min, zeta_max));
+  // Trapezoidal cells between successive points: variance, first and second moments of each cell,
+  // with the cell's variance placed at its midpoint.
+  const std::size_t n = f.size() - 1;
+  std::vector<double> v(n), fm(n);
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] = 0.5 * (psd[i] + psd[i + 1]) * (f[i + 1] - f[i]);
+    fm[i] = 0.5 * (f[i] + f[i + 1]);
+    total += v[i];
+  }
+  if (!(total > 0.0)) throw InputError("fit_oscillators: the spectrum has no variance");
+  OscillatorFit out;
+  out.variance = total;
+  // Walk the cells, splitting a cell's variance across a band edge in proportion.
+  std::array<double, K> s0{}, s1{}, s2{};
+  int band = 0;
+  double acc = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double left = v[i];
+    while (left > 0.0) {
+      const double edge = band < K - 1 ? total * (band + 1) / K : std::numeric_limits<double>::infinity();
+      const double take = std::min(left, edge - acc);
+      s0[band] += take;
+      s1[band] += take * fm[i];
+      s2[band] += take * fm[i] * fm[i];
+      acc += take;
+      left -= take;
+      if (left > 1e-15 * total && band < K - 1) ++band;
+      else break;
+    }
+  }
+  for (int k = 0; k < K; ++k) {
+    const double mean = s0[k] > 0.0 ? s1[k] / s0[k] : f.front();
+    const double var = s0[k] > 0.0 ? std::max(0.0, s2[k] / s0[k] - mean * mean) : 0.0;
+    out.frequency_hz[k] = std::max(mean, 1e-6);
+    out.damping_ratio[k] = std::clamp(bandwidth_factor * std::sqrt(var) / out.frequency_hz[k], zeta_min, zeta_max);
+    out.variance_share[k] = s0[k] / total;
+  }
+  return out;
+}
+
 // ---- Poly5Model --------------------------------------------------------------------------------
 
 Poly5Model::Poly5Model(const DeckMotionPrior& prior, const Poly5Params& params) : prior_(prior) {
@@ -134,20 +205,26 @@ HarmonicModel::HarmonicModel(const DeckMotionPrior& prior, const HarmonicParams&
   prior.check();
   params.check();
   for (int i = 0; i < kDofs; ++i) {
-    for (int k = 0; k < kOsc; ++k)
+    double share_sum = 0.0;
+    for (int k = 0; k < kOsc; ++k) share_sum += params.variance_shares[i][k];
+    for (int k = 0; k < kOsc; ++k) {
       freq_hz_[i][k] = params.frequencies_hz[i][k] > 0.0 ? params.frequencies_hz[i][k]
                                                         : params.frequency_ratios[k] * prior.peak_hz(i);
+      zeta_[i][k] = params.damping_ratios[i][k] > 0.0 ? params.damping_ratios[i][k] : params.damping_ratio;
+      share_[i][k] = share_sum > 0.0 ? params.variance_shares[i][k] / share_sum : 1.0 / kOsc;
+    }
     set_psd(i);
     bias_q_[i] = params.bias_psd_factor * prior.sigma[i] * prior.sigma[i];
   }
 }
 
 void HarmonicModel::set_psd(int dof) {
-  // The DOF's variance sigma^2 is split evenly over the oscillators: q_k = 4 zeta w_k^3 sigma^2 / K.
-  const double var_k = prior_.sigma[dof] * prior_.sigma[dof] / kOsc;
+  // Oscillator k carries share_k of the DOF's variance sigma^2: q_k = 4 zeta_k w_k^3 sigma^2 share_k
+  // (stationary variance q / (4 zeta w^3), reference §4.3).
+  const double var = prior_.sigma[dof] * prior_.sigma[dof];
   for (int k = 0; k < kOsc; ++k) {
     const double w = kTwoPi * freq_hz_[dof][k];
-    q_[dof][k] = 4.0 * params_.damping_ratio * w * w * w * var_k;
+    q_[dof][k] = 4.0 * zeta_[dof][k] * w * w * w * var * share_[dof][k];
   }
 }
 
@@ -165,7 +242,7 @@ void HarmonicModel::discretize(int dof, double dt, Mat& Phi, Mat& Q) const {
   Q(0, 0) = bias_q_[dof] * dt;
   Eigen::Matrix2d Pk, Qk;
   for (int k = 0; k < kOsc; ++k) {
-    oscillator_discretize(dt, kTwoPi * freq_hz_[dof][k], params_.damping_ratio, q_[dof][k], Pk, Qk);
+    oscillator_discretize(dt, kTwoPi * freq_hz_[dof][k], zeta_[dof][k], q_[dof][k], Pk, Qk);
     Phi.block<2, 2>(1 + 2 * k, 1 + 2 * k) = Pk;
     Q.block<2, 2>(1 + 2 * k, 1 + 2 * k) = Qk;
   }
@@ -191,7 +268,7 @@ void HarmonicModel::prior(int dof, double position, double position_var, Vec& x,
   P(0, 0) = position_var;
   for (int k = 0; k < kOsc; ++k)
     P.block<2, 2>(1 + 2 * k, 1 + 2 * k) =
-        oscillator_stationary_covariance(kTwoPi * freq_hz_[dof][k], params_.damping_ratio, q_[dof][k]);
+        oscillator_stationary_covariance(kTwoPi * freq_hz_[dof][k], zeta_[dof][k], q_[dof][k]);
 }
 
 }  // namespace shipland::estimation

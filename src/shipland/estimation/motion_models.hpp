@@ -13,6 +13,7 @@
 //    form, its Q by Van Loan's matrix exponential (exact up to double rounding).
 #include <array>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -56,8 +57,13 @@ struct HarmonicParams {
   std::array<double, kOscillators> frequency_ratios{0.7, 1.0, 1.3};
   /// Explicit frequencies (Hz) per DOF and oscillator; 0 = from the peak frequency and the ratios.
   std::array<std::array<double, kOscillators>, kDofs> frequencies_hz{};
-  /// Damping ratio of every oscillator (dimensionless, 0 < zeta < 1).
+  /// Damping ratio of every oscillator (dimensionless, 0 < zeta < 1) unless damping_ratios[dof][k] > 0.
   double damping_ratio = 0.05;
+  /// Per DOF and oscillator damping ratio (0 = damping_ratio), e.g. from fit_oscillators().
+  std::array<std::array<double, kOscillators>, kDofs> damping_ratios{};
+  /// Per DOF, the share of the DOF's variance sigma_i^2 carried by each oscillator (>= 0, normalised
+  /// to sum 1; all 0 = equal shares), e.g. from fit_oscillators().
+  std::array<std::array<double, kOscillators>, kDofs> variance_shares{};
   /// Random-walk PSD of each DOF's mean, as a fraction of sigma_i^2 per second (1/s).
   double bias_psd_factor = 1e-4;
   /// Online frequency estimation (AR(2) fit on the filtered motion of each DOF); the oscillators
@@ -69,6 +75,24 @@ struct HarmonicParams {
   double frequency_max_hz = 0.40;
   void check() const;
 };
+
+/// Oscillators that reproduce a measured or modelled power spectral density of one DOF (beyond the
+/// paper). The spectrum is cut into kOscillators bands of equal variance; each band gets one
+/// oscillator at its variance-weighted mean frequency f_k, carrying the band's variance, with damping
+/// zeta_k = bandwidth_factor * s_k / f_k (s_k the band's spectral standard deviation: for a flat band
+/// of width w and bandwidth_factor sqrt(3) the oscillator's half-power bandwidth 2 zeta f is w),
+/// clamped into [zeta_min, zeta_max].
+struct OscillatorFit {
+  std::array<double, HarmonicParams::kOscillators> frequency_hz{};
+  std::array<double, HarmonicParams::kOscillators> damping_ratio{};
+  std::array<double, HarmonicParams::kOscillators> variance_share{};
+  double variance = 0.0;  ///< total variance of the spectrum (units^2)
+};
+/// `freq_hz` increasing, `psd` one-sided (units^2/Hz) at those frequencies (>= 0, not all 0); the
+/// variance is integrated with the trapezoidal rule. Throws InputError on bad input.
+OscillatorFit fit_oscillators(const std::vector<double>& freq_hz, const std::vector<double>& psd,
+                              double bandwidth_factor = 1.7320508075688772, double zeta_min = 0.02,
+                              double zeta_max = 0.5);
 
 /// Closed-form discretisation of the poly5 chain for PSD q and step dt >= 0.
 void poly5_discretize(double dt, double q, Eigen::Matrix<double, 5, 5>& Phi, Eigen::Matrix<double, 5, 5>& Q);
@@ -123,6 +147,8 @@ class HarmonicModel {
 
   /// Oscillator frequencies of a DOF (Hz).
   const std::array<double, kOsc>& frequencies_hz(int dof) const { return freq_hz_[dof]; }
+  double damping_ratio(int dof, int k) const { return zeta_[dof][k]; }
+  double variance_share(int dof, int k) const { return share_[dof][k]; }
   /// Re-centres a DOF's oscillators on `peak_hz` with the configured ratios (clamped into the
   /// configured range); bumps version() so cached transition matrices are recomputed.
   void set_peak_frequency(int dof, double peak_hz);
@@ -136,6 +162,8 @@ class HarmonicModel {
   HarmonicParams params_;
   std::array<std::array<double, kOsc>, kDofs> freq_hz_{};
   std::array<std::array<double, kOsc>, kDofs> q_{};
+  std::array<std::array<double, kOsc>, kDofs> zeta_{};
+  std::array<std::array<double, kOsc>, kDofs> share_{};
   std::array<double, kDofs> bias_q_{};
   int version_ = 0;
 };

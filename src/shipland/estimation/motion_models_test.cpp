@@ -97,6 +97,81 @@ TEST(HarmonicModel, StationaryVarianceOfTheSumIsTheConfiguredSigma) {
   }
 }
 
+// Per-oscillator shares and damping: each oscillator's stationary variance is its share of sigma^2.
+TEST(HarmonicModel, VarianceSharesAndDampingPerOscillator) {
+  DeckMotionPrior prior;
+  HarmonicParams hp;
+  hp.damping_ratios[2] = {0.3, 0.1, 0.2};
+  hp.variance_shares[2] = {2.0, 1.0, 1.0};  // normalised to 0.5, 0.25, 0.25
+  HarmonicModel m(prior, hp);
+  HarmonicModel::Vec x;
+  HarmonicModel::Mat P;
+  m.prior(2, 0.0, 0.0, x, P);
+  const double s2 = prior.sigma[2] * prior.sigma[2];
+  const std::array<double, 3> want{0.5, 0.25, 0.25};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(P(1 + 2 * k, 1 + 2 * k), want[k] * s2, 1e-12 * s2);
+    EXPECT_DOUBLE_EQ(m.damping_ratio(2, k), hp.damping_ratios[2][k]);
+  }
+  EXPECT_DOUBLE_EQ(m.damping_ratio(0, 1), hp.damping_ratio);  // 0 = the common damping ratio
+  EXPECT_DOUBLE_EQ(m.variance_share(0, 1), 1.0 / 3.0);       // all 0 = equal shares
+}
+
+// One-sided PSD per Hz of a damped oscillator driven by white noise of PSD q (stationary variance
+// q / (4 zeta w^3)): S(f) = 2 q / ((w^2 - W^2)^2 + (2 zeta w W)^2), W = 2 pi f.
+double oscillator_psd(double f_hz, double f0_hz, double zeta, double var) {
+  const double w = 2 * std::numbers::pi * f0_hz, W = 2 * std::numbers::pi * f_hz;
+  const double q = 4 * zeta * w * w * w * var;
+  return 2.0 * q / ((w * w - W * W) * (w * w - W * W) + 4 * zeta * zeta * w * w * W * W);
+}
+
+// fit_oscillators on the spectrum of three well separated narrow oscillators recovers their
+// frequencies, variances and (with the flat-band factor) damping of the right order; the total
+// variance is the spectrum's integral. Seeded random cases.
+TEST(FitOscillators, RecoversSeparatedOscillators) {
+  Rng rng(21);
+  for (int c = 0; c < 20; ++c) {
+    const std::array<double, 3> f0{rng.uniform(0.05, 0.07), rng.uniform(0.12, 0.15), rng.uniform(0.25, 0.3)};
+    const std::array<double, 3> var{1.0, 1.0, 1.0};  // equal variances: the equal-variance bands isolate them
+    const double zeta = rng.uniform(0.005, 0.01);
+    std::vector<double> f, psd;
+    for (int i = 0; i <= 40000; ++i) {
+      const double fi = i * 1e-5;  // 0 .. 0.4 Hz
+      f.push_back(fi);
+      double s = 0.0;
+      for (int k = 0; k < 3; ++k) s += oscillator_psd(fi, f0[k], zeta, var[k]);
+      psd.push_back(s);
+    }
+    const OscillatorFit fit = fit_oscillators(f, psd);
+    EXPECT_NEAR(fit.variance, 3.0, 0.1);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(fit.frequency_hz[k], f0[k], 0.03 * f0[k]) << c << " " << k;
+      EXPECT_NEAR(fit.variance_share[k], 1.0 / 3.0, 1e-9);
+      EXPECT_GT(fit.damping_ratio[k], 0.0);
+      EXPECT_LE(fit.damping_ratio[k], 0.5);
+    }
+  }
+}
+
+// A flat band of width w at centre fc: with one oscillator per third of the band, each centred on
+// its third with damping sqrt(3) s / f where s = (w/3)/sqrt(12).
+TEST(FitOscillators, FlatBandIsSplitIntoEqualThirds) {
+  std::vector<double> f, psd;
+  for (int i = 0; i <= 3000; ++i) {
+    f.push_back(i * 1e-4);
+    psd.push_back(f.back() >= 0.06 && f.back() <= 0.15 ? 2.0 : 0.0);
+  }
+  const OscillatorFit fit = fit_oscillators(f, psd);
+  EXPECT_NEAR(fit.variance, 2.0 * 0.09, 5e-4);  // trapezoid edge cells: 2e-4
+  const std::array<double, 3> centre{0.075, 0.105, 0.135};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(fit.frequency_hz[k], centre[k], 2e-4);
+    EXPECT_NEAR(fit.damping_ratio[k], std::sqrt(3.0) * (0.03 / std::sqrt(12.0)) / centre[k], 3e-3);
+  }
+  EXPECT_THROW(fit_oscillators({0.1, 0.2}, {1.0, 1.0}), std::exception);
+  EXPECT_THROW(fit_oscillators(f, std::vector<double>(f.size(), 0.0)), std::exception);
+}
+
 TEST(Params, CheckNamesTheBadValue) {
   HarmonicParams hp;
   hp.damping_ratio = 1.5;

@@ -20,6 +20,16 @@ const std::vector<std::string> kRequired{"t",      "detected", "x_C_D",  "y_C_D"
 const std::array<const char*, kDofs> kTruthCols{"x_W_D_true",    "y_W_D_true",     "z_W_D_true",
                                                 "roll_W_D_true", "pitch_W_D_true", "yaw_W_D_true"};
 
+/// Names of the optional full detector covariance columns: the upper triangle of the 6x6
+/// covariance of T_C_D (measurement.hpp convention, order dp_x, dp_y, dp_z, dphi_x, dphi_y, dphi_z),
+/// cov_C_D_<i><j> for 0 <= i <= j <= 5, in m^2, m rad and rad^2.
+std::vector<std::string> cov_columns() {
+  std::vector<std::string> c;
+  for (int i = 0; i < 6; ++i)
+    for (int j = i; j < 6; ++j) c.push_back(fmt::format("cov_C_D_{}{}", i, j));
+  return c;
+}
+
 Pose pose_from_row(const Table& tb, std::size_t r, const std::string& frames, const std::string& source) {
   auto v = [&](const std::string& c) { return tb.col(c)[r]; };
   const Vec3 t(v("x_" + frames), v("y_" + frames), v("z_" + frames));
@@ -57,6 +67,12 @@ std::vector<TrackInput> read_track_inputs(const Table& tb, const std::string& so
     throw InputError(fmt::format("{}: the truth columns must be all six of x_W_D_true ... yaw_W_D_true or none",
                                  source));
   const bool has_sp = tb.has("sigma_pos_m"), has_sa = tb.has("sigma_ang_rad");
+  const std::vector<std::string> covc = cov_columns();
+  int cov_cols = 0;
+  for (const auto& c : covc) cov_cols += tb.has(c) ? 1 : 0;
+  if (cov_cols != 0 && cov_cols != static_cast<int>(covc.size()))
+    throw InputError(fmt::format("{}: the covariance columns must be all 21 of cov_C_D_00 ... cov_C_D_55 or none "
+                                 "(found {})", source, cov_cols));
   std::vector<TrackInput> out(tb.rows());
   const std::vector<std::string> cd{"x_C_D", "y_C_D", "z_C_D", "qw_C_D", "qx_C_D", "qy_C_D", "qz_C_D"};
   const std::vector<std::string> wh{"t", "detected", "x_W_H", "y_W_H", "z_W_H", "qw_W_H", "qx_W_H", "qy_W_H", "qz_W_H"};
@@ -75,6 +91,17 @@ std::vector<TrackInput> read_track_inputs(const Table& tb, const std::string& so
     if (in.detected) {
       require_finite_cells(tb, r, cd, source, "but must be a finite number where detected = 1");
       in.T_C_D = pose_from_row(tb, r, "C_D", source);
+    }
+    if (in.detected && cov_cols > 0) {
+      require_finite_cells(tb, r, covc, source, "but must be a finite number where detected = 1");
+      std::size_t c = 0;
+      for (int i = 0; i < 6; ++i)
+        for (int j = i; j < 6; ++j) in.cov_C_D(i, j) = in.cov_C_D(j, i) = tb.col(covc[c++])[r];
+      Eigen::LLT<Mat6> llt(in.cov_C_D);
+      if (llt.info() != Eigen::Success)
+        throw InputError(fmt::format("{}: line {}: cov_C_D_00 ... cov_C_D_55 is not a positive definite covariance",
+                                     source, r + 2));
+      in.has_cov = true;
     }
     in.sigma_pos_m = has_sp ? tb.col("sigma_pos_m")[r] : kNan;
     in.sigma_ang_rad = has_sa ? tb.col("sigma_ang_rad")[r] : kNan;
@@ -98,6 +125,9 @@ Table inputs_to_table(const std::vector<TrackInput>& inputs) {
   std::vector<std::string> names = kRequired;
   names.push_back("sigma_pos_m");
   names.push_back("sigma_ang_rad");
+  const bool cov = std::any_of(inputs.begin(), inputs.end(), [](const TrackInput& i) { return i.has_cov; });
+  const std::vector<std::string> covc = cov_columns();
+  if (cov) names.insert(names.end(), covc.begin(), covc.end());
   if (truth)
     for (const char* c : kTruthCols) names.push_back(c);
   Table t(names);
@@ -118,6 +148,12 @@ Table inputs_to_table(const std::vector<TrackInput>& inputs) {
     }
     row[c++] = in.detected ? sp : kNan;
     row[c++] = in.detected ? sa : kNan;
+    if (cov) {
+      // A detected row without a full covariance (mixed inputs) is written with its isotropic one.
+      const Mat6 C = in.has_cov ? in.cov_C_D : isotropic_pose_covariance(sp, sa);
+      for (int a = 0; a < 6; ++a)
+        for (int b = a; b < 6; ++b) row[c++] = in.detected ? C(a, b) : kNan;
+    }
     if (truth)
       for (int j = 0; j < kDofs; ++j) row[c++] = in.has_truth ? in.truth[j] : kNan;
     t.add_row(row);
@@ -187,7 +223,7 @@ TrackRun run_track(const std::vector<TrackInput>& inputs, const TrackRunParams& 
     row.has_meas = true;
     row.meas = wm.z;
     row.meas_cov = wm.R;
-    row.update = tracker.update(DeckMeasurement{in.t, wm.z, wm.R});
+    row.update = tracker.update(DeckMeasurement{in.t, wm.z, row.meas_cov});
   };
 
   std::size_t next = 0;
@@ -237,9 +273,13 @@ TrackStats track_stats(const std::vector<TrackInput>& inputs, const TrackRun& ru
   s.pred_n.assign(H, 0);
   std::array<double, kDofs> se_meas{}, se_est{}, se_fused{};
   std::size_t n_fused_truth = 0, n_est_fused = 0;
-  std::array<double, kDofs> se_est_fused{};
+  std::array<double, kDofs> se_est_fused{}, se_est_tracking{};
+  // Times of fused detections (in arrival order), for the "tracking rows" figure.
+  std::vector<double> fused_t;
+  double max_gap_window_s = 1.0, max_gap_s = 0.5, fresh_s = 0.25;
   double nees_sum = 0.0, nis_sum = 0.0, mnees_sum = 0.0;
   std::size_t nees_n = 0, nis_n = 0, mnees_n = 0;
+  std::array<double, kDofs> mvr_sum{};
   std::vector<double> vz_sum(H, 0.0);
   std::vector<std::size_t> vz_n(H, 0);
   const std::vector<double> vz_true = truth_vertical_speed(inputs);
@@ -269,6 +309,7 @@ TrackStats track_stats(const std::vector<TrackInput>& inputs, const TrackRun& ru
       if (row.update.reinitialized) ++s.reinitialized;
       if (row.yaw_flipped) ++s.yaw_flips;
     }
+    if (row.has_meas && row.update.accepted) fused_t.push_back(in.t);
     if (!in.has_truth) continue;
     s.has_truth = true;
     if (row.has_meas) {
@@ -285,6 +326,7 @@ TrackStats track_stats(const std::vector<TrackInput>& inputs, const TrackRun& ru
         if (v < 1e4) {  // leave gross outliers out of the noise calibration
           mnees_sum += v;
           ++mnees_n;
+          for (int j = 0; j < kDofs; ++j) mvr_sum[j] += e[j] * e[j] / row.meas_cov(j, j);
         }
       }
     }
@@ -295,6 +337,20 @@ TrackStats track_stats(const std::vector<TrackInput>& inputs, const TrackRun& ru
     if (row.has_meas && row.update.accepted) {
       for (int j = 0; j < kDofs; ++j) se_est_fused[j] += e[j] * e[j];
       ++n_est_fused;
+    }
+    {
+      // Detections fused by now, with the latency: those taken at t <= row.t - latency.
+      const double t_avail = row.t - p.latency_s + 1e-9;
+      const auto end = std::upper_bound(fused_t.begin(), fused_t.end(), t_avail);
+      bool tracking = end != fused_t.begin() && t_avail - *(end - 1) <= fresh_s;
+      for (auto it = end; tracking && it != fused_t.begin() && *(it - 1) >= t_avail - max_gap_window_s; --it) {
+        const double prev = it - 1 == fused_t.begin() ? -1e300 : *(it - 2);
+        if (*(it - 1) - prev > max_gap_s) tracking = false;
+      }
+      if (tracking) {
+        for (int j = 0; j < kDofs; ++j) se_est_tracking[j] += e[j] * e[j];
+        ++s.n_est_tracking;
+      }
     }
     Eigen::LLT<Mat6> llt(row.est.cov);
     if (llt.info() == Eigen::Success) {
@@ -326,10 +382,12 @@ TrackStats track_stats(const std::vector<TrackInput>& inputs, const TrackRun& ru
     s.rmse_meas_fused[j] = n_fused_truth ? std::sqrt(se_fused[j] / n_fused_truth) : kNan;
     s.rmse_est[j] = s.n_est ? std::sqrt(se_est[j] / s.n_est) : kNan;
     s.rmse_est_fused[j] = n_est_fused ? std::sqrt(se_est_fused[j] / n_est_fused) : kNan;
+    s.rmse_est_tracking[j] = s.n_est_tracking ? std::sqrt(se_est_tracking[j] / s.n_est_tracking) : kNan;
   }
   s.nees_mean = nees_n ? nees_sum / nees_n : kNan;
   s.nis_mean = nis_n ? nis_sum / nis_n : kNan;
   s.meas_nees_mean = mnees_n ? mnees_sum / mnees_n : kNan;
+  for (int j = 0; j < kDofs; ++j) s.meas_variance_ratio[j] = mnees_n ? mvr_sum[j] / mnees_n : kNan;
   for (std::size_t hi = 0; hi < H; ++hi) {
     for (int j = 0; j < kDofs; ++j)
       s.pred_rmse[hi][j] = s.pred_n[hi] ? std::sqrt(s.pred_rmse[hi][j] / s.pred_n[hi]) : kNan;

@@ -33,7 +33,8 @@ struct TrackInput {
   Vec6 truth = Vec6::Zero();
 };
 
-/// Reads and validates a tracking table (spec/conventions.md "Deck tracking files"). Throws
+/// Reads and validates a tracking table (spec/conventions.md "Deck tracking files"; beyond it, the
+/// optional full detector covariance columns cov_C_D_00 ... cov_C_D_55, the upper triangle). Throws
 /// InputError naming `source`, the line and the column for missing columns, unsorted timestamps,
 /// detected values other than 0/1, NaN where a value is required (C_D where detected = 1, W_H and t
 /// always), non-unit-convertible quaternions and non-positive sigmas.
@@ -41,7 +42,8 @@ std::vector<TrackInput> read_track_inputs(const Table& table, const std::string&
 
 /// The tracking-file table of inputs (the inverse of read_track_inputs): sigma columns from the
 /// sigmas, or from a full covariance as sqrt(trace / 3) of its position and angle blocks; truth
-/// columns when any row has the truth.
+/// columns when any row has the truth; the 21 covariance columns cov_C_D_<i><j> (i <= j) when any
+/// row has a full covariance, so that a re-run from the file is exact.
 Table inputs_to_table(const std::vector<TrackInput>& inputs);
 
 struct TrackRunParams {
@@ -95,12 +97,20 @@ struct TrackStats {
   std::array<double, kDofs> rmse_meas_fused{};  ///< the same over the measurements the filter fused
   std::array<double, kDofs> rmse_est{};   ///< estimate vs truth, over rows after `skip_s`
   std::array<double, kDofs> rmse_est_fused{};  ///< the same over the rows whose detection was fused
+  /// The same over "tracking" rows: a detection was fused within the last 0.25 s and no gap between
+  /// fused detections in the last 1 s exceeded 0.5 s (so the rows inside and just after a burst
+  /// without detection are left out; what the filter does between detections, not across bursts).
+  std::array<double, kDofs> rmse_est_tracking{};
+  std::size_t n_est_tracking = 0;
   std::size_t n_meas = 0, n_est = 0;
   double nees_mean = 0.0;   ///< 6-D pose NEES at the rows, mean (chi^2_6 expected 6)
   double nis_mean = 0.0;    ///< NIS of the fused updates, mean (chi^2_6 expected 6)
   /// Mean of e^T R^-1 e of the measurements against the truth (6 if R is right; the factor by which
   /// the stated measurement covariance is too small when above 6). Over non-outlier-gated rows.
   double meas_nees_mean = 0.0;
+  /// Per DOF, mean of e_j^2 / R_jj over the same measurements: the factor by which the stated
+  /// variance of that DOF is too small (1 = right). What a per-DOF covariance calibration fits.
+  std::array<double, kDofs> meas_variance_ratio{};
   std::size_t detections = 0, fused = 0, pending = 0, rejected_outlier = 0, rejected_other = 0, reinitialized = 0,
               yaw_flips = 0;
   /// prediction RMSE [horizon][dof] and of the vertical speed [horizon], vs truth.
