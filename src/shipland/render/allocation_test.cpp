@@ -6,12 +6,14 @@
 #include "shipland/core/testing/allocation_counter.hpp"
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 #include <numbers>
 
 #include "shipland/core/random.hpp"
 #include "shipland/render/effects.hpp"
+#include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 
 
@@ -61,6 +63,58 @@ TEST(Allocation, PerPixelEffectsAllocateNothingAfterTheFirst) {
     fx.apply(p, img, rng);
   }
   EXPECT_EQ(shipland::testing::heap_allocations(), before);
+}
+
+TEST(Allocation, CompleteFramesAllocateNothingAfterWarmUpExceptOpenCvFillPoly) {
+  // The full-frame path: scene rebuilt from a new seed each frame (deck, grey regions, lines,
+  // decoys, dirt, scratches, shadows), span rasteriser, ground truth, all image effects with the
+  // JPEG model. The hangar and the occluder are drawn with OpenCV's fillPoly, which allocates its
+  // edge list inside OpenCV on every call, so they are off here (and checked apart below).
+  FrameRenderer fr(CameraModel::paper_default());
+  FrameSpec spec;
+  spec.scene.decoys = 3;
+  spec.scene.dirt_blobs = 2;
+  spec.scene.scratches = 2;
+  spec.scene.shadows = 2;
+  spec.scene.hangar = false;
+  spec.effects.illumination = 1.4;
+  spec.effects.gradient = 0.3;
+  spec.effects.glare_dn = 80;
+  spec.effects.motion_blur_px = 3;
+  spec.effects.defocus_sigma_px = 1;
+  spec.effects.read_noise_dn = 3;
+  spec.effects.shot_noise_dn = 4;
+  spec.effects.jpeg_quality = 70;
+  spec.effects.rain_streaks = 50;
+  cv::Mat img;
+  FrameResult res;
+  Rng rng(9);
+  const auto pose = [&] {
+    return look_at_pad(rng.uniform(2, 8) * spec.geometry.size_m, rng.uniform(0, 0.7), rng.uniform(-3, 3),
+                       rng.uniform(-3, 3));
+  };
+  for (int i = 0; i < 30; ++i) {  // warm-up: the scene's buffers grow to the largest scene drawn
+    spec.T_C_D = pose();
+    spec.seed = 1000 + static_cast<std::uint64_t>(i);
+    fr.render(spec, img, res);
+  }
+  const auto* data = img.data;
+  const long before = shipland::testing::heap_allocations();
+  for (int i = 0; i < 30; ++i) {
+    spec.T_C_D = pose();
+    spec.seed = 2000 + static_cast<std::uint64_t>(i);
+    fr.render(spec, img, res);
+  }
+  EXPECT_EQ(shipland::testing::heap_allocations(), before);
+  EXPECT_EQ(img.data, data);
+  // With the hangar and an occluder: what is left is OpenCV's fillPoly (a few per frame).
+  spec.scene.hangar = true;
+  spec.effects.occlusion_fraction = 0.2;
+  for (int i = 0; i < 10; ++i) fr.render(spec, img, res);
+  const long b2 = shipland::testing::heap_allocations();
+  fr.render(spec, img, res);
+  std::printf("complete frame with hangar and occluder: %ld heap allocations (inside cv::fillPoly)\n",
+              shipland::testing::heap_allocations() - b2);
 }
 
 }  // namespace

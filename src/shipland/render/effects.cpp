@@ -291,6 +291,44 @@ void Effects::output_row(const float* e, std::uint8_t* out, int n) const {
     out[i] = static_cast<std::uint8_t>(static_cast<int>(CameraResponse::tone(e[i], knee, inv_c) + 0.5f));
 }
 
+void Effects::defocus(const EffectParams& p) {
+  if (p.defocus_sigma_px <= 0.05) return;
+  // Gaussian PSF, separable, truncated at +-3 sigma and normalised; borders replicated.
+  const int r = static_cast<int>(std::ceil(3.0 * p.defocus_sigma_px));
+  gauss_.resize(static_cast<std::size_t>(2 * r + 1));
+  double sum = 0.0;
+  for (int k = -r; k <= r; ++k) sum += std::exp(-0.5 * k * k / (p.defocus_sigma_px * p.defocus_sigma_px));
+  for (int k = -r; k <= r; ++k)
+    gauss_[static_cast<std::size_t>(k + r)] =
+        static_cast<float>(std::exp(-0.5 * k * k / (p.defocus_sigma_px * p.defocus_sigma_px)) / sum);
+  const int W = lin_.cols, H = lin_.rows, n = 3 * W;
+  tmp_f_.create(lin_.size(), lin_.type());
+  for (int y = 0; y < H; ++y) {  // vertical pass: lin_ -> tmp_f_
+    float* acc = tmp_f_.ptr<float>(y);
+    std::fill_n(acc, n, 0.0f);
+    for (int k = -r; k <= r; ++k) {
+      const float w = gauss_[static_cast<std::size_t>(k + r)];
+      const float* s = lin_.ptr<float>(std::clamp(y + k, 0, H - 1));
+      for (int i = 0; i < n; ++i) acc[i] += w * s[i];
+    }
+  }
+  for (int y = 0; y < H; ++y) {  // horizontal pass: tmp_f_ -> lin_
+    const float* s = tmp_f_.ptr<float>(y);
+    float* acc = lin_.ptr<float>(y);
+    std::fill_n(acc, n, 0.0f);
+    for (int k = -r; k <= r; ++k) {
+      const float w = gauss_[static_cast<std::size_t>(k + r)];
+      const int x0 = std::clamp(-k, 0, W), x1 = std::clamp(W - k, x0, W);
+      const float* sh = s + 3 * k;
+      for (int i = 3 * x0; i < 3 * x1; ++i) acc[i] += w * sh[i];
+      for (int x = 0; x < x0; ++x)
+        for (int c = 0; c < 3; ++c) acc[3 * x + c] += w * s[c];
+      for (int x = x1; x < W; ++x)
+        for (int c = 0; c < 3; ++c) acc[3 * x + c] += w * s[3 * (W - 1) + c];
+    }
+  }
+}
+
 void Effects::motion_blur(const EffectParams& p) {
   if (p.motion_blur_px < 0.05) return;
   // The PSF of a uniform motion of length L: a line segment, drawn anti-aliased (bilinear splats of
@@ -366,11 +404,7 @@ void Effects::apply(const EffectParams& p, cv::Mat& img, Rng& rng) {
       lin_.create(img.size(), CV_32FC3);
       for (int y = 0; y < H; ++y) expose_row(img.ptr<std::uint8_t>(y), lin_.ptr<float>(y), n, y);
       motion_blur(p);
-      if (p.defocus_sigma_px > 0.05) {
-        const int ks = 2 * static_cast<int>(std::ceil(3.0 * p.defocus_sigma_px)) + 1;  // +-3 sigma
-        cv::GaussianBlur(lin_, tmp_f_, cv::Size(ks, ks), p.defocus_sigma_px, p.defocus_sigma_px, cv::BORDER_REPLICATE);
-        cv::swap(lin_, tmp_f_);
-      }
+      defocus(p);
     } else {
       row_.resize(static_cast<std::size_t>(n));
     }

@@ -78,6 +78,7 @@ class Effects {
   void noise_row(float* e, int n, std::size_t k, float r2, float k2) const;
   void output_row(const float* e, std::uint8_t* out, int n) const;
   void motion_blur(const EffectParams& p);
+  void defocus(const EffectParams& p);
   void jpeg(const EffectParams& p, cv::Mat& img);
 
   CameraResponse response_ = CameraResponse::standard();
@@ -89,6 +90,7 @@ class Effects {
   cv::Mat streak_;
   std::vector<float> col_gain_, glare_col_, row_gain_, glare_row_;  ///< lighting: per column (x 3 channels), per row
   std::vector<float> row_;  ///< one row of exposure (the pass without optics)
+  std::vector<float> gauss_;  ///< defocus kernel
   struct Tap {
     int dx, dy;
     float w;

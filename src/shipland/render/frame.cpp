@@ -1,27 +1,33 @@
 #include "shipland/render/frame.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace shipland::render {
 
 FrameRenderer::FrameRenderer(const CameraModel& camera) : raster_(camera) {}
 
 FrameResult FrameRenderer::render(const FrameSpec& spec, cv::Mat& image, bool reuse_scene) {
+  FrameResult r;
+  render(spec, image, r, reuse_scene);
+  return r;
+}
+
+void FrameRenderer::render(const FrameSpec& spec, cv::Mat& image, FrameResult& r, bool reuse_scene) {
   spec.effects.check();
   Rng scene_rng(spec.scene_seed != 0 ? spec.scene_seed : spec.seed, 1), effect_rng(spec.seed, 2);
-  if (!reuse_scene || !have_scene_) scene_ = build_scene(spec.scene, spec.geometry, scene_rng);
+  if (!reuse_scene || !have_scene_) build_scene(spec.scene, spec.geometry, scene_rng, scene_);
   have_scene_ = true;
-  FrameResult r;
-  r.decoys = scene_.decoys;
+  r.decoys.assign(scene_.decoys.begin(), scene_.decoys.end());
+  r.occlusion_reached = 0.0;
   r.raster = raster_.render(spec.T_C_D, scene_.deck, image);
   mask_.create(image.size(), CV_8UC1);
-  mask_.setTo(0);
+  for (int y = 0; y < mask_.rows; ++y) std::memset(mask_.ptr<std::uint8_t>(y), 0, static_cast<std::size_t>(mask_.cols));
   draw_boxes(camera(), spec.T_C_D, scene_.boxes, image, &mask_);
   if (spec.scene.helipad)
     r.occlusion_reached = effects_.occlude(spec.effects, camera(), spec.T_C_D, spec.geometry, image, mask_, effect_rng);
   r.truth = helipad_truth(camera(), spec.T_C_D, spec.geometry, &mask_, spec.scene.helipad);
   effects_.apply(spec.effects, image, effect_rng);
-  return r;
 }
 
 namespace {

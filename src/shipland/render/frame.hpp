@@ -46,6 +46,9 @@ class FrameRenderer {
   /// With `reuse_scene`, the scene built by the previous call is kept (a sequence: same deck, new
   /// pose), so nothing is allocated per frame.
   FrameResult render(const FrameSpec& spec, cv::Mat& image_bgr, bool reuse_scene = false);
+  /// The same into `result`, reusing its buffers (no allocation per frame after warm-up, except
+  /// inside OpenCV's fillPoly for the hangar and the occluder).
+  void render(const FrameSpec& spec, cv::Mat& image_bgr, FrameResult& result, bool reuse_scene = false);
   /// Pixels hidden by the hangar or an occluder in the last frame (CV_8UC1, 255 = hidden).
   const cv::Mat& occluder_mask() const { return mask_; }
 

@@ -85,13 +85,38 @@ void JpegModel::apply(cv::Mat& img, int quality) {
   cv::copyMakeBorder(img, padded_, 0, H16 - H, 0, W16 - W, cv::BORDER_REPLICATE);
   cv::cvtColor(padded_, ycc_, cv::COLOR_BGR2YCrCb);  // JFIF's conversion, rounded to 8 bits
   cv::split(ycc_, planes_.data());
-  // 4:2:0: chroma as 2 x 2 means.
-  for (int c = 1; c < 3; ++c) cv::resize(planes_[c], half_[c], cv::Size(W16 / 2, H16 / 2), 0, 0, cv::INTER_AREA);
+  // 4:2:0: chroma as 2 x 2 means, rounded.
+  const int w2 = W16 / 2, h2 = H16 / 2;
+  for (int c = 1; c < 3; ++c) {
+    half_[c].create(h2, w2, CV_8UC1);
+    for (int y = 0; y < h2; ++y) {
+      const std::uint8_t* r0 = planes_[c].ptr<std::uint8_t>(2 * y);
+      const std::uint8_t* r1 = planes_[c].ptr<std::uint8_t>(2 * y + 1);
+      std::uint8_t* out = half_[c].ptr<std::uint8_t>(y);
+      for (int x = 0; x < w2; ++x) out[x] = static_cast<std::uint8_t>((r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1] + 2) >> 2);
+    }
+  }
   blocks(planes_[0], quant_table(quality, false));
   for (int c = 1; c < 3; ++c) blocks(half_[c], quant_table(quality, true));
-  // Decoder: libjpeg's "fancy" upsampling is the triangular filter (3/4, 1/4 in each direction),
-  // i.e. bilinear interpolation with pixel centres aligned: OpenCV's INTER_LINEAR at 2x.
-  for (int c = 1; c < 3; ++c) cv::resize(half_[c], planes_[c], cv::Size(W16, H16), 0, 0, cv::INTER_LINEAR);
+  // Decoder: libjpeg's "fancy" upsampling, the triangular filter: each output sample is 3/4 of its
+  // own half-size sample and 1/4 of the neighbour toward it, in each direction (9/16, 3/16, 3/16,
+  // 1/16), edges replicated; rounded as libjpeg does (+8 >> 4).
+  vrow_.resize(static_cast<std::size_t>(w2));
+  for (int c = 1; c < 3; ++c)
+    for (int y = 0; y < H16; ++y) {
+      const int hy = y / 2, ny = std::clamp(y % 2 == 0 ? hy - 1 : hy + 1, 0, h2 - 1);
+      const std::uint8_t* r0 = half_[c].ptr<std::uint8_t>(hy);
+      const std::uint8_t* r1 = half_[c].ptr<std::uint8_t>(ny);
+      for (int x = 0; x < w2; ++x) vrow_[static_cast<std::size_t>(x)] = 3 * r0[x] + r1[x];  // 4 x vertical
+      std::uint8_t* out = planes_[c].ptr<std::uint8_t>(y);
+      for (int x = 0; x < w2; ++x) {
+        const int v = vrow_[static_cast<std::size_t>(x)];
+        const int left = vrow_[static_cast<std::size_t>(std::max(x - 1, 0))];
+        const int right = vrow_[static_cast<std::size_t>(std::min(x + 1, w2 - 1))];
+        out[2 * x] = static_cast<std::uint8_t>((3 * v + left + 8) >> 4);
+        out[2 * x + 1] = static_cast<std::uint8_t>((3 * v + right + 7) >> 4);
+      }
+    }
   cv::merge(planes_.data(), 3, ycc_);
   cv::cvtColor(ycc_, padded_, cv::COLOR_YCrCb2BGR);
   padded_(cv::Rect(0, 0, W, H)).copyTo(img);

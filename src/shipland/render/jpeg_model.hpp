@@ -36,6 +36,7 @@ class JpegModel {
   Block dct_, dct_t_;  ///< orthonormal DCT-II matrix D(u, x) (JPEG's F = D B D^T) and its transpose
   cv::Mat padded_, ycc_;
   std::array<cv::Mat, 3> planes_, half_;  ///< Y, Cr, Cb at full size; chroma at half size
+  std::vector<int> vrow_;                  ///< upsampling: one row of vertically mixed chroma
 };
 
 }  // namespace shipland::render

@@ -20,8 +20,13 @@ void Rgb::check(const std::string& what) const {
       throw InputError(fmt::format("{} = ({}, {}, {}): expected each channel in 0..255", what, r, g, b));
 }
 
-DeckShape DeckShape::polygon(const std::vector<Vec2>& vs) {
-  const int n = static_cast<int>(vs.size());
+DeckShape DeckShape::polygon(const std::vector<Vec2>& vs) { return polygon(vs.data(), static_cast<int>(vs.size())); }
+
+DeckShape DeckShape::polygon(std::initializer_list<Vec2> vs) {
+  return polygon(vs.begin(), static_cast<int>(vs.size()));
+}
+
+DeckShape DeckShape::polygon(const Vec2* vs, int n) {
   if (n < 3 || n > kMaxVertices)
     throw InputError(fmt::format("deck polygon: {} vertices: expected 3..{}", n, kMaxVertices));
   DeckShape s;
@@ -127,29 +132,51 @@ HelipadLook HelipadLook::helideck_green() {
   return l;
 }
 
-void add_helipad(DeckScene& scene, const HelipadGeometry& g, const HelipadLook& look) {
-  g.check();
-  look.check();
+DeckLayer& DeckScene::add_layer(const std::string& name, const Rgb& colour) {
+  if (layers.capacity() == 0) layers.reserve(64);
+  if (!spare_layers.empty()) {
+    layers.push_back(std::move(spare_layers.back()));
+    spare_layers.pop_back();
+  } else {
+    layers.emplace_back();
+    layers.back().pieces.reserve(8);
+  }
+  DeckLayer& l = layers.back();
+  l.name = name;
+  l.colour = colour;
+  l.pieces.clear();
+  l.multiply = -1.0;
+  l.bbox_min = Vec2::Constant(1e300);
+  l.bbox_max = Vec2::Constant(-1e300);
+  return l;
+}
+
+void DeckScene::recycle() {
+  if (spare_layers.capacity() == 0) spare_layers.reserve(64);
+  for (auto& l : layers) spare_layers.push_back(std::move(l));
+  layers.clear();
+  pad_layer = -1;
+}
+
+void add_helipad(DeckScene& scene, const HelipadGeometry& g, const HelipadLook& look, bool validate) {
+  if (validate) {
+    g.check();
+    look.check();
+  }
   const double S = g.size_m;
   scene.background = look.deck;
-  DeckLayer square{"heliport square", look.pad, {}};
-  square.add(DeckShape::rectangle(Vec2::Zero(), 0.5 * S, 0.5 * S));
   scene.pad_layer = static_cast<int>(scene.layers.size());
-  scene.layers.push_back(square);
-
-  DeckLayer ring{"ring", look.ring, {}};
-  ring.add(DeckShape::annulus(Vec2::Zero(), g.ring_inner_m(), g.ring_outer_m()));
-  scene.layers.push_back(ring);
+  scene.add_layer("heliport square", look.pad).add(DeckShape::rectangle(Vec2::Zero(), 0.5 * S, 0.5 * S));
+  scene.add_layer("ring", look.ring).add(DeckShape::annulus(Vec2::Zero(), g.ring_inner_m(), g.ring_outer_m()));
 
   // The H as three disjoint pieces: two bars (along x) and the crossbar between them.
   const double xo = 0.5 * g.h_height_frac * S, yo = 0.5 * g.h_width_frac * S;
   const double yi = yo - g.h_stroke_frac * S, xc = 0.5 * g.h_crossbar_frac * S;
   const double bar_half_y = 0.5 * (yo - yi), bar_y = 0.5 * (yo + yi);
-  DeckLayer h{"H", look.h, {}};
+  DeckLayer& h = scene.add_layer("H", look.h);
   h.add(DeckShape::rectangle(Vec2(0, bar_y), xo, bar_half_y));
   h.add(DeckShape::rectangle(Vec2(0, -bar_y), xo, bar_half_y));
   h.add(DeckShape::rectangle(Vec2::Zero(), xc, yi));
-  scene.layers.push_back(h);
 }
 
 DeckScene helipad_scene(const HelipadGeometry& geometry, const HelipadLook& look) {

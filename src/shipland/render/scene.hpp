@@ -8,6 +8,7 @@
 // Colours are sRGB 8-bit values in [0, 255] written (r, g, b); the renderer mixes them linearly
 // by area coverage (a camera with a linear response to the 8-bit value) and writes BGR images.
 #include <array>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct Rgb {
   void check(const std::string& what) const;
   /// Grey level of the same colour (Rec. 601 luma weights), [0, 255].
   double luma() const { return 0.299 * r + 0.587 * g + 0.114 * b; }
+  bool operator==(const Rgb&) const = default;
 };
 
 /// One flat shape on the deck plane: a convex polygon (up to kMaxVertices vertices, either
@@ -47,6 +49,8 @@ struct DeckShape {
   /// Convex polygon; throws InputError if it has fewer than 3 or more than kMaxVertices vertices,
   /// zero area, or is not convex.
   static DeckShape polygon(const std::vector<Vec2>& vertices_m);
+  static DeckShape polygon(std::initializer_list<Vec2> vertices_m);  ///< the same, without allocating
+  static DeckShape polygon(const Vec2* vertices_m, int n);          ///< the same, without allocating
   /// Rectangle of half-sizes (half_x_m along the rotated x, half_y_m) centred at `centre_m`, turned
   /// by `yaw_rad` about the deck's z axis (from x toward y).
   static DeckShape rectangle(const Vec2& centre_m, double half_x_m, double half_y_m, double yaw_rad = 0.0);
@@ -88,6 +92,12 @@ struct DeckScene {
   Rgb sky{170, 185, 200};
   std::vector<DeckLayer> layers;
   int pad_layer = -1;  ///< index of the heliport square layer (its coverage is the visible pad), -1 none
+  /// Appends an empty layer (a recycled one if any: its buffers are reused) and returns it; the
+  /// reference holds until the next add_layer().
+  DeckLayer& add_layer(const std::string& name, const Rgb& colour);
+  /// Empties the scene, keeping its layers' buffers for add_layer() (no allocation when rebuilt).
+  void recycle();
+  std::vector<DeckLayer> spare_layers;  ///< recycled layers (not drawn)
 };
 
 /// Colours of the helipad and the deck around it (sRGB 8-bit). Defaults: the paper's set-up
@@ -98,6 +108,7 @@ struct HelipadLook {
   Rgb h{235, 235, 235};        ///< the H
   Rgb ring{235, 235, 235};     ///< the ring
   void check() const;
+  bool operator==(const HelipadLook&) const = default;
 
   static HelipadLook paper() { return {}; }
   /// Dark marks on a light ground (a printed pad, inverted contrast).
@@ -108,7 +119,8 @@ struct HelipadLook {
 
 /// Appends the canonical helipad's three layers (square, ring, H) to `scene`, centred at the deck
 /// origin; sets scene.pad_layer and scene.background = look.deck. Validates both arguments.
-void add_helipad(DeckScene& scene, const HelipadGeometry& geometry, const HelipadLook& look);
+/// `validate` false skips the checks (the caller has made them: build_scene's per-frame path).
+void add_helipad(DeckScene& scene, const HelipadGeometry& geometry, const HelipadLook& look, bool validate = true);
 /// A scene with only the helipad.
 DeckScene helipad_scene(const HelipadGeometry& geometry, const HelipadLook& look);
 

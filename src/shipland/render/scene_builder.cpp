@@ -52,7 +52,6 @@ struct Placer {
   DeckShape annulus(double ri, double ro) const { return DeckShape::annulus(centre, ri * scale, ro * scale); }
 };
 
-DeckLayer layer(const std::string& name, const Rgb& colour) { return DeckLayer{name, colour, {}}; }
 
 /// Glyph rectangle in letter units: gx to the letter's right, gy up; height 1, centred. On the deck
 /// the letter's "up" is +x (forward) and its right +y, so (gx, gy) -> local (gy, gx).
@@ -60,11 +59,15 @@ struct GlyphRect {
   double gx0, gx1, gy0, gy1;
 };
 
-void add_glyph_rects(DeckScene& scene, const Placer& p, const std::vector<GlyphRect>& rects, const Rgb& colour,
+void add_glyph_rects(DeckScene& scene, const Placer& p, const GlyphRect* rects, int n, const Rgb& colour,
                      const std::string& name) {
-  DeckLayer l = layer(name, colour);
-  for (const auto& r : rects) l.add(p.rect(r.gy0, r.gy1, r.gx0, r.gx1));
-  scene.layers.push_back(l);
+  DeckLayer& l = scene.add_layer(name, colour);
+  for (int i = 0; i < n; ++i) l.add(p.rect(rects[i].gy0, rects[i].gy1, rects[i].gx0, rects[i].gx1));
+}
+
+void add_glyph_rects(DeckScene& scene, const Placer& p, std::initializer_list<GlyphRect> rects, const Rgb& colour,
+                     const std::string& name) {
+  add_glyph_rects(scene, p, rects.begin(), static_cast<int>(rects.size()), colour, name);
 }
 
 void add_letter(DeckScene& scene, const Placer& p, char letter, const Rgb& colour) {
@@ -96,9 +99,7 @@ void add_letter(DeckScene& scene, const Placer& p, char letter, const Rgb& colou
         const Vec2 a(-0.5, -sign * (w - s / 2)), b(0.5, sign * (w - s / 2));
         const Vec2 dir = (b - a).normalized(), nrm(-dir.y(), dir.x());
         const double hs = s / 2;
-        DeckLayer l = layer("letter X", colour);
-        l.add(p.quad(a - hs * nrm, b - hs * nrm, b + hs * nrm, a + hs * nrm));
-        scene.layers.push_back(l);
+        scene.add_layer("letter X", colour).add(p.quad(a - hs * nrm, b - hs * nrm, b + hs * nrm, a + hs * nrm));
       }
     }
   }
@@ -115,33 +116,29 @@ void add_digit(DeckScene& scene, const Placer& p, int digit, const Rgb& colour) 
                                       {-w, -w + s, -0.5 + s, -s / 2},
                                       {-w, -w + s, s / 2, 0.5 - s},
                                       {-w, w, -s / 2, s / 2}}};
-  std::vector<GlyphRect> rects;
+  std::array<GlyphRect, 7> rects;
+  int n = 0;
   for (int i = 0; i < 7; ++i)
-    if (kMask[digit] & (1 << i)) rects.push_back(seg[i]);
-  add_glyph_rects(scene, p, rects, colour, fmt::format("digit {}", digit));
+    if (kMask[digit] & (1 << i)) rects[n++] = seg[i];
+  add_glyph_rects(scene, p, rects.data(), n, colour, fmt::format("digit {}", digit));
 }
 
 /// An H (as the canonical one, with fractions of the local unit) in one layer.
 void add_h(DeckScene& scene, const Placer& p, double height, double width, double stroke, double crossbar,
            const Rgb& colour, const std::string& name) {
   const double xo = height / 2, yo = width / 2, yi = yo - stroke, xc = crossbar / 2;
-  DeckLayer l = layer(name, colour);
+  DeckLayer& l = scene.add_layer(name, colour);
   l.add(p.rect(-xo, xo, yi, yo));
   l.add(p.rect(-xo, xo, -yo, -yi));
   l.add(p.rect(-xc, xc, -yi, yi));
-  scene.layers.push_back(l);
 }
 
 void add_square_ground(DeckScene& scene, const Placer& p, const Rgb& colour) {
-  DeckLayer l = layer("decoy square", colour);
-  l.add(p.rect(-0.5, 0.5, -0.5, 0.5));
-  scene.layers.push_back(l);
+  scene.add_layer("decoy square", colour).add(p.rect(-0.5, 0.5, -0.5, 0.5));
 }
 
 void add_ring(DeckScene& scene, const Placer& p, const Rgb& colour, double ri = 0.36, double ro = 0.42) {
-  DeckLayer l = layer("decoy ring", colour);
-  l.add(p.annulus(ri, ro));
-  scene.layers.push_back(l);
+  scene.add_layer("decoy ring", colour).add(p.annulus(ri, ro));
 }
 
 void add_decoy(DeckScene& scene, DecoyKind kind, const Placer& p, const SceneParams& prm, Rng& rng) {
@@ -177,13 +174,12 @@ void add_decoy(DeckScene& scene, DecoyKind kind, const Placer& p, const ScenePar
       add_square_ground(scene, p, mix(grey, prm.look.deck, rng.uniform(0.0, 0.3)));
       break;
     case DecoyKind::kLines: {
-      DeckLayer l = layer("decoy lines", white);
+      DeckLayer& l = scene.add_layer("decoy lines", white);
       const int n = 1 + static_cast<int>(rng.below(3));
       for (int i = 0; i < n; ++i) {
         const double off = (i - (n - 1) / 2.0) * 0.35;
         l.add(p.rect(-1.0, 1.0, off - prm.line_width_sizes, off + prm.line_width_sizes));
       }
-      scene.layers.push_back(l);
       break;
     }
     case DecoyKind::kNumber: {
@@ -201,14 +197,14 @@ void add_decoy(DeckScene& scene, DecoyKind kind, const Placer& p, const ScenePar
 
 /// A random convex blob (irregular octagon) of mean radius r around c.
 DeckShape blob(const Vec2& c, double r, Rng& rng) {
-  std::vector<Vec2> v;
+  std::array<Vec2, 8> v;
   const double phase = rng.uniform(0, 2 * kPi);
   const double elong = rng.uniform(0.5, 1.0);
   for (int i = 0; i < 8; ++i) {
     const double a = phase + 2 * kPi * i / 8;
     // An ellipse's points are in convex position whatever the axes; radial jitter is kept inside
     // the convexity limit by sampling the ellipse's own radius.
-    v.push_back(c + r * Vec2(std::cos(a), elong * std::sin(a)));
+    v[static_cast<std::size_t>(i)] = c + r * Vec2(std::cos(a), elong * std::sin(a));
   }
   // Rotate the ellipse by a random angle.
   const double t = rng.uniform(0, kPi), ct = std::cos(t), st = std::sin(t);
@@ -216,7 +212,7 @@ DeckShape blob(const Vec2& c, double r, Rng& rng) {
     const Vec2 d = p - c;
     p = c + Vec2(ct * d.x() - st * d.y(), st * d.x() + ct * d.y());
   }
-  return DeckShape::polygon(v);
+  return DeckShape::polygon(v.data(), 8);
 }
 
 }  // namespace
@@ -276,17 +272,35 @@ void SceneParams::check() const {
 }
 
 BuiltScene build_scene(const SceneParams& prm, const HelipadGeometry& g, Rng& rng) {
-  prm.check();
-  g.check();
-  const double S = g.size_m;
   BuiltScene out;
+  build_scene(prm, g, rng, out);
+  return out;
+}
+
+void build_scene(const SceneParams& prm, const HelipadGeometry& g, Rng& rng, BuiltScene& out) {
+  const auto same_geometry = [](const HelipadGeometry& a, const HelipadGeometry& b) {
+    return a.size_m == b.size_m && a.ring_outer_frac == b.ring_outer_frac && a.ring_inner_frac == b.ring_inner_frac &&
+           a.h_height_frac == b.h_height_frac && a.h_width_frac == b.h_width_frac &&
+           a.h_stroke_frac == b.h_stroke_frac && a.h_crossbar_frac == b.h_crossbar_frac;
+  };
+  if (!(out.checked && out.checked_params == prm && same_geometry(out.checked_geometry, g))) {
+    out.checked = false;
+    prm.check();
+    g.check();
+    prm.look.check();
+    out.checked_params = prm;
+    out.checked_geometry = g;
+    out.checked = true;
+  }
+  const double S = g.size_m;
+  out.deck.recycle();
+  out.boxes.clear();
+  out.decoys.clear();
   DeckScene& sc = out.deck;
   sc.background = prm.sea;
   const double xf = prm.deck_forward_sizes * S, xa = -prm.deck_aft_sizes * S, hw = prm.deck_half_width_sizes * S;
 
-  DeckLayer deck = layer("deck", prm.look.deck);
-  deck.add(DeckShape::polygon({Vec2(xa, -hw), Vec2(xf, -hw), Vec2(xf, hw), Vec2(xa, hw)}));
-  sc.layers.push_back(deck);
+  sc.add_layer("deck", prm.look.deck).add(DeckShape::polygon({Vec2(xa, -hw), Vec2(xf, -hw), Vec2(xf, hw), Vec2(xa, hw)}));
 
   // Grey regions: rectangles on the deck away from the heliport.
   for (int i = 0; i < prm.grey_regions; ++i) {
@@ -299,27 +313,25 @@ BuiltScene build_scene(const SceneParams& prm, const HelipadGeometry& g, Rng& rn
       const Rgb col{std::clamp(prm.look.deck.r + 30 + shade, 0.0, 255.0),
                     std::clamp(prm.look.deck.g + 30 + shade, 0.0, 255.0),
                     std::clamp(prm.look.deck.b + 30 + shade, 0.0, 255.0)};
-      DeckLayer l = layer("grey region", col);
-      l.add(DeckShape::rectangle(c, hx, hy));
-      sc.layers.push_back(l);
+      sc.add_layer("grey region", col).add(DeckShape::rectangle(c, hx, hy));
       break;
     }
   }
 
   if (prm.deck_edge_lines) {
     const double w = prm.line_width_sizes * S, in = w;  // inset from the edge by one width
-    DeckLayer l = layer("deck edge lines", prm.look.h);
+    DeckLayer& l = sc.add_layer("deck edge lines", prm.look.h);
     l.add(DeckShape::polygon({Vec2(xa + in, hw - in - w), Vec2(xf - in, hw - in - w), Vec2(xf - in, hw - in),
                               Vec2(xa + in, hw - in)}));
     l.add(DeckShape::polygon({Vec2(xa + in, -hw + in), Vec2(xf - in, -hw + in), Vec2(xf - in, -hw + in + w),
                               Vec2(xa + in, -hw + in + w)}));
     l.add(DeckShape::polygon({Vec2(xa + in, -hw + in + w), Vec2(xa + in + w, -hw + in + w),
                               Vec2(xa + in + w, hw - in - w), Vec2(xa + in, hw - in - w)}));
-    sc.layers.push_back(l);
   }
 
   // Decoys, placed without overlapping each other or the heliport.
-  std::vector<std::pair<Vec2, double>> placed;  // centre, radius
+  auto& placed = out.placed;  // centre, radius
+  placed.clear();
   if (prm.helipad) placed.emplace_back(Vec2::Zero(), 0.5 * std::sqrt(2.0) * S);
   for (int i = 0; i < prm.decoys; ++i) {
     const DecoyKind kind = prm.decoy_kinds[rng.below(prm.decoy_kinds.size())];
@@ -345,7 +357,7 @@ BuiltScene build_scene(const SceneParams& prm, const HelipadGeometry& g, Rng& rn
     HelipadLook look = prm.look;
     look.h = mix(look.h, look.pad, prm.wear);
     look.ring = mix(look.ring, look.pad, prm.wear);
-    add_helipad(sc, g, look);
+    add_helipad(sc, g, look, false);  // validated above (the faded colours lie between valid ones)
     sc.background = prm.sea;  // add_helipad sets the deck colour; the deck layer carries it here
   }
 
@@ -355,15 +367,15 @@ BuiltScene build_scene(const SceneParams& prm, const HelipadGeometry& g, Rng& rn
     const double r = prm.dirt_size_sizes * S * rng.uniform(0.5, 1.5);
     const Vec2 c(rng.uniform(-half + r, half - r), rng.uniform(-half + r, half - r));
     const Rgb dark{rng.uniform(40, 90), rng.uniform(38, 80), rng.uniform(30, 65)};
-    DeckLayer l = layer("dirt", mix(prm.look.pad, dark, rng.uniform(0.3, 1.0)));
+    DeckLayer& l = sc.add_layer("dirt", mix(prm.look.pad, dark, rng.uniform(0.3, 1.0)));
     l.add(blob(c, r, rng));
-    sc.layers.push_back(l);
   }
   for (int i = 0; i < prm.scratches; ++i) {
     const Vec2 c(rng.uniform(-0.35, 0.35) * S, rng.uniform(-0.35, 0.35) * S);
-    DeckLayer l = layer("scratch", mix(prm.look.pad, Rgb{35, 35, 35}, rng.uniform(0.4, 0.9)));
-    l.add(DeckShape::rectangle(c, rng.uniform(0.15, 0.4) * S, rng.uniform(0.004, 0.015) * S, rng.uniform(-kPi, kPi)));
-    sc.layers.push_back(l);
+    const Rgb col = mix(prm.look.pad, Rgb{35, 35, 35}, rng.uniform(0.4, 0.9));
+    // (one expression, as before: the compiler's argument order fixes which draw is which)
+    sc.add_layer("scratch", col)
+        .add(DeckShape::rectangle(c, rng.uniform(0.15, 0.4) * S, rng.uniform(0.004, 0.015) * S, rng.uniform(-kPi, kPi)));
   }
   // Hard shadows: the lit side of a straight edge crossing the heliport.
   for (int i = 0; i < prm.shadows; ++i) {
@@ -384,10 +396,9 @@ BuiltScene build_scene(const SceneParams& prm, const HelipadGeometry& g, Rng& rn
     clip_half_plane(poly, Vec2(0, 1), hw);
     clip_half_plane(poly, Vec2(0, -1), hw);
     if (poly.n < 3) continue;
-    DeckLayer l = layer("shadow", Rgb{});
+    DeckLayer& l = sc.add_layer("shadow", Rgb{});
     l.multiply = prm.shadow_factor;
-    l.add(DeckShape::polygon(std::vector<Vec2>(poly.v.begin(), poly.v.begin() + poly.n)));
-    sc.layers.push_back(l);
+    l.add(DeckShape::polygon(poly.v.data(), poly.n));
   }
 
   if (prm.hangar) {
@@ -397,14 +408,16 @@ BuiltScene build_scene(const SceneParams& prm, const HelipadGeometry& g, Rng& rn
     b.colour = prm.hangar_colour;
     out.boxes.push_back(b);
   }
-  return out;
 }
 
 void fill_polygon_C(const CameraModel& camera, const std::vector<Vec3>& poly, const Rgb& colour, cv::Mat* image,
                     cv::Mat* mask) {
   constexpr double kNear = 0.01;
   // Clip at z = kNear (Sutherland-Hodgman on one plane).
-  std::vector<Vec3> clipped;
+  thread_local std::vector<Vec3> clipped;  // scratch, reused (no allocation after the first frames)
+  thread_local std::vector<cv::Point> pts;
+  clipped.clear();
+  pts.clear();
   for (std::size_t i = 0; i < poly.size(); ++i) {
     const Vec3& a = poly[i];
     const Vec3& b = poly[(i + 1) % poly.size()];
@@ -415,7 +428,6 @@ void fill_polygon_C(const CameraModel& camera, const std::vector<Vec3>& poly, co
   if (clipped.size() < 3) return;
   constexpr int kShift = 4, kSub = 8;
   const double lim = 1e5;
-  std::vector<cv::Point> pts;
   for (std::size_t i = 0; i < clipped.size(); ++i) {
     const Vec3& a = clipped[i];
     const Vec3& b = clipped[(i + 1) % clipped.size()];
@@ -437,7 +449,9 @@ void draw_boxes(const CameraModel& camera, const Pose& T_C_D, const std::vector<
                 cv::Mat* mask) {
   const Vec3 cam_D = -(T_C_D.R.transpose() * T_C_D.t);
   const Vec3 sun_D = Vec3(0.3, 0.5, 1.0).normalized();  // direction the light travels
-  std::vector<const Box3*> order;
+  thread_local std::vector<const Box3*> order;  // scratch, reused
+  thread_local std::vector<Vec3> face;
+  order.clear();
   for (const auto& b : boxes) order.push_back(&b);
   std::sort(order.begin(), order.end(), [&](const Box3* a, const Box3* b) {
     return (0.5 * (a->min_D + a->max_D) - cam_D).norm() > (0.5 * (b->min_D + b->max_D) - cam_D).norm();
@@ -451,7 +465,7 @@ void draw_boxes(const CameraModel& camera, const Pose& T_C_D, const std::vector<
         const double plane = side == 0 ? lo[axis] : hi[axis];
         if (n.dot(cam_D) - n[axis] * plane <= 0.0) continue;  // facing away
         const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-        std::vector<Vec3> face;
+        face.clear();
         for (const auto& [cu, cv_] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
           Vec3 p;
           p[axis] = plane;

@@ -9,6 +9,7 @@
 // scenario file works for the 0.19 m bench pad and a 13 m frigate deck.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -63,6 +64,7 @@ struct SceneParams {
   double shadow_factor = 0.45;         ///< light inside a shadow, relative (0 black .. 1 none); acts on the linear exposure
   /// Throws InputError naming the parameter and value.
   void check() const;
+  bool operator==(const SceneParams&) const = default;
 };
 
 /// An axis-aligned box in the deck frame (a hangar, a superstructure), metres; z down, so a box
@@ -78,11 +80,17 @@ struct BuiltScene {
   DeckScene deck;
   std::vector<Box3> boxes;
   std::vector<std::string> decoys;  ///< kinds of the decoys placed
+  std::vector<std::pair<Vec2, double>> placed;  ///< scratch of build_scene (decoy centres and radii)
+  SceneParams checked_params;          ///< the parameters last validated into this object (checks
+  HelipadGeometry checked_geometry;    ///< build strings, so equal ones are not checked again)
+  bool checked = false;
 };
 
 /// Builds the scene for one image; random placements from `rng`. `geometry` is the helipad (also
 /// the unit S of sizes, when params.helipad is false).
 BuiltScene build_scene(const SceneParams& params, const HelipadGeometry& geometry, Rng& rng);
+/// The same into `out`, reusing its buffers: no allocation once `out` has held a scene as large.
+void build_scene(const SceneParams& params, const HelipadGeometry& geometry, Rng& rng, BuiltScene& out);
 
 /// Draws the boxes (visible faces, far to near, lit by a fixed sun) over `image_bgr` and marks their
 /// pixels in `occluder_mask` (CV_8UC1, 255 = hidden) if it is not null. Faces crossing the camera's
