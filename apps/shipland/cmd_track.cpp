@@ -552,6 +552,8 @@ nlohmann::json stats_json(const TrackStats& s, const TrackRunParams& p) {
   j["measurement_nees_note"] = "mean of e^T R^-1 e of the measurements vs truth (6 = stated covariance right)";
   j["nees_dof"] = 6;
   j["tracking_rows"] = s.n_est_tracking;
+  j["posterior_note"] = "posterior_at_detections: the filter right after fusing each detection, at the detection's "
+                        "own time (known latency_s later; the latency-free figure, vs the measurement_fused RMSE)";
   j["tracking_rows_note"] = "rows with a fused detection in the last 0.25 s and no gap > 0.5 s between fused detections "
                             "in the last 1 s (latency counted): bursts and the recovery just after them are left out";
   j["nees_note"] = "6-D pose NEES (x, y, z, roll, pitch, yaw) at every row after the start-up";
@@ -559,6 +561,7 @@ nlohmann::json stats_json(const TrackStats& s, const TrackRunParams& p) {
     j["rmse"][kDofNames[d]] = {{"measurement", s.rmse_meas[d]}, {"measurement_fused", s.rmse_meas_fused[d]},
                                {"estimate", s.rmse_est[d]}, {"estimate_at_fused_rows", s.rmse_est_fused[d]},
                                {"estimate_at_tracking_rows", s.rmse_est_tracking[d]},
+                               {"posterior_at_detections", s.rmse_post[d]},
                                {"unit", is_angle_dof(d) ? "rad" : "m"}};
   nlohmann::json pr;
   pr["horizons_s"] = p.horizons_s;
@@ -765,9 +768,10 @@ void print_human(const nlohmann::json& s, bool quiet) {
     const double k = ang ? kRadToDeg : 1000.0;
     const char* u = ang ? "deg" : "mm";
     say(false, fmt::format("  {:<5} RMSE measurement {:7.3f} {} (fused ones {:7.3f})  estimate {:7.3f} {} (at fused "
-                           "rows {:7.3f}, tracking rows {:7.3f})", d, k * r["measurement"].get<double>(), u,
+                           "rows {:7.3f}, tracking rows {:7.3f}; posterior at detections {:7.3f})", d, k * r["measurement"].get<double>(), u,
                            k * r["measurement_fused"].get<double>(), k * r["estimate"].get<double>(), u,
-                           k * r["estimate_at_fused_rows"].get<double>(), k * r["estimate_at_tracking_rows"].get<double>()));
+                           k * r["estimate_at_fused_rows"].get<double>(), k * r["estimate_at_tracking_rows"].get<double>(),
+                           k * r["posterior_at_detections"].get<double>()));
   }
   say(false, fmt::format("  NEES mean {:.2f} (6-D pose, expected 6), NIS mean {:.2f} (expected 6)",
                          s["nees_mean"].get<double>(), s["nis_mean"].get<double>()));

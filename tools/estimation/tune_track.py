@@ -119,9 +119,9 @@ def report(res, label):
     pp = [180 / math.pi * math.sqrt(sum(r["prediction_rmse"]["pitch"][h] ** 2 for r in res) / len(res))
           for h in range(4)]
     print("%s\n  estimate/measurement RMSE (x y z roll pitch yaw): all %s | fused rows %s | tracking rows %s | worst "
-          "seed (all) %s\n  NEES %.2f NIS %.2f rejected %d restarts %d | prediction z %s mm, pitch %s deg at 1/2/5/10 s"
+          "seed (all) %s | posterior at detections %s\n  NEES %.2f NIS %.2f rejected %d restarts %d | prediction z %s mm, pitch %s deg at 1/2/5/10 s"
           % (label, f(pooled(res, "estimate")), f(pooled(res, "estimate_at_fused_rows")),
-             f(pooled(res, "estimate_at_tracking_rows")), f(worst),
+             f(pooled(res, "estimate_at_tracking_rows")), f(worst), f(pooled(res, "posterior_at_detections")),
              sum(r["nees_mean"] for r in res) / len(res), sum(r["nis_mean"] for r in res) / len(res),
              sum(r["counts"]["rejected_outlier"] for r in res), sum(r["counts"]["reinitialized"] for r in res),
              " / ".join("%.1f" % v for v in pz), " / ".join("%.2f" % v for v in pp)), flush=True)

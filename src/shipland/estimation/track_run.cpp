@@ -224,6 +224,10 @@ TrackRun run_track(const std::vector<TrackInput>& inputs, const TrackRunParams& 
     row.meas = wm.z;
     row.meas_cov = wm.R;
     row.update = tracker.update(DeckMeasurement{in.t, wm.z, row.meas_cov});
+    if (row.update.accepted && tracker.initialized() && tracker.time() == in.t) {
+      row.has_post = true;
+      row.post = tracker.estimate_at(in.t).mean;
+    }
   };
 
   std::size_t next = 0;
@@ -273,7 +277,7 @@ TrackStats track_stats(const std::vector<TrackInput>& inputs, const TrackRun& ru
   s.pred_n.assign(H, 0);
   std::array<double, kDofs> se_meas{}, se_est{}, se_fused{};
   std::size_t n_fused_truth = 0, n_est_fused = 0;
-  std::array<double, kDofs> se_est_fused{}, se_est_tracking{};
+  std::array<double, kDofs> se_est_fused{}, se_est_tracking{}, se_post{};
   // Times of fused detections (in arrival order), for the "tracking rows" figure.
   std::vector<double> fused_t;
   double max_gap_window_s = 1.0, max_gap_s = 0.5, fresh_s = 0.25;
@@ -330,6 +334,11 @@ TrackStats track_stats(const std::vector<TrackInput>& inputs, const TrackRun& ru
         }
       }
     }
+    if (row.has_post && row.t - t0 >= skip_s) {
+      const Vec6 e = pose_error(row.post, in.truth);
+      for (int j = 0; j < kDofs; ++j) se_post[j] += e[j] * e[j];
+      ++s.n_post;
+    }
     if (!row.has_est || row.t - t0 < skip_s) continue;
     const Vec6 e = pose_error(row.est.mean, in.truth);
     for (int j = 0; j < kDofs; ++j) se_est[j] += e[j] * e[j];
@@ -383,6 +392,7 @@ TrackStats track_stats(const std::vector<TrackInput>& inputs, const TrackRun& ru
     s.rmse_est[j] = s.n_est ? std::sqrt(se_est[j] / s.n_est) : kNan;
     s.rmse_est_fused[j] = n_est_fused ? std::sqrt(se_est_fused[j] / n_est_fused) : kNan;
     s.rmse_est_tracking[j] = s.n_est_tracking ? std::sqrt(se_est_tracking[j] / s.n_est_tracking) : kNan;
+    s.rmse_post[j] = s.n_post ? std::sqrt(se_post[j] / s.n_post) : kNan;
   }
   s.nees_mean = nees_n ? nees_sum / nees_n : kNan;
   s.nis_mean = nis_n ? nis_sum / nis_n : kNan;

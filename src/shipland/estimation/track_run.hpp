@@ -75,6 +75,10 @@ struct TrackRow {
   Mat6 meas_cov = Mat6::Zero();   ///< its propagated covariance R
   UpdateResult update;            ///< what the filter did with this row's detection
   bool yaw_flipped = false;       ///< the detection was turned by pi (H symmetry)
+  /// The filter's posterior at this row's detection time right after fusing it (available only
+  /// latency_s later: not the real-time estimate, the latency-free figure), when fused.
+  bool has_post = false;
+  Vec6 post = Vec6::Zero();
   bool has_est = false;
   PoseEstimate est;               ///< real-time estimate at t
   std::vector<PoseEstimate> pred; ///< predictions made at t for t + horizons_s[j]
@@ -102,6 +106,9 @@ struct TrackStats {
   /// without detection are left out; what the filter does between detections, not across bursts).
   std::array<double, kDofs> rmse_est_tracking{};
   std::size_t n_est_tracking = 0;
+  /// The posterior at the fused detections' own times (TrackRow::post), after `skip_s`.
+  std::array<double, kDofs> rmse_post{};
+  std::size_t n_post = 0;
   std::size_t n_meas = 0, n_est = 0;
   double nees_mean = 0.0;   ///< 6-D pose NEES at the rows, mean (chi^2_6 expected 6)
   double nis_mean = 0.0;    ///< NIS of the fused updates, mean (chi^2_6 expected 6)
