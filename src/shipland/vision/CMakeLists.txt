@@ -1,9 +1,9 @@
 shipland_add_library(vision
-  SOURCES params.cpp shape.cpp classifier.cpp reconstruction.cpp image_ops.cpp zone_marks.cpp classify.cpp detector_pose.cpp detector.cpp
+  SOURCES params.cpp shape.cpp classifier.cpp reconstruction.cpp image_ops.cpp zone_marks.cpp classify.cpp detector_pose.cpp detector.cpp robust.cpp
   DEPS shipland::core nlohmann_json::nlohmann_json fmt::fmt opencv_core opencv_imgproc opencv_calib3d)
 shipland_add_test(vision_test
   SOURCES shape_test.cpp classifier_test.cpp reconstruction_test.cpp
   DEPS shipland::vision)
 shipland_add_test(vision_detector_test
-  SOURCES detector_test.cpp
+  SOURCES detector_test.cpp robust_test.cpp
   DEPS shipland::vision shipland::render)

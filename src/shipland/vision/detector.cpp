@@ -67,7 +67,7 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
     debug.decimation = dec;
   }
   furthest = std::max(furthest, -1);
-  if (n_blobs == 0) return false;
+  if (n_blobs == 0) return robust_attempt(bgr, n_zones, det);  // robust.cpp
   t0 = Clock::now();
   classify_blobs(det);  // step 4, levels 1-5
   // Levels 6-7 per H candidate (best MLP score first), then step 5 for the first that holds.
@@ -91,7 +91,7 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
     save_blob_debug(hc, ring_blob);
     return true;
   }
-  return false;
+  return robust_attempt(bgr, n_zones, det);  // the paper's marks gave nothing: robust.cpp
 }
 
 void Detector::Impl::save_blob_debug(const HCandidate& hc, int ring_blob) {

@@ -47,6 +47,7 @@ struct StageTimes {
   double marks_ms = 0;        ///< step 3
   double classify_ms = 0;     ///< step 4
   double pose_ms = 0;         ///< step 5 (refinement, pose, model check)
+  double fallback_ms = 0;     ///< the robust passes (bar-test marks + steps 4-5 again), included above in no step
   double total_ms = 0;
 };
 
@@ -69,6 +70,8 @@ struct Detection {
   double h_size_px = 0.0;              ///< the H's diagonal in the image (range indicator)
   bool tracked = false;                ///< found by the tracking-mode ROI search
   int decimation = 1;                  ///< working-image decimation that found it
+  bool ring_fallback = false;          ///< its pose started from the ring's ellipse (robust pass), not the H's signature
+  bool bar_marks = false;              ///< found by the robust bar-test marks pass (not the paper's threshold)
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };
@@ -81,6 +84,7 @@ struct DebugImages {
   cv::Mat ring_blob;
   cv::Mat h_blob;
   cv::Mat zone;
+  std::array<cv::Mat, 3> bar_marks;  ///< the robust pass's marks, one per band of bar widths (when it ran)
   int decimation = 1;
   /// The selected H's signature extrema, full-resolution pixels (figure 19's purple minima); kept
   /// on every detection, the images only with set_keep_debug(true).

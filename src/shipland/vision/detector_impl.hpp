@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <numbers>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -144,7 +145,7 @@ struct Detector::Impl {
   std::array<Vec2, 4> outer_corners(const HCandidate& hc) const;
   int refine_h_corners(const cv::Mat& bgr, const Mat3& Hu, double stroke_px, std::array<Vec2, 12>& corners_und, std::array<bool, 12>& valid);
   int collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, double ring_width_px);
-  bool model_check(const cv::Mat& bgr, const Pose& T, bool ring_found);
+  bool model_check(const cv::Mat& bgr, const Pose& T, bool ring_found, double corner_rms_px);
   Pose choose_yaw_branch(const Pose& T) const;
   int reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool ring_found, Detection& det);
 
@@ -153,6 +154,18 @@ struct Detector::Impl {
   void save_blob_debug(const HCandidate& hc, int ring_blob);
   int coarsest_decimation(int width) const;
   Detection detect(const cv::Mat& bgr);
+
+  // --- Robustness (vrobust, robust.cpp): the bar-test marks pass and the local model check ---
+  bool bar_pass = false;  // step 3 uses the bar test instead of the per-zone threshold
+  int bar_band = 0;       // which band of bar widths (robust.cpp kBarBands)
+  cv::Mat bar_bits;       // per working pixel: the bar widths at which it passes (bit set)
+  std::vector<int> ring_order, ring_members;
+  std::vector<cv::Point> ring_pts;
+  bool ring_fallback(const cv::Mat& bgr, Detection& det);
+  void compute_bar_bits();
+  void threshold_marks_bar();
+  bool robust_attempt(const cv::Mat& bgr, int n_zones, Detection& det);
+  bool model_check_local(const cv::Mat& bgr, const Pose& T, bool ring_found);
 };
 
 }  // namespace shipland::vision

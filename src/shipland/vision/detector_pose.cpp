@@ -127,7 +127,8 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
 
 // 5d. Model check: the whole helipad where the pose puts it. Samples on the H, on the ring and
 // on the ground between and around them must look like marks and ground respectively.
-bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_found) {
+bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_found, double corner_rms_px) {
+  if (params.local_model_check) return corner_rms_px <= params.verify_max_rms_px && model_check_local(bgr, T, ring_found);  // robust.cpp
   const auto& g = params.helipad;
   const double S = g.size_m;
   const bool dark = params.polarity == Polarity::kDarkMarks;
@@ -301,7 +302,7 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     if (det.reprojection_rms_px > params.max_reprojection_rms_px) return kLevelPose;
   }
   // 5d. The model check, against false positives (beyond the paper: not in its pipeline).
-  if (params.pose_method == PoseMethod::kRefined && !model_check(bgr, T, ring_found)) return kLevelModelCheck;
+  if (params.pose_method == PoseMethod::kRefined && !model_check(bgr, T, ring_found, det.reprojection_rms_px)) return kLevelModelCheck;
   // The 180-degree branch, then the outputs in the chosen frame.
   const Pose chosen = choose_yaw_branch(T);
   const bool turned = !chosen.R.isApprox(T.R, 1e-12);

@@ -73,6 +73,16 @@ void DetectorParams::check() const {
           max_reprojection_rms_px, "> 0 pixels");
   require(std::isfinite(pixel_sigma_floor_px) && pixel_sigma_floor_px > 0 && pixel_sigma_floor_px < 10,
           "pixel_sigma_floor_px", pixel_sigma_floor_px, "in (0, 10) pixels");
+  // Robustness block (vrobust).
+  require(std::isfinite(bar_mark_ratio) && bar_mark_ratio >= 0 && bar_mark_ratio <= 4, "bar_mark_ratio",
+          bar_mark_ratio, "0..4");
+  fraction(bar_mark_min_contrast, "bar_mark_min_contrast");
+  require(std::isfinite(verify_local_ratio) && verify_local_ratio >= 0 && verify_local_ratio <= 4,
+          "verify_local_ratio", verify_local_ratio, "0..4");
+  fraction(verify_local_h_fraction, "verify_local_h_fraction");
+  fraction(verify_local_ring_fraction, "verify_local_ring_fraction");
+  fraction(verify_local_ring_fraction_h_only, "verify_local_ring_fraction_h_only");
+  require(std::isfinite(verify_max_rms_px) && verify_max_rms_px > 0, "verify_max_rms_px", verify_max_rms_px, "> 0 pixels");
   require(std::isfinite(track_margin_frac) && track_margin_frac >= 0 && track_margin_frac <= 5, "track_margin_frac",
           track_margin_frac, "0..5");
 }

@@ -88,6 +88,38 @@ struct DetectorParams {
   /// tracking mode the one nearer the previous yaw.
   bool prefer_deck_x_up = true;
 
+  // --- Robustness (vrobust): a second marks pass and a local model check ---
+  /// When the per-zone threshold of step 3 yields no helipad in an attempt, step 3 is run again with
+  /// a bar test instead of a threshold: a zone pixel is a mark if, along one of 4 directions
+  /// (0, 45, 90, 135 deg), the pixels at +-w on both sides are darker than it, for one of the
+  /// widths w of a geometric series (2 .. 19 working px). Marks are thin (stroke 0.075 S, ring
+  /// 0.06 S), the ground on both sides of them is wider, so the test needs no global level and
+  /// survives straight shadow edges and illumination changes (a shadow edge has ground darker on
+  /// one side only). Large bright areas (a white occluder) are not thin and are not marks.
+  bool bar_marks_fallback = true;
+  /// Bar test: mark - max(side) must exceed bar_mark_ratio x max(side) (relative contrast, so
+  /// the test holds from 0.3x to 2x illumination and in shadows) ...
+  double bar_mark_ratio = 0.25;
+  /// ... and at least this absolute contrast, fraction of full scale.
+  double bar_mark_min_contrast = 0.03;
+  /// Model check 5d, local form: each mark sample (H bars, crossbar, ring) is compared with the
+  /// ground samples just beside it across its stroke (one stroke away from its centre line), not
+  /// with one level for the whole pad: a sample supports the helipad if it exceeds every ground
+  /// partner by max(min_verify_contrast, verify_local_ratio x partner). false = the original
+  /// global form (one threshold between the median mark and ground levels).
+  bool local_model_check = true;
+  /// In the robust pass, when no H passes the tree: the ring's ellipse (whole or in arcs) and a
+  /// yaw search over the H's local evidence give the first pose, then step 5 as usual.
+  bool ring_fallback = true;
+  double verify_local_ratio = 0.15;
+  double verify_local_h_fraction = 0.75;     ///< fraction of the H's samples that must support it
+  double verify_local_ring_fraction = 0.6;   ///< of the ring's visible samples (ring blob found)
+  double verify_local_ring_fraction_h_only = 0.6;  ///< ... when no ring blob was found
+  /// With the local check, a pose whose H-corner RMS is above this is rejected too: shadow and dirt
+  /// edges near the H corrupt a few corner fits; measured (tools/vision/robust_eval, 900 frames of
+  /// shadows, dirt, occlusion) the wrong poses had 0.9-1.3 px, the correct ones mostly < 0.8 px.
+  double verify_max_rms_px = 0.8;
+
   // --- Tracking mode ---
   bool tracking = false;                ///< search around the previous detection first
   double track_margin_frac = 0.3;       ///< ROI = previous square's box grown by this x its size

@@ -103,17 +103,21 @@ int Detector::Impl::extract_marks(int n_zones) {
       ++zone_hist[l[x]][g[x]];
     }
   }
-  zone_threshold[0] = 256;  // outside every zone: never a mark
-  for (int z = 1; z <= n_zones; ++z) {
-    zone_threshold[static_cast<std::size_t>(z)] = marks_threshold(
-        zone_hist[static_cast<std::size_t>(z)].data(), static_cast<int>(std::lround(params.min_mark_contrast * 255.0)));
-  }
-  marks.create(gray_open.size(), CV_8UC1);
-  for (int y = 0; y < gray_open.rows; ++y) {
-    const uchar* g = gray_open.ptr<uchar>(y);
-    const uchar* l = zone_labels.ptr<uchar>(y);
-    uchar* m = marks.ptr<uchar>(y);
-    for (int x = 0; x < gray_open.cols; ++x) m[x] = g[x] > zone_threshold[l[x]] ? 255 : 0;
+  if (bar_pass) {
+    threshold_marks_bar();  // the robust pass (robust.cpp): a bar test instead of a threshold
+  } else {
+    zone_threshold[0] = 256;  // outside every zone: never a mark
+    for (int z = 1; z <= n_zones; ++z) {
+      zone_threshold[static_cast<std::size_t>(z)] = marks_threshold(
+          zone_hist[static_cast<std::size_t>(z)].data(), static_cast<int>(std::lround(params.min_mark_contrast * 255.0)));
+    }
+    marks.create(gray_open.size(), CV_8UC1);
+    for (int y = 0; y < gray_open.rows; ++y) {
+      const uchar* g = gray_open.ptr<uchar>(y);
+      const uchar* l = zone_labels.ptr<uchar>(y);
+      uchar* m = marks.ptr<uchar>(y);
+      for (int x = 0; x < gray_open.cols; ++x) m[x] = g[x] > zone_threshold[l[x]] ? 255 : 0;
+    }
   }
   const int raw_mark_pixels = cv::countNonZero(marks);
   if (params.marks_median_kernel_px > 1) {

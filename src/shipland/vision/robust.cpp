@@ -1,0 +1,361 @@
+// Robustness beyond the paper (docs/vision.md "Robustness"): a second marks pass of step 3 by a
+// bar test, run only when the paper's per-zone threshold gave no helipad in an attempt, and the
+// local form of the model check 5d. Both use the redundancy of thin marks on a wider ground: a
+// mark is brighter than the ground on BOTH sides of its stroke, whatever the illumination level,
+// while a straight shadow edge has darker ground on one side only.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "shipland/vision/detector_impl.hpp"
+
+namespace shipland::vision {
+
+using namespace detail;
+
+namespace {
+
+// Half-widths of the bar test, working pixels: a geometric series (ratio ~1.45). A stroke of width
+// W passes at the w with W < w < W + the ground beside it (the ring's outer gap is ~1 stroke, the
+// H's notch 2 strokes), so each stroke from ~1.5 to ~17 px has a passing w.
+constexpr int kBarWidths[] = {2, 3, 4, 6, 9, 13, 19};
+constexpr int kNumBarWidths = 7;
+// The widths are tried in bands (bit masks over kBarWidths), each its own pass of steps 3-5: a w
+// much larger than the stroke also finds the pad's corners against a darker deck (thin wedges at
+// that scale), which merge with the ring; within one band the scales stay within ~2x.
+constexpr std::array<unsigned, 3> kBarBands = {0b0000111u, 0b0011100u, 0b1110000u};
+
+}  // namespace
+
+// Step 3, bar form: for each zone pixel, the bit set of the widths w of kBarWidths at which it
+// exceeds both pixels at +-w along one of 4 directions (0, 45, 90, 135 deg) by
+// max(bar_mark_min_contrast, bar_mark_ratio x the brighter of the two). Writes bar_bits.
+void Detector::Impl::compute_bar_bits() {
+  const int rows = gray_open.rows, cols = gray_open.cols;
+  bar_bits.create(gray_open.size(), CV_8UC1);
+  bar_bits.setTo(0);
+  // v >= (1 + ratio) s + c, in 1/64 units (integers, so the inner loop vectorises).
+  const int k64 = static_cast<int>(std::lround(64.0 * (1.0 + params.bar_mark_ratio)));
+  const int c64 = static_cast<int>(std::lround(64.0 * params.bar_mark_min_contrast * 255.0));
+  for (int wi = 0; wi < kNumBarWidths; ++wi) {
+    const int w = kBarWidths[wi];
+    const uchar bit = static_cast<uchar>(1u << wi);
+    const int wd = std::max(1, static_cast<int>(std::lround(w / std::numbers::sqrt2)));
+    // Directions 0, 90, 45 and 135 degrees: offsets (dx, dy) of the two side samples p -+ d.
+    const int dxs[4] = {w, 0, wd, wd};
+    const int dys[4] = {0, w, wd, -wd};
+    for (int k = 0; k < 4; ++k) {
+      const int dx = dxs[k], dy = dys[k];
+      const int ax = std::abs(dx), ay = std::abs(dy);
+      if (2 * ax + 1 > cols || 2 * ay + 1 > rows) continue;
+      for (int y = ay; y < rows - ay; ++y) {
+        const uchar* g = gray_open.ptr<uchar>(y);
+        const uchar* ga = gray_open.ptr<uchar>(y - dy) - dx;
+        const uchar* gb = gray_open.ptr<uchar>(y + dy) + dx;
+        uchar* m = bar_bits.ptr<uchar>(y);
+        for (int x = ax; x < cols - ax; ++x) {
+          const int s = std::max<int>(ga[x], gb[x]);
+          m[x] |= (64 * static_cast<int>(g[x]) >= k64 * s + c64) ? bit : 0;
+        }
+      }
+    }
+  }
+  for (int y = 0; y < rows; ++y) {
+    const uchar* l = zone_labels.ptr<uchar>(y);
+    uchar* m = bar_bits.ptr<uchar>(y);
+    for (int x = 0; x < cols; ++x) m[x] = l[x] ? m[x] : 0;
+  }
+}
+
+// The marks of the current band: pixels whose bar bits meet the band's widths.
+void Detector::Impl::threshold_marks_bar() {
+  marks.create(bar_bits.size(), CV_8UC1);
+  const uchar band = static_cast<uchar>(kBarBands[static_cast<std::size_t>(bar_band)]);
+  for (int y = 0; y < bar_bits.rows; ++y) {
+    const uchar* b = bar_bits.ptr<uchar>(y);
+    uchar* m = marks.ptr<uchar>(y);
+    for (int x = 0; x < bar_bits.cols; ++x) m[x] = (b[x] & band) ? 255 : 0;
+  }
+}
+
+// The fallback of an attempt whose paper-threshold marks gave no helipad: step 3 again with the
+// bar test, band by band, each followed by steps 4 and 5 as usual (same tree, same pose, same
+// model check) and, if no H passes, by the ring fallback. It does not ask for finer decimations
+// by itself (the paper's pass decides that).
+bool Detector::Impl::robust_attempt(const cv::Mat& bgr, int n_zones, Detection& det) {
+  if (!params.bar_marks_fallback || bar_pass || n_zones <= 0) return false;
+  // At most once per whole-frame search (and once in the tracking region): at half the coarsest
+  // decimation (320 px wide for 640 x 480: strokes of >= 2 px at 8 sizes) when the paper's pass
+  // goes there, else at the coarsest when its search ends there. Frames without a helipad so
+  // pay one robust pass, not one per level.
+  const bool whole_frame = roi.x == 0 && roi.y == 0 && roi.width > bgr.cols - 4 && roi.height > bgr.rows - 4;
+  if (whole_frame) {
+    const int coarsest = coarsest_decimation(bgr.cols);
+    const int second = std::max(1, coarsest / 2);
+    const bool here = decimation == second || (decimation == coarsest && !finer_may_help);
+    if (!here) return false;
+  }
+  const auto t0 = Clock::now();
+  const bool finer_before = finer_may_help;
+  bar_pass = true;
+  bool found = false;
+  compute_bar_bits();
+  if (keep_debug)
+    for (auto& m : debug.bar_marks) m.release();
+  for (bar_band = 0; bar_band < static_cast<int>(kBarBands.size()) && !found; ++bar_band) {
+    const int n_blobs = extract_marks(n_zones);
+    if (keep_debug) marks.copyTo(debug.bar_marks[static_cast<std::size_t>(bar_band)]);
+    if (n_blobs == 0) continue;
+    classify_blobs(det);
+    std::sort(h_cands.begin(), h_cands.end(), [](const HCandidate& a, const HCandidate& b) { return a.p_h > b.p_h; });
+    for (const HCandidate& hc : h_cands) {
+      const int ring_blob = pair_with_ring(hc, det);
+      if (ring_blob < 0 && !params.allow_h_without_ring) continue;
+      reach(kLevelPose);
+      const int status = reconstruct(bgr, hc, ring_blob >= 0, det);
+      if (status != kLevelCount) {
+        reach(status);
+        ++det.rejections[static_cast<std::size_t>(status)];
+        continue;
+      }
+      save_blob_debug(hc, ring_blob);
+      found = true;
+      break;
+    }
+    if (!found && params.ring_fallback) found = ring_fallback(bgr, det);
+  }
+  bar_pass = false;
+  finer_may_help = finer_before;
+  det.bar_marks = found;
+  det.times.fallback_ms += ms_since(t0);
+  return found;
+}
+
+// The H's and the ring's local evidence (5d, local form, and the ring fallback's yaw search):
+// samples on the bars, the crossbar and the ring, each with its ground partners one stroke from
+// its centre line across the stroke (outside the bar, in the notch between the bars, fore and
+// aft of the crossbar, inside and outside the ring). `sample(x, y)` gives the intensity at deck
+// coordinates (metres; < 0 if not seen); a sample counts as support if it exceeds every partner
+// by max(c_min, ratio x partner). Samples or partners not seen are not counted.
+namespace {
+
+struct LocalEvidence {
+  int h_n = 0, h_ok = 0, r_n = 0, r_ok = 0;
+};
+
+template <class Sample>
+LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double ratio, bool with_ring, Sample&& sample) {
+  LocalEvidence e;
+  const double S = g.size_m;
+  const auto beats = [&](double mark, double ground) { return mark - ground >= std::max(c_min, ratio * ground); };
+  const double st = g.h_stroke_frac * S;
+  const double yb = 0.5 * g.h_width_frac * S - 0.5 * st;  // bar centre lines, y = +-yb
+  const double xb = 0.5 * g.h_height_frac * S;            // bar half length
+  const double xc = 0.5 * g.h_crossbar_frac * S;          // crossbar half thickness
+  // The two bars: 9 samples each; outer partner always, inner (notch) partner off the crossbar.
+  for (int i = 0; i < 9; ++i) {
+    const double x = (-0.85 + 0.2125 * i) * xb;
+    for (const double side : {1.0, -1.0}) {
+      const double m = sample(x, side * yb);
+      const double go = sample(x, side * (yb + st));
+      if (m < 0 || go < 0) continue;
+      bool ok = beats(m, go);
+      if (std::abs(x) > xc + st) {
+        const double gi = sample(x, side * (yb - st));
+        if (gi < 0) continue;
+        ok = ok && beats(m, gi);
+      }
+      ++e.h_n;
+      e.h_ok += ok;
+    }
+  }
+  // The crossbar: 3 samples, partners fore and aft in the notch.
+  for (const double f : {-0.5, 0.0, 0.5}) {
+    const double y = f * (yb - 0.5 * st);
+    const double m = sample(0.0, y), ga = sample(xc + 0.5 * st, y), gf = sample(-xc - 0.5 * st, y);
+    if (m < 0 || ga < 0 || gf < 0) continue;
+    ++e.h_n;
+    e.h_ok += beats(m, ga) && beats(m, gf);
+  }
+  if (!with_ring) return e;
+  // The ring: 32 samples on its centre circle, partners inside and outside it.
+  const double r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * S;
+  const double half_w = 0.5 * (g.ring_outer_frac - g.ring_inner_frac) * S;
+  const double off = half_w + std::min(0.5 * st, 0.5 * (0.5 - g.ring_outer_frac) * S);
+  for (int j = 0; j < 32; ++j) {
+    const double phi = 2.0 * std::numbers::pi * (j + 0.25) / 32;
+    const double c = std::cos(phi), s = std::sin(phi);
+    const double m = sample(r_mid * c, r_mid * s);
+    const double gi = sample((r_mid - off) * c, (r_mid - off) * s);
+    const double go = sample((r_mid + off) * c, (r_mid + off) * s);
+    if (m < 0 || gi < 0 || go < 0) continue;
+    ++e.r_n;
+    e.r_ok += beats(m, gi) && beats(m, go);
+  }
+  return e;
+}
+
+// Bilinear value of an 8-bit single-channel image; < 0 outside.
+double sample_gray(const cv::Mat& img, double x, double y) {
+  if (!(x >= 0.0 && y >= 0.0 && x <= img.cols - 1.001 && y <= img.rows - 1.001)) return -1.0;
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const double ax = x - x0, ay = y - y0;
+  const uchar* r0 = img.ptr<uchar>(y0);
+  const uchar* r1 = img.ptr<uchar>(y0 + 1);
+  return (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
+}
+
+}  // namespace
+
+// 5d, local form: the pose puts the helipad in the image; the H and the ring must each be
+// supported by their fractions of local samples. A shadow edge between a sample and its partner
+// costs that sample only, not the whole check.
+bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool ring_found) {
+  const bool dark = params.polarity == Polarity::kDarkMarks;
+  const LocalEvidence e = local_evidence(params.helipad, params.min_verify_contrast * 255.0, params.verify_local_ratio, true,
+                                         [&](double x, double y) {
+                                           Vec2 uv;
+                                           if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
+                                           return sample_intensity(bgr, uv, dark);
+                                         });
+  if (e.h_n < 10 || e.r_n < (ring_found ? 8 : 12)) return false;
+  const double need_ring = ring_found ? params.verify_local_ring_fraction : params.verify_local_ring_fraction_h_only;
+  return e.h_ok >= params.verify_local_h_fraction * e.h_n && e.r_ok >= need_ring * e.r_n;
+}
+
+// The ring fallback, on the blobs of the current marks pass: the ring's image (an ellipse, whole
+// or in arcs cut by shadows, dirt or an occluder) is found by fitting ellipses to the largest
+// blobs alone and in pairs and keeping the one most blob area lies on; it gives the deck ->
+// image map up to the rotation about the deck normal (an affine approximation: the circle of
+// radius r_mid -> the ellipse); that yaw is searched by the H's local evidence; the four outer H
+// corners it predicts start the usual step 5 (12 sub-pixel corners, IPPE + LM, model check).
+bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
+  const auto& g = params.helipad;
+  ring_order.clear();
+  for (int i = 0; i < static_cast<int>(blobs.size()); ++i)
+    if (blobs[static_cast<std::size_t>(i)].hole != -2) ring_order.push_back(i);
+  std::sort(ring_order.begin(), ring_order.end(), [&](int a, int b) {
+    return blobs[static_cast<std::size_t>(a)].area_px > blobs[static_cast<std::size_t>(b)].area_px;
+  });
+  if (ring_order.size() > 6) ring_order.resize(6);
+  const int n = static_cast<int>(ring_order.size());
+  if (n == 0) return false;
+  // Normalised distance of a point to an ellipse (pixels, approximately).
+  const auto ellipse_dist = [](const cv::RotatedRect& e, const cv::Point& p) {
+    const double th = static_cast<double>(e.angle) * std::numbers::pi / 180.0, c = std::cos(th), s = std::sin(th);
+    const double dx = p.x - static_cast<double>(e.center.x), dy = p.y - static_cast<double>(e.center.y);
+    const double w = static_cast<double>(e.size.width), h = static_cast<double>(e.size.height);
+    const double u = (c * dx + s * dy) / (0.5 * w), v = (-s * dx + c * dy) / (0.5 * h);
+    return std::abs(std::sqrt(u * u + v * v) - 1.0) * 0.25 * (w + h);
+  };
+  const auto mean_axis = [](const cv::RotatedRect& e) {
+    return 0.25 * (static_cast<double>(e.size.width) + static_cast<double>(e.size.height));
+  };
+  // Area of the blobs lying on an ellipse (>= 70% of their contour points within tol).
+  const auto support = [&](const cv::RotatedRect& e, std::vector<int>* members) {
+    const double tol = std::max(1.5, 0.12 * mean_axis(e));
+    double area = 0;
+    for (int i = 0; i < static_cast<int>(blobs.size()); ++i) {
+      const Blob& b = blobs[static_cast<std::size_t>(i)];
+      const auto& ct = contours[static_cast<std::size_t>(b.contour)];
+      int near = 0;
+      for (const cv::Point& p : ct) near += ellipse_dist(e, p) <= tol;
+      if (near >= 0.7 * static_cast<double>(ct.size())) {
+        area += b.area_px;
+        if (members) members->push_back(i);
+      }
+    }
+    return area;
+  };
+  const auto fit = [&](const std::vector<int>& members, cv::RotatedRect& e) {
+    ring_pts.clear();
+    for (int i : members) {
+      const auto& ct = contours[static_cast<std::size_t>(blobs[static_cast<std::size_t>(i)].contour)];
+      ring_pts.insert(ring_pts.end(), ct.begin(), ct.end());
+    }
+    if (ring_pts.size() < 6) return false;
+    e = cv::fitEllipse(ring_pts);
+    const double a = 0.5 * static_cast<double>(std::max(e.size.width, e.size.height));
+    const double b = 0.5 * static_cast<double>(std::min(e.size.width, e.size.height));
+    return std::isfinite(a) && std::isfinite(b) && b >= 4.0 && b >= 0.3 * a && a < 2.0 * (gray_open.cols + gray_open.rows);
+  };
+  cv::RotatedRect best_e;
+  double best_area = 0;
+  std::vector<int>& members = ring_members;
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) {
+      members.clear();
+      members.push_back(ring_order[static_cast<std::size_t>(i)]);
+      if (j != i) members.push_back(ring_order[static_cast<std::size_t>(j)]);
+      cv::RotatedRect e;
+      if (!fit(members, e)) continue;
+      const double area = support(e, nullptr);
+      if (area > best_area) {
+        best_area = area;
+        best_e = e;
+      }
+    }
+  if (best_area <= 0) return false;
+  // Refit on every blob that lies on it, and check the area against the annulus' image.
+  members.clear();
+  support(best_e, &members);
+  cv::RotatedRect e;
+  if (!fit(members, e)) return false;
+  members.clear();
+  const double on_ring = support(e, &members);
+  const double r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac);
+  const double ea = 0.5 * static_cast<double>(e.size.width), eb = 0.5 * static_cast<double>(e.size.height);
+  const double annulus = std::numbers::pi * ea * eb *
+                         (g.ring_outer_frac * g.ring_outer_frac - g.ring_inner_frac * g.ring_inner_frac) / (r_mid * r_mid);
+  if (on_ring < 0.35 * annulus || on_ring > 1.3 * annulus) return false;
+  // The yaw: deck (metres) -> working px, x = c + R(theta) diag(a, b) R(phi) p / r_mid_m.
+  const double th = static_cast<double>(e.angle) * std::numbers::pi / 180.0;
+  const double r_mid_m = r_mid * g.size_m;
+  Eigen::Matrix2d Rth;
+  Rth << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
+  const Eigen::Matrix2d D = Eigen::Vector2d(ea / r_mid_m, eb / r_mid_m).asDiagonal();
+  const Vec2 c(static_cast<double>(e.center.x), static_cast<double>(e.center.y));
+  int best_ok = -1, best_n = 0;
+  Eigen::Matrix2d best_A = Eigen::Matrix2d::Identity();
+  for (int k = 0; k < 90; ++k) {
+    const double phi = std::numbers::pi * k / 90.0;
+    Eigen::Matrix2d Rphi;
+    Rphi << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
+    const Eigen::Matrix2d A = Rth * D * Rphi;
+    const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
+                                            [&](double x, double y) {
+                                              const Vec2 q = c + A * Vec2(x, y);
+                                              return sample_gray(gray_open, q.x(), q.y());
+                                            });
+    if (ev.h_n >= 10 && ev.h_ok > best_ok) {
+      best_ok = ev.h_ok;
+      best_n = ev.h_n;
+      best_A = A;
+    }
+  }
+  if (best_ok < 0 || best_ok < 0.5 * best_n) return false;
+  // The four outer H corners it predicts start step 5.
+  HCandidate hc;
+  hc.blob = members.empty() ? ring_order[0] : members[0];
+  hc.p_h = 0;
+  hc.bars_first = true;
+  const auto deck = g.h_corners_D();
+  for (int k = 0; k < 4; ++k) {
+    const Vec3& p = deck[static_cast<std::size_t>(HelipadGeometry::kHOuterCornerIndices[static_cast<std::size_t>(k)])];
+    const Vec2 q = c + best_A * p.head<2>();
+    hc.maxima[static_cast<std::size_t>(k)] = cv::Point2f(static_cast<float>(q.x()), static_cast<float>(q.y()));
+    hc.minima[static_cast<std::size_t>(k)] = hc.maxima[static_cast<std::size_t>(k)];
+  }
+  hc.diag_px = 0.5 * (cv::norm(hc.maxima[0] - hc.maxima[2]) + cv::norm(hc.maxima[1] - hc.maxima[3]));
+  reach(kLevelPose);
+  const int status = reconstruct(bgr, hc, true, det);
+  if (status != kLevelCount) {
+    reach(status);
+    ++det.rejections[static_cast<std::size_t>(status)];
+    return false;
+  }
+  det.ring_fallback = true;
+  return true;
+}
+
+}  // namespace shipland::vision

@@ -1,0 +1,237 @@
+// Robustness campaign of the helipad detector (docs/vision.md "Robustness"): for each hard effect
+// at moderate strength (render scenes at 3-8 helipad sizes, tilt 0-45 deg, any yaw, the frames
+// drawn like detect_eval's), the detection rate, the wrong poses, which path found the helipad
+// (the paper's threshold or the bar-test fallback), the rejections per level of the tree and the
+// reasons of the misses, and the time per frame of each path; then negatives with decoys.
+//   build/tools/vision/robust_eval [--per-case 200] [--negatives 1000] [--seed 7] [--baseline]
+//                                  [--cases shadows,contamination,...] [--dump DIR] [--out FILE]
+// --baseline runs the detector as before the robustness work (no bar-test pass, global model
+// check), so before/after come from the same frames in one binary.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "shipland/core/random.hpp"
+#include "shipland/io/files.hpp"
+#include "shipland/io/progress.hpp"
+#include "shipland/render/frame.hpp"
+#include "shipland/render/helipad_renderer.hpp"
+#include "shipland/vision/detector.hpp"
+
+using namespace shipland;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double corner_error_px(const vision::Detection& d, const render::GroundTruth& t) {
+  double e0 = 0, e1 = 0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    e0 = std::max(e0, (d.corners_px[k] - t.corners_px[k]).norm());
+    e1 = std::max(e1, (d.corners_px[k] - t.corners_px[(k + 2) % 4]).norm());
+  }
+  return std::min(e0, e1);
+}
+
+double side_px(const render::GroundTruth& t) {
+  double s = 0;
+  for (std::size_t k = 0; k < 4; ++k) s += 0.25 * (t.corners_px[k] - t.corners_px[(k + 1) % 4]).norm();
+  return s;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+struct CaseTally {
+  int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0;
+  std::array<long, vision::kLevelCount> rejections{};
+  std::map<std::string, int> reasons;
+  std::vector<double> t_paper, t_fallback, t_missed, fallback_part;
+  nlohmann::json json() const {
+    nlohmann::json rej, why;
+    for (int l = 0; l < vision::kLevelCount; ++l) rej[vision::level_name(l)] = rejections[static_cast<std::size_t>(l)];
+    for (const auto& [r, n] : reasons) why[r] = n;
+    return {{"frames", frames},
+            {"rate", frames ? static_cast<double>(correct) / frames : 0.0},
+            {"correct", correct},
+            {"wrong_poses", wrong},
+            {"found_by_bar_marks", by_fallback},
+            {"found_by_ring_fallback", by_ring},
+            {"rejections", rej},
+            {"missed_reasons", why},
+            {"median_ms_paper_path", median(t_paper)},
+            {"median_ms_bar_path", median(t_fallback)},
+            {"median_ms_missed", median(t_missed)},
+            {"median_ms_in_fallback", median(fallback_part)}};
+  }
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int per_case = 200, negatives = 1000;
+  std::uint64_t seed = 7;
+  bool baseline = false;
+  double max_rms = 0;
+  std::string out = "out/robust_eval.json", dump, cases_arg;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--baseline") {
+      baseline = true;
+      continue;
+    }
+    if (a == "--help") {
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      return 0;
+    }
+    if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
+    try {
+      if (a == "--per-case") per_case = std::stoi(argv[++i]);
+      else if (a == "--negatives") negatives = std::stoi(argv[++i]);
+      else if (a == "--seed") seed = std::stoull(argv[++i]);
+      else if (a == "--cases") cases_arg = argv[++i];
+      else if (a == "--dump") dump = argv[++i];
+      else if (a == "--max-rms") max_rms = std::stod(argv[++i]);
+      else if (a == "--out") out = argv[++i];
+      else return std::fprintf(stderr, "robust_eval: unknown option %s\n", a.c_str()), 2;
+    } catch (const std::exception&) {
+      return std::fprintf(stderr, "robust_eval: bad value for %s\n", a.c_str()), 2;
+    }
+  }
+  if (per_case < 0 || negatives < 0) return std::fprintf(stderr, "robust_eval: counts must be >= 0\n"), 2;
+  cv::setNumThreads(1);
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  vision::DetectorParams params;
+  if (baseline) {
+    params.bar_marks_fallback = false;
+    params.local_model_check = false;
+  }
+  if (max_rms > 0) params.max_reprojection_rms_px = max_rms;
+  vision::Detector detector(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
+  const std::vector<std::pair<std::string, std::function<void(render::FrameSpec&)>>> all_cases{
+      {"clean", [](render::FrameSpec&) {}},
+      {"illumination_0.3x", [](render::FrameSpec& s) { s.effects.illumination = 0.3; }},
+      {"illumination_2x", [](render::FrameSpec& s) { s.effects.illumination = 2.0; }},
+      {"shadows", [](render::FrameSpec& s) { s.scene.shadows = 2; }},
+      {"noise_sigma_5", [](render::FrameSpec& s) { s.effects.read_noise_dn = 5.0; }},
+      {"blur_3px", [](render::FrameSpec& s) { s.effects.motion_blur_px = 3.0; }},
+      {"occlusion_25", [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; }},
+      {"contamination", [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; }},
+  };
+  if (!dump.empty()) detector.set_keep_debug(true);
+  const auto wanted = split(cases_arg);
+  cv::Mat img;
+  nlohmann::json result;
+  result["baseline"] = baseline;
+  result["seed"] = seed;
+  for (std::size_t ci = 0; ci < all_cases.size(); ++ci) {
+    const auto& [name, apply] = all_cases[ci];
+    if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), name) == wanted.end()) continue;
+    Rng rng(seed, 100 + ci);  // each case its own stream: adding a case does not move the others
+    CaseTally t;
+    int dumped = 0;
+    for (int n = 0; n < per_case; ++n) {
+      render::FrameSpec spec;
+      spec.T_C_D = render::look_at_pad(rng.uniform(3.0, 8.0) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
+                                       rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
+      spec.seed = rng.next_u64();
+      apply(spec);
+      const auto r = renderer.render(spec, img);
+      const vision::Detection d = detector.detect(img);
+      ++t.frames;
+      for (int l = 0; l < vision::kLevelCount; ++l) t.rejections[static_cast<std::size_t>(l)] += d.rejections[static_cast<std::size_t>(l)];
+      const bool ok = d.detected && corner_error_px(d, r.truth) <= 0.05 * side_px(r.truth);
+      if (d.detected && !ok) ++t.wrong;
+      if (ok) ++t.correct;
+      if (ok && d.bar_marks) ++t.by_fallback;
+      if (ok && d.ring_fallback) ++t.by_ring;
+      if (d.detected) (d.bar_marks ? t.t_fallback : t.t_paper).push_back(d.times.total_ms);
+      else t.t_missed.push_back(d.times.total_ms);
+      t.fallback_part.push_back(d.times.fallback_ms);
+      if (!d.detected) ++t.reasons[d.reason];
+      if (d.detected && !ok) {
+        ++t.reasons["WRONG POSE"];
+        vision::Detection dm = d;
+        const auto sq = spec.geometry.square_corners_D();
+        for (std::size_t k = 0; k < 4; ++k) camera.project(d.T_C_D_mirror * sq[k], dm.corners_px[k]);
+        std::fprintf(stderr, "wrong pose: %s frame %d, corner error %.1f px of %.1f (mirror %.1f, cost ratio %.2f), bar %d ring %d, rms %.2f, refined %d, ring edges %d\n",
+                     name.c_str(), n, corner_error_px(d, r.truth), side_px(r.truth), corner_error_px(dm, r.truth), d.mirror_cost_ratio,
+                     d.bar_marks, d.ring_fallback, d.reprojection_rms_px, d.h_corners_refined, d.ring_edge_points);
+        if (!dump.empty()) {
+          io::ensure_directory(dump);
+          cv::imwrite(fmt::format("{}/WRONG_{}_{:03d}.png", dump, name, n), img);
+        }
+      }
+      if (!dump.empty() && !ok && dumped < 20) {
+        io::ensure_directory(dump);
+        cv::imwrite(fmt::format("{}/{}_{:03d}.png", dump, name, n), img);
+        if (!detector.debug().marks.empty())
+        {
+          cv::Mat big;
+          cv::resize(detector.debug().marks, big, cv::Size(), detector.debug().decimation, detector.debug().decimation, cv::INTER_NEAREST);
+          cv::imwrite(fmt::format("{}/{}_{:03d}_marks.png", dump, name, n), big);
+          for (std::size_t b = 0; b < 3; ++b) {
+            if (detector.debug().bar_marks[b].empty()) continue;
+            cv::resize(detector.debug().bar_marks[b], big, cv::Size(), detector.debug().decimation, detector.debug().decimation, cv::INTER_NEAREST);
+            cv::imwrite(fmt::format("{}/{}_{:03d}_bar{}.png", dump, name, n, b), big);
+          }
+        }
+        ++dumped;
+      }
+    }
+    result["effects"][name] = t.json();
+    std::printf("%-18s %s\n", name.c_str(), t.json().dump().c_str());
+    std::fflush(stdout);
+  }
+  if (negatives > 0) {
+    Rng rng(seed, 99);
+    int fp = 0;
+    std::vector<double> times;
+    io::Progress progress("robust_eval: negatives", static_cast<std::size_t>(negatives));
+    for (int n = 0; n < negatives; ++n) {
+      render::FrameSpec spec;
+      spec.T_C_D = render::look_at_pad(rng.uniform(2.0, 10.0) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
+                                       rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
+      spec.seed = rng.next_u64();
+      spec.scene.helipad = false;
+      spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+      renderer.render(spec, img);
+      const vision::Detection d = detector.detect(img);
+      fp += d.detected;
+      times.push_back(d.times.total_ms);
+      if (d.detected && !dump.empty()) {
+        io::ensure_directory(dump);
+        cv::imwrite(fmt::format("{}/negative_{:05d}.png", dump, n), img);
+      }
+      progress.update(static_cast<std::size_t>(n + 1));
+    }
+    result["negatives"] = {{"frames", negatives}, {"false_positives", fp}, {"median_ms", median(times)}};
+    std::printf("negatives: %d false positives in %d frames, median %.3f ms\n", fp, negatives, median(times));
+  }
+  io::write_json_file(out, result);
+  std::printf("robust_eval: wrote %s\n", out.c_str());
+  return 0;
+}
