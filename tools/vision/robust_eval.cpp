@@ -93,13 +93,17 @@ std::vector<std::string> split(const std::string& s) {
 int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
-  bool baseline = false;
+  bool baseline = false, verbose = false;
   double max_rms = 0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--baseline") {
       baseline = true;
+      continue;
+    }
+    if (a == "--verbose") {
+      verbose = true;
       continue;
     }
     if (a == "--help") {
@@ -172,6 +176,12 @@ int main(int argc, char** argv) {
       else t.t_missed.push_back(d.times.total_ms);
       t.fallback_part.push_back(d.times.fallback_ms);
       if (!d.detected) ++t.reasons[d.reason];
+      if (verbose) {
+        std::string rej;
+        for (int l = 0; l < vision::kLevelCount; ++l) rej += fmt::format(" {}", d.rejections[static_cast<std::size_t>(l)]);
+        std::fprintf(stderr, "%s %03d: %s%s (dec %d, bar %d, ring %d) rejections%s\n", name.c_str(), n,
+                     ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, d.decimation, d.bar_marks, d.ring_fallback, rej.c_str());
+      }
       if (d.detected && !ok) {
         ++t.reasons["WRONG POSE"];
         vision::Detection dm = d;

@@ -119,6 +119,12 @@ struct DetectorParams {
   /// edges near the H corrupt a few corner fits; measured (tools/vision/robust_eval, 900 frames of
   /// shadows, dirt, occlusion) the wrong poses had 0.9-1.3 px, the correct ones mostly < 0.8 px.
   double verify_max_rms_px = 0.8;
+  /// Local check, partly covered marks: samples that look like their partners (flat: dirt or an
+  /// occluder over them) are set aside when the rest meets the fractions above, provided the
+  /// supporting samples are still this fraction of all the H's and of all the ring's samples,
+  /// and the ring was found as a mark (a ring blob or the ring fallback's ellipse).
+  bool verify_allow_covered = true;
+  double verify_covered_min_fraction = 0.5;
 
   // --- Tracking mode ---
   bool tracking = false;                ///< search around the previous detection first

@@ -140,8 +140,24 @@ bool Detector::Impl::robust_attempt(const cv::Mat& bgr, int n_zones, Detection& 
 namespace {
 
 struct LocalEvidence {
-  int h_n = 0, h_ok = 0, r_n = 0, r_ok = 0;
+  int h_n = 0, h_ok = 0, h_covered = 0, r_n = 0, r_ok = 0, r_covered = 0;
 };
+
+// One sample against its partners: +1 support (brighter than each by the contrast), 0 covered
+// (the sample and its partners alike: something flat such as dirt or an occluder lies over the
+// place), -1 contradiction (anything else: a partner as bright as the mark, a dark mark).
+template <class Beats>
+int judge(double m, const double* g, int n, double c_min, double ratio, Beats&& beats) {
+  bool all = true;
+  double lo = m, hi = m;
+  for (int i = 0; i < n; ++i) {
+    all = all && beats(m, g[i]);
+    lo = std::min(lo, g[i]);
+    hi = std::max(hi, g[i]);
+  }
+  if (all) return 1;
+  return hi - lo < std::max(c_min, ratio * hi) ? 0 : -1;
+}
 
 template <class Sample>
 LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double ratio, bool with_ring, Sample&& sample) {
@@ -152,30 +168,35 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
   const double yb = 0.5 * g.h_width_frac * S - 0.5 * st;  // bar centre lines, y = +-yb
   const double xb = 0.5 * g.h_height_frac * S;            // bar half length
   const double xc = 0.5 * g.h_crossbar_frac * S;          // crossbar half thickness
+  const auto count_h = [&](int verdict) {
+    ++e.h_n;
+    e.h_ok += verdict > 0;
+    e.h_covered += verdict == 0;
+  };
   // The two bars: 9 samples each; outer partner always, inner (notch) partner off the crossbar.
   for (int i = 0; i < 9; ++i) {
     const double x = (-0.85 + 0.2125 * i) * xb;
     for (const double side : {1.0, -1.0}) {
+      double gs[2];
       const double m = sample(x, side * yb);
-      const double go = sample(x, side * (yb + st));
-      if (m < 0 || go < 0) continue;
-      bool ok = beats(m, go);
+      gs[0] = sample(x, side * (yb + st));
+      if (m < 0 || gs[0] < 0) continue;
+      int np = 1;
       if (std::abs(x) > xc + st) {
-        const double gi = sample(x, side * (yb - st));
-        if (gi < 0) continue;
-        ok = ok && beats(m, gi);
+        gs[1] = sample(x, side * (yb - st));
+        if (gs[1] < 0) continue;
+        np = 2;
       }
-      ++e.h_n;
-      e.h_ok += ok;
+      count_h(judge(m, gs, np, c_min, ratio, beats));
     }
   }
   // The crossbar: 3 samples, partners fore and aft in the notch.
   for (const double f : {-0.5, 0.0, 0.5}) {
     const double y = f * (yb - 0.5 * st);
-    const double m = sample(0.0, y), ga = sample(xc + 0.5 * st, y), gf = sample(-xc - 0.5 * st, y);
-    if (m < 0 || ga < 0 || gf < 0) continue;
-    ++e.h_n;
-    e.h_ok += beats(m, ga) && beats(m, gf);
+    const double m = sample(0.0, y);
+    const double gs[2] = {sample(xc + 0.5 * st, y), sample(-xc - 0.5 * st, y)};
+    if (m < 0 || gs[0] < 0 || gs[1] < 0) continue;
+    count_h(judge(m, gs, 2, c_min, ratio, beats));
   }
   if (!with_ring) return e;
   // The ring: 32 samples on its centre circle, partners inside and outside it.
@@ -186,11 +207,12 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     const double phi = 2.0 * std::numbers::pi * (j + 0.25) / 32;
     const double c = std::cos(phi), s = std::sin(phi);
     const double m = sample(r_mid * c, r_mid * s);
-    const double gi = sample((r_mid - off) * c, (r_mid - off) * s);
-    const double go = sample((r_mid + off) * c, (r_mid + off) * s);
-    if (m < 0 || gi < 0 || go < 0) continue;
+    const double gs[2] = {sample((r_mid - off) * c, (r_mid - off) * s), sample((r_mid + off) * c, (r_mid + off) * s)};
+    if (m < 0 || gs[0] < 0 || gs[1] < 0) continue;
+    const int v = judge(m, gs, 2, c_min, ratio, beats);
     ++e.r_n;
-    e.r_ok += beats(m, gi) && beats(m, go);
+    e.r_ok += v > 0;
+    e.r_covered += v == 0;
   }
   return e;
 }
@@ -220,7 +242,15 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
                                          });
   if (e.h_n < 10 || e.r_n < (ring_found ? 8 : 12)) return false;
   const double need_ring = ring_found ? params.verify_local_ring_fraction : params.verify_local_ring_fraction_h_only;
-  return e.h_ok >= params.verify_local_h_fraction * e.h_n && e.r_ok >= need_ring * e.r_n;
+  if (e.h_ok >= params.verify_local_h_fraction * e.h_n && e.r_ok >= need_ring * e.r_n) return true;
+  // Partly covered (dirt, an occluder): the covered samples are set aside, but what is left must
+  // be as consistent as above and still a large part of each mark, and the ring must have been
+  // found as a mark of its own (a ring blob, or the ring fallback's ellipse): an H pose from a
+  // few corners with its ring broken too is not trusted this far (measured: one wrong pose).
+  const int h_seen = e.h_n - e.h_covered, r_seen = e.r_n - e.r_covered;
+  return params.verify_allow_covered && ring_found && e.h_ok >= params.verify_local_h_fraction * h_seen &&
+         e.r_ok >= need_ring * r_seen && e.h_ok >= params.verify_covered_min_fraction * e.h_n &&
+         e.r_ok >= params.verify_covered_min_fraction * e.r_n;
 }
 
 // The ring fallback, on the blobs of the current marks pass: the ring's image (an ellipse, whole
