@@ -12,8 +12,9 @@
 // result back to 8 bits. So 0.2x..2x stays visible (at 2x the grey pad reads 198 DN, the marks 255)
 // while a frame at 1x without effects is unchanged.
 //
-// Cost: all effects on a 640 x 480 frame about 2-5 ms on one core (bench/render_bench.cpp). No
-// allocation per frame after warm-up except inside OpenCV's JPEG codec.
+// Cost: all effects on a 640 x 480 frame about 13 ms CPU on the shared VM (bench/render_bench.cpp;
+// the float passes of blur and defocus dominate). No allocation per frame after warm-up except
+// with jpeg_codec (OpenCV's codec).
 #include <cstdint>
 #include <vector>
 
