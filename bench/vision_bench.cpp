@@ -35,9 +35,17 @@ struct Frames {
 };
 
 // Frames at the paper's range: 2.5-8 sizes, tilt 0-45 degrees, all around; or without helipad.
-Frames make_frames(int width, int height, bool sequence, bool negative) {
+Frames make_frames(int width, int height, bool sequence, bool negative, bool square_pixels = false) {
   Frames f;
   f.camera = CameraModel::paper_default().resized(width, height);
+  if (square_pixels) {
+    // The paper camera scaled by width / 640 in both axes and cropped to the height (a 16:9 sensor
+    // with square pixels), instead of the 4:3 calibration stretched to 16:9 (fx / fy = 1.33).
+    const double s = static_cast<double>(width) / 640.0;
+    f.camera = CameraModel::paper_default().resized(width, static_cast<int>(std::lround(480 * s)));
+    f.camera.cy_px -= 0.5 * (f.camera.height_px - height);
+    f.camera.height_px = height;
+  }
   render::HelipadRenderer renderer(f.camera);
   HelipadGeometry pad;
   render::HelipadLook look = render::HelipadLook::paper();
@@ -62,13 +70,16 @@ void run(benchmark::State& state, const Frames& f, bool tracking) {
   vision::Detector det(p, f.camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   std::size_t i = 0;
   for (int w = 0; w < 3 * static_cast<int>(f.images.size()); ++w) det.detect(f.images[static_cast<std::size_t>(w) % f.images.size()]);
-  long found = 0, frames = 0;
+  long found = 0, frames = 0, attempts = 0, zone_first = 0, dec_sum = 0;
   vision::StageTimes sum;
   const long allocs0 = g_allocs.load();
   for (auto _ : state) {
     const vision::Detection d = det.detect(f.images[i]);
     benchmark::DoNotOptimize(d.T_C_D.t);
     found += d.detected;
+    attempts += d.attempts;
+    zone_first += d.zone_first;
+    dec_sum += d.detected ? d.decimation : 0;
     sum.preprocess_ms += d.times.preprocess_ms;
     sum.zone_ms += d.times.zone_ms;
     sum.marks_ms += d.times.marks_ms;
@@ -78,6 +89,9 @@ void run(benchmark::State& state, const Frames& f, bool tracking) {
     i = (i + 1) % f.images.size();
   }
   state.counters["detected_frac"] = frames ? static_cast<double>(found) / frames : 0.0;
+  state.counters["attempts"] = frames ? static_cast<double>(attempts) / frames : 0.0;
+  state.counters["zone_first_frac"] = frames ? static_cast<double>(zone_first) / frames : 0.0;
+  state.counters["mean_dec"] = found ? static_cast<double>(dec_sum) / found : 0.0;
   const double n = std::max<long>(frames, 1);
   state.counters["step1_ms"] = sum.preprocess_ms / n;
   state.counters["step2_ms"] = sum.zone_ms / n;
@@ -98,6 +112,15 @@ void BM_Detect1920x1080(benchmark::State& state) {
   run(state, f, false);
 }
 BENCHMARK(BM_Detect1920x1080)->Unit(benchmark::kMillisecond);
+
+// The same poses seen by a square-pixel 1920 x 1080 camera (the stretched one above is what
+// `CameraModel::resized` gives; its fx / fy = 1.33 shears the H beyond what level 3 accepts in 2
+// of the 24 views: the 92% of BM_Detect1920x1080).
+void BM_Detect1920x1080SquarePixels(benchmark::State& state) {
+  static const Frames f = make_frames(1920, 1080, false, false, true);
+  run(state, f, false);
+}
+BENCHMARK(BM_Detect1920x1080SquarePixels)->Unit(benchmark::kMillisecond);
 
 void BM_Track640x480(benchmark::State& state) {
   static const Frames f = make_frames(640, 480, true, false);

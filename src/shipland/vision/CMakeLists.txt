@@ -7,3 +7,4 @@ shipland_add_test(vision_test
 shipland_add_test(vision_detector_test
   SOURCES detector_test.cpp
   DEPS shipland::vision shipland::render)
+shipland_add_test(vision_allocation_test SOURCES allocation_test.cpp DEPS shipland::vision shipland::render shipland_allocation_counter)

@@ -48,6 +48,7 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
   roi = region;
   decimation = dec;
   if (roi.width / dec < 16 || roi.height / dec < 16) return false;
+  ++det.attempts;
   auto t0 = Clock::now();
   preprocess(bgr);  // step 1
   det.times.preprocess_ms += ms_since(t0);
@@ -114,8 +115,70 @@ int Detector::Impl::coarsest_decimation(int width) const {
   if (params.decimation != 0) return params.decimation;
   if (params.pose_method == PoseMethod::kPaper) return 1;  // the paper worked at full resolution
   int d = 1;
-  while (d < 4 && width / (2 * d) >= params.min_working_width_px) d *= 2;
+  while (d < 8 && width / (2 * d) >= params.min_working_width_px) d *= 2;
   return d;
+}
+
+// The coarsest decimation (<= 8) that keeps an H stroke of `stroke_px` full-resolution pixels at
+// least min_stroke_working_px working pixels wide (fixed decimation and the paper's pose: as set).
+int Detector::Impl::decimation_for_stroke(double stroke_px) const {
+  if (params.decimation != 0) return params.decimation;
+  if (params.pose_method == PoseMethod::kPaper) return 1;
+  int d = 8;
+  while (d > 1 && stroke_px / d < params.min_stroke_working_px) d /= 2;
+  return d;
+}
+
+// Attempts on `region` at decimation d, then finer while the last level saw marks it could not
+// resolve. The region is aligned to d (x, y, width and height multiples of d) so that its working
+// pixels are those of the whole image's decimation: the same blobs, the same results.
+bool Detector::Impl::ladder(const cv::Mat& bgr, const cv::Rect& region, int d, Detection& det) {
+  for (; d >= 1; d /= 2) {
+    const int x0 = region.x - region.x % d, y0 = region.y - region.y % d;
+    int x1 = region.x + region.width, y1 = region.y + region.height;
+    x1 = std::min(x1 + (d - x1 % d) % d, bgr.cols - bgr.cols % d);
+    y1 = std::min(y1 + (d - y1 % d) % d, bgr.rows - bgr.rows % d);
+    if (x1 <= x0 || y1 <= y0) return false;
+    finer_may_help = false;
+    if (attempt(bgr, cv::Rect(x0, y0, x1 - x0, y1 - y0), d, det)) return true;
+    if (!finer_may_help) return false;
+  }
+  return false;
+}
+
+// The zone-first search: steps 1-2 on the whole frame at twice the automatic decimation (two rows
+// per block), then the ladder inside each zone blob's box, largest first, starting at the
+// decimation that the zone's size calls for. The box is grown by two coarse pixels and 10% each
+// side (the coarse zone's outline is uncertain by about a coarse pixel).
+bool Detector::Impl::zone_first_search(const cv::Mat& bgr, Detection& det) {
+  const int dz = std::min(16, 2 * coarsest_decimation(bgr.cols));
+  roi = cv::Rect(0, 0, bgr.cols - bgr.cols % dz, bgr.rows - bgr.rows % dz);
+  decimation = dz;
+  if (roi.width / dz < 16 || roi.height / dz < 16) return false;
+  zone_pass = true;
+  auto t0 = Clock::now();
+  preprocess(bgr);  // step 1, coarse
+  det.times.preprocess_ms += ms_since(t0);
+  t0 = Clock::now();
+  const int n_zones = extract_zone();  // step 2, coarse: the zones' boxes
+  det.times.zone_ms += ms_since(t0);
+  zone_pass = false;
+  std::sort(zone_boxes.begin(), zone_boxes.end(), [](const ZoneBox& a, const ZoneBox& b) { return a.area_px > b.area_px; });
+  const auto& g = params.helipad;
+  for (int i = 0; i < std::min(n_zones, 4); ++i) {
+    const ZoneBox& z = zone_boxes[static_cast<std::size_t>(i)];
+    const double grow = 2.0 * dz + 0.1 * dz * std::max(z.box.width, z.box.height);
+    const cv::Rect box(cv::Point(static_cast<int>(std::floor(z.box.x * dz - grow)), static_cast<int>(std::floor(z.box.y * dz - grow))),
+                       cv::Point(static_cast<int>(std::ceil((z.box.x + z.box.width) * dz + grow)),
+                                 static_cast<int>(std::ceil((z.box.y + z.box.height) * dz + grow))));
+    const cv::Rect region = box & cv::Rect(0, 0, bgr.cols, bgr.rows);
+    // The zone is at least the pad's square (more when the deck around it has the pad's colour).
+    const double stroke_px = g.h_stroke_frac * std::sqrt(z.area_px) * dz;
+    // Never coarser than the whole image's first level: the zone may be more than the pad.
+    const int d = std::min(decimation_for_stroke(stroke_px), coarsest_decimation(bgr.cols));
+    if (ladder(bgr, region, d, det)) return det.zone_first = true;
+  }
+  return false;
 }
 
 Detection Detector::Impl::detect(const cv::Mat& bgr) {
@@ -145,23 +208,17 @@ Detection Detector::Impl::detect(const cv::Mat& bgr) {
     const cv::Rect box(cv::Point(static_cast<int>(std::floor(x0 - grow)), static_cast<int>(std::floor(y0 - grow))),
                        cv::Point(static_cast<int>(std::ceil(x1 + grow)), static_cast<int>(std::ceil(y1 + grow))));
     const cv::Rect region = box & full;
-    int dec = params.decimation != 0 ? params.decimation : (params.pose_method == PoseMethod::kPaper ? 1 : 4);
-    while (dec > 1 && previous_stroke_px / dec < 4.0) dec /= 2;
     if (region.area() > 0) {
-      // A region aligned to the decimation keeps full <-> working coordinates exact.
-      cv::Rect aligned(region.x, region.y, region.width - region.width % dec, region.height - region.height % dec);
-      found = attempt(bgr, aligned, dec, det);
+      found = ladder(bgr, region, decimation_for_stroke(previous_stroke_px), det);
       det.tracked = found;
     }
   }
+  const bool zone_first = params.zone_first && params.decimation == 0 && params.pose_method != PoseMethod::kPaper;
+  if (!found && zone_first) found = zone_first_search(bgr, det);
   if (!found) {
-    for (int dec = coarsest_decimation(bgr.cols); dec >= 1 && !found; dec /= 2) {
-      const cv::Rect aligned(0, 0, bgr.cols - bgr.cols % dec, bgr.rows - bgr.rows % dec);
-      finer_may_help = false;
-      found = attempt(bgr, aligned, dec, det);
-      // A finer level can only help where this one saw marks too small or too coarse to classify.
-      if (!finer_may_help) break;
-    }
+    // The whole image, from the coarsest decimation; a finer level only where this one saw marks
+    // too small or too coarse to classify.
+    found = ladder(bgr, full, coarsest_decimation(bgr.cols), det);
   }
   det.detected = found;
   if (found) {

@@ -69,6 +69,8 @@ struct Detection {
   double h_size_px = 0.0;              ///< the H's diagonal in the image (range indicator)
   bool tracked = false;                ///< found by the tracking-mode ROI search
   int decimation = 1;                  ///< working-image decimation that found it
+  int attempts = 0;                    ///< runs of steps 1-5 (a region at a decimation) this frame
+  bool zone_first = false;             ///< found inside a zone box of the zone-first search
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };

@@ -67,6 +67,16 @@ bool intersect_lines(const Vec2& c1, const Vec2& d1, const Vec2& c2, const Vec2&
 // ---- vfast (speed, allocations): image operations without per-call allocation (image_ops.cpp,
 // contours.cpp). Each writes into buffers that keep their size from frame to frame.
 
+// box_decimate from the two central rows of each d x d block only (d = 4, 8, 16; else box_decimate).
+void row_pair_decimate(const cv::Mat& src, int d, cv::Mat& dst);
+// A rows x cols view of `store` (grown, never shrunk), so that working images of changing sizes
+// (ROIs, decimations) reuse one buffer instead of reallocating at every size change.
+inline cv::Mat view_of(cv::Mat& store, int rows, int cols, int type) {
+  if (store.type() != type || store.rows < rows || store.cols < cols)
+    store.create(std::max(rows, store.type() == type ? store.rows : 0), std::max(cols, store.type() == type ? store.cols : 0), type);
+  return store(cv::Rect(0, 0, cols, rows));
+}
+
 // 3 x 3 mean of an 8-bit BGR image (cv::blur(3 x 3) with its default border).
 void mean3x3_bgr(const cv::Mat& src, cv::Mat& dst);
 // 3 x 3 opening (erosion, then dilation) of an 8-bit single-channel image, pixels outside the image
@@ -139,6 +149,15 @@ struct Detector::Impl {
   cv::Mat morph_tmp, morph_tmp2;
   std::vector<double> fill_xs;
   std::vector<int> first_hole, next_hole;  // per border: its blob's first hole, the next hole of the same blob
+  // The stores behind the working images (view_of), one per image.
+  std::array<cv::Mat, 12> store;
+  /// A zone blob of the zone-first pass: its box (working px of that pass) and filled area.
+  struct ZoneBox {
+    cv::Rect box;
+    double area_px = 0;
+  };
+  std::vector<ZoneBox> zone_boxes;  // the labelled zone blobs of the last extract_zone()
+  bool zone_pass = false;           // preprocess for the zone-first pass: steps 1-2 only
 
   // Tracking state.
   bool has_previous = false;
@@ -198,6 +217,9 @@ struct Detector::Impl {
   bool attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detection& det);
   void save_blob_debug(const HCandidate& hc, int ring_blob);
   int coarsest_decimation(int width) const;
+  int decimation_for_stroke(double stroke_px) const;  // vfast
+  bool zone_first_search(const cv::Mat& bgr, Detection& det);  // vfast
+  bool ladder(const cv::Mat& bgr, const cv::Rect& region, int d, Detection& det);  // vfast
   Detection detect(const cv::Mat& bgr);
 };
 

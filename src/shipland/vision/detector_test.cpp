@@ -264,3 +264,37 @@ TEST(Detector, ThePapersReconstructionIsCoarserThanTheRefinedPose) {
 
 }  // namespace
 }  // namespace shipland::vision
+
+namespace shipland::vision {
+namespace {
+
+// vfast: the zone-first search (params.zone_first) finds the helipad inside the zone's box and
+// gives the corners the whole-image search gives (same decimation, aligned boxes), up to sub-pixel
+// differences where the box cuts the filters' borders.
+TEST(Detector, ZoneFirstSearchFindsWhatTheWholeImageSearchFinds) {
+  Fixture& f = fixture();
+  DetectorParams pz;
+  pz.zone_first = true;
+  Detector whole(DetectorParams{}, f.camera, f.classifier), zoned(pz, f.camera, f.classifier);
+  cv::Mat img;
+  int n = 0, by_zone = 0;
+  double max_diff_px = 0;
+  for (double dist : {3.0, 6.0, 12.0})
+    for (double tilt : {0.0, 30.0})
+      for (int k = 0; k < 6; ++k) {
+        const Pose T = render::look_at_pad(dist * f.pad.size_m, tilt * kDeg, 2 * std::numbers::pi * (k + 0.2) / 6, 1.1 * k);
+        const auto truth = f.renderer.render(T, f.pad, render::HelipadLook::paper(), img);
+        const Detection a = whole.detect(img), b = zoned.detect(img);
+        ASSERT_TRUE(a.detected && b.detected) << dist << " sizes, tilt " << tilt << ", k " << k << ": " << b.reason;
+        ++n;
+        by_zone += b.zone_first;
+        EXPECT_LT(corner_error_px(b, truth), 1.0);
+        for (int c = 0; c < 4; ++c)
+          max_diff_px = std::max(max_diff_px, (a.corners_px[static_cast<std::size_t>(c)] - b.corners_px[static_cast<std::size_t>(c)]).norm());
+      }
+  EXPECT_EQ(by_zone, n);  // every frame found inside a zone box, none by the fallback
+  EXPECT_LT(max_diff_px, 0.5);
+}
+
+}  // namespace
+}  // namespace shipland::vision

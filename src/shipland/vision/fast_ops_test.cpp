@@ -145,6 +145,24 @@ TEST(FastOps, FiltersEqualOpenCv) {
       cv::resize(src, b, cv::Size(src.cols / d, src.rows / d), 0, 0, cv::INTER_AREA);
       EXPECT_LE(cv::norm(a, b, cv::NORM_INF), 1.0) << "decimate " << d;
     }
+    // Two central rows of each block: the rounded mean of those 2 d samples, exactly.
+    for (int d : {4, 8, 16}) {
+      if (w < d || h < d) continue;
+      const cv::Mat src = bgr(cv::Rect(0, 0, w - w % d, h - h % d));
+      row_pair_decimate(src, d, a);
+      ASSERT_EQ(a.rows, src.rows / d);
+      ASSERT_EQ(a.cols, src.cols / d);
+      int worst = 0;
+      for (int y = 0; y < a.rows; ++y)
+        for (int x = 0; x < a.cols; ++x)
+          for (int c = 0; c < 3; ++c) {
+            int sum = 0;
+            for (int j = d / 2 - 1; j <= d / 2; ++j)
+              for (int i = 0; i < d; ++i) sum += src.at<cv::Vec3b>(y * d + j, x * d + i)[c];
+            worst = std::max(worst, std::abs((sum + d) / (2 * d) - a.at<cv::Vec3b>(y, x)[c]));
+          }
+      EXPECT_EQ(worst, 0) << "row pairs " << d;
+    }
   }
 }
 

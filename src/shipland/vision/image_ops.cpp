@@ -35,17 +35,17 @@ namespace {
 
 constexpr int kMaxRowBytes = 3 * 4096;  // widest source row (pixels x 3 channels) handled here
 
-template <int D>
+template <int D, int R>
 void box_decimate_fixed(const cv::Mat& src, cv::Mat& dst) {
   const int w = src.cols / D, h = src.rows / D, n = 3 * w * D;
   dst.create(h, w, CV_8UC3);
-  constexpr int kN = D * D, kHalf = kN / 2;
+  constexpr int kN = D * R, kHalf = kN / 2, kFirst = (D - R) / 2;  // the block's R central rows
   std::array<std::uint16_t, kMaxRowBytes> col{};
   for (int y = 0; y < h; ++y) {
-    const uchar* r0 = src.ptr<uchar>(y * D);
+    const uchar* r0 = src.ptr<uchar>(y * D + kFirst);
     for (int k = 0; k < n; ++k) col[static_cast<std::size_t>(k)] = r0[k];
-    for (int j = 1; j < D; ++j) {
-      const uchar* r = src.ptr<uchar>(y * D + j);
+    for (int j = 1; j < R; ++j) {
+      const uchar* r = src.ptr<uchar>(y * D + kFirst + j);
       for (int k = 0; k < n; ++k) col[static_cast<std::size_t>(k)] = static_cast<std::uint16_t>(col[static_cast<std::size_t>(k)] + r[k]);
     }
     uchar* out = dst.ptr<uchar>(y);
@@ -68,10 +68,21 @@ void box_decimate_fixed(const cv::Mat& src, cv::Mat& dst) {
 
 void box_decimate(const cv::Mat& src, int d, cv::Mat& dst) {
   const bool fits = 3 * src.cols <= kMaxRowBytes;
-  if (d == 2 && fits) box_decimate_fixed<2>(src, dst);
-  else if (d == 4 && fits) box_decimate_fixed<4>(src, dst);
-  else if (d == 8 && fits) box_decimate_fixed<8>(src, dst);
+  if (d == 2 && fits) box_decimate_fixed<2, 2>(src, dst);
+  else if (d == 4 && fits) box_decimate_fixed<4, 4>(src, dst);
+  else if (d == 8 && fits) box_decimate_fixed<8, 8>(src, dst);
   else cv::resize(src, dst, cv::Size(src.cols / d, src.rows / d), 0, 0, cv::INTER_AREA);
+}
+
+// The same with only the two central rows of each d x d block (d = 8 or 16): 2d samples per output
+// pixel, so 16 at d = 8 as a full 4 x 4 block has, for a quarter (eighth) of the memory traffic:
+// whole rows are skipped, and reading the source is what the full decimation's time goes to.
+void row_pair_decimate(const cv::Mat& src, int d, cv::Mat& dst) {
+  const bool fits = 3 * src.cols <= kMaxRowBytes;
+  if (d == 4 && fits) box_decimate_fixed<4, 2>(src, dst);
+  else if (d == 8 && fits) box_decimate_fixed<8, 2>(src, dst);
+  else if (d == 16 && fits) box_decimate_fixed<16, 2>(src, dst);
+  else box_decimate(src, d, dst);
 }
 
 // 3 x 3 mean of an 8-bit BGR image, rounded to nearest, borders reflected without repeating the

@@ -40,6 +40,10 @@ void DetectorParams::check() const {
   zone_hsv.check("zone_hsv");
   require(decimation == 0 || decimation == 1 || decimation == 2 || decimation == 4, "decimation", decimation,
           "0 (automatic), 1, 2 or 4");
+  require(min_stroke_working_px >= 1.0 && min_stroke_working_px <= 64.0, "min_stroke_working_px", min_stroke_working_px,
+          "1..64 working pixels");
+  require(row_pair_min_decimation == 4 || row_pair_min_decimation == 8 || row_pair_min_decimation == 16,
+          "row_pair_min_decimation", row_pair_min_decimation, "4, 8 or 16");
   require(min_working_width_px >= 64 && min_working_width_px <= 8192, "min_working_width_px", min_working_width_px,
           "64..8192 pixels");
   odd_kernel(mean_kernel_px, "mean_kernel_px");

@@ -88,6 +88,21 @@ struct DetectorParams {
   /// tracking mode the one nearer the previous yaw.
   bool prefer_deck_x_up = true;
 
+  // --- Search strategy (speed) ---
+  /// With automatic decimation: find the heliport zone first on a coarse image (twice the
+  /// automatic decimation, from two rows of each block), then run steps 1-5 only inside each zone
+  /// blob's box (largest first, at most 4) at the decimation its size needs; the whole image is
+  /// searched as before only when that finds nothing. false = the whole image at once.
+  bool zone_first = false;
+  /// The decimation of a zone's box (and of the tracking ROI) is the coarsest (<= 8) that keeps
+  /// the H's stroke, estimated from the zone's area (or the previous detection), at least this
+  /// many working pixels; at 8 the image is averaged over two rows of each block.
+  double min_stroke_working_px = 4.0;
+  /// Decimations from this one on (4, 8 or 16) average two central rows of each block instead of
+  /// all of them: a half (4) or a quarter (8) of the memory traffic of reading the frame, which
+  /// is what the decimation's time goes to; 2d samples per working pixel remain.
+  int row_pair_min_decimation = 4;
+
   // --- Tracking mode ---
   bool tracking = false;                ///< search around the previous detection first
   double track_margin_frac = 0.3;       ///< ROI = previous square's box grown by this x its size

@@ -1,6 +1,7 @@
 // Steps 1-3 of the paper's pipeline: preprocessing, the heliport zone, the marks' blobs.
 #include "shipland/vision/detector_impl.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "shipland/vision/shape.hpp"
@@ -17,7 +18,16 @@ using namespace detail;
 // in step 2, which removes the same small specks at a fraction of the cost.)
 void Detector::Impl::preprocess(const cv::Mat& bgr) {
   const cv::Mat src = bgr(roi);
-  if (decimation > 1)
+  // Every working image is a view of a store that keeps its largest size (no reallocation when
+  // the ROI or the decimation changes from one attempt to the next).
+  const int work_h = roi.height / decimation, work_w = roi.width / decimation;
+  cv::Mat* const images[12] = {&small_bgr, &blurred, &gray, &gray_open, &zone, &zone_tmp,
+                               &zone_labels, &marks_in, &marks, &marks_tmp, &morph_tmp, &morph_tmp2};
+  for (std::size_t i = 0; i < 12; ++i)
+    *images[i] = view_of(store[i], work_h, work_w, i < 2 ? CV_8UC3 : CV_8UC1);
+  if (decimation >= params.row_pair_min_decimation)
+    row_pair_decimate(src, decimation, small_bgr);  // two rows per block: 16+ samples per pixel
+  else if (decimation > 1)
     box_decimate(src, decimation, small_bgr);
   else
     src.copyTo(small_bgr);
@@ -61,7 +71,7 @@ void Detector::Impl::preprocess(const cv::Mat& bgr) {
       z[x] = in ? 255 : 0;
     }
   }
-  open_mask(gray, gray_open);
+  if (!zone_pass) open_mask(gray, gray_open);  // the zone-first pass needs no intensity
 
 }
 
@@ -81,15 +91,21 @@ int Detector::Impl::extract_zone() {
   // The external blobs (outer borders not inside another blob's hole), filled.
   const int n = tracer.trace(zone, zone_contours, zone_info);
   zone_labels.create(zone.size(), CV_8UC1);
-  zone_labels.setTo(0);
+  for (int y = 0; y < zone_labels.rows; ++y) std::fill_n(zone_labels.ptr<uchar>(y), zone_labels.cols, uchar{0});  // setTo allocates
   const double min_area = params.min_zone_area_px / (decimation * decimation);
   int label = 0;
+  zone_boxes.clear();
   for (int i = 0; i < n && label < 255; ++i) {
     const ContourInfo& ci = zone_info[static_cast<std::size_t>(i)];
     if (ci.is_hole || ci.parent >= 0) continue;
     const auto& c = zone_contours[static_cast<std::size_t>(i)];
-    if (cv::contourArea(c) < min_area) continue;
+    const double area = cv::contourArea(c);
+    if (area < min_area) continue;
     ++label;
+    if (zone_pass) {
+      zone_boxes.push_back({cv::boundingRect(c), area});
+      continue;  // the zone-first pass needs the boxes only
+    }
     fill_contour(c, zone_labels, static_cast<uchar>(label), fill_xs);
   }
   return label;

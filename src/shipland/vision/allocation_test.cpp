@@ -1,0 +1,102 @@
+// The detector allocates nothing per frame after warm-up (issue 5): heap allocations are counted
+// by the replaced global operator new (shipland_allocation_counter) and, because OpenCV's
+// cv::fastMalloc and Eigen call malloc directly, by a counting malloc in this test binary too.
+// Frames: helipads over the paper's range and frames without a helipad.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "shipland/core/testing/allocation_counter.hpp"
+#include "shipland/render/helipad_renderer.hpp"
+#include "shipland/vision/detector.hpp"
+
+namespace {
+std::atomic<long> g_mallocs{0};
+}
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* malloc(std::size_t n) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
+
+namespace shipland::vision {
+namespace {
+
+long allocations() { return g_mallocs.load() + shipland::testing::heap_allocations(); }
+
+std::vector<cv::Mat> frames(const CameraModel& camera, bool negative, bool sequence) {
+  render::HelipadRenderer renderer(camera);
+  HelipadGeometry pad;
+  render::HelipadLook look = render::HelipadLook::paper();
+  if (negative) look.h = look.ring = look.pad;
+  std::vector<cv::Mat> out;
+  for (int k = 0; k < 16; ++k) {
+    const double s = k / 16.0;
+    const double dist = sequence ? 5.0 + 0.5 * std::sin(2 * std::numbers::pi * s) : 2.5 + 5.5 * std::fmod(k * 0.618, 1.0);
+    const double tilt = sequence ? 0.3 : 0.785 * std::fmod(k * 0.382, 1.0);
+    const double az = sequence ? 1.0 + 0.1 * s : 2 * std::numbers::pi * std::fmod(k * 0.271, 1.0);
+    cv::Mat img;
+    renderer.render(render::look_at_pad(dist * pad.size_m, tilt, az, sequence ? 0.2 * s : 1.3 * k), pad, look, img);
+    out.push_back(img);
+  }
+  return out;
+}
+
+Detector make_detector(const CameraModel& camera) {
+  return Detector(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+}
+
+// Whole detect() calls on frames without a helipad: steps 1-4 (zones, marks, blobs, their shapes).
+TEST(DetectorAllocation, FramesWithoutHelipadAllocateNothingAfterWarmUp) {
+  const CameraModel camera = CameraModel::paper_default();
+  const std::vector<cv::Mat> images = frames(camera, true, false);
+  Detector det = make_detector(camera);
+  for (int pass = 0; pass < 2; ++pass)
+    for (const cv::Mat& img : images) det.detect(img);  // warm-up: every buffer at its largest size
+  int found = 0;
+  const long before = allocations();
+  for (const cv::Mat& img : images) found += det.detect(img).detected;
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_EQ(found, 0);
+}
+
+// Steps 1-3 on helipad frames (real mark blobs, with holes) at every decimation, the level the
+// classifier trainer uses; detect() on them adds steps 4-5, whose pose step (5c, IPPE) still
+// allocates in OpenCV's solvePnPGeneric (see docs/vision.md, Speed).
+TEST(DetectorAllocation, StepsOneToThreeOnHelipadFramesAllocateNothingAfterWarmUp) {
+  const CameraModel camera = CameraModel::paper_default();
+  const std::vector<cv::Mat> images = frames(camera, false, false);
+  Detector det = make_detector(camera);
+  std::vector<MarkBlob> blobs;
+  blobs.reserve(4096);
+  for (int pass = 0; pass < 2; ++pass)
+    for (int d : {4, 2, 1})
+      for (const cv::Mat& img : images) det.collect_mark_blobs(img, d, blobs);
+  long n_blobs = 0;
+  const long before = allocations();
+  for (int d : {4, 2, 1})
+    for (const cv::Mat& img : images) {
+      det.collect_mark_blobs(img, d, blobs);
+      n_blobs += static_cast<long>(blobs.size());
+    }
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_GE(n_blobs, 2L * 3 * static_cast<long>(images.size()));  // at least the H and the ring each time
+}
+
+TEST(DetectorAllocation, TheCounterSeesAllocations) {
+  const long before = allocations();
+  cv::Mat m(100, 100, CV_8UC1);
+  std::vector<int>* v = new std::vector<int>(10);
+  EXPECT_GE(allocations() - before, 3);
+  delete v;
+  EXPECT_EQ(m.rows, 100);
+}
+
+}  // namespace
+}  // namespace shipland::vision
