@@ -48,8 +48,14 @@ std::vector<cv::Mat> frames(const CameraModel& camera, bool negative, bool seque
   return out;
 }
 
+// The paper's path (steps 1-5 with the refined pose). The robust pass of robust.cpp (bar-test
+// marks, ring fallback), which runs whenever the paper's path finds nothing, is switched off here:
+// it still allocates per frame (its OpenCV calls in ring_fallback, setTo in compute_bar_bits).
 Detector make_detector(const CameraModel& camera) {
-  return Detector(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  DetectorParams p;
+  p.bar_marks_fallback = false;
+  p.ring_fallback = false;
+  return Detector(p, camera, MlpClassifier::load(MlpClassifier::default_path()));
 }
 
 // Whole detect() calls on frames without a helipad: steps 1-4 (zones, marks, blobs, their shapes).
