@@ -77,6 +77,8 @@ struct ScenarioParams {
   /// fit_oscillators bandwidth_factor: 0.43, tuned on held-out seeds 2-8 (docs/estimation.md "Tuning");
   /// sqrt(3) would give the flat-band half-power width, which lets too much noise through.
   double spectrum_fit_bandwidth_factor = 0.43;
+  /// Also set the poly5 model's per-DOF frequency in q to the spectrum's mean frequency.
+  bool poly5_mean_frequency = true;
   SinusoidMotionParams truth;
   MeasurementSimParams sim;
   ScenarioParams() {
@@ -124,6 +126,7 @@ void read_tracking_config(io::YamlMap& root, TrackRunParams& p) {
     auto m = root.child("poly5");
     m.read("psd_factor", p.tracker.poly5.psd_factor);
     read_array6(m, "psd_override", p.tracker.poly5.psd_override);
+    read_array6(m, "frequency_hz", p.tracker.poly5.frequency_hz);
     m.finish();
   }
   {
@@ -179,6 +182,7 @@ void read_tracking_config(io::YamlMap& root, TrackRunParams& p) {
     m.read("default_sigma_ang_rad", p.default_sigma_ang_rad);
     m.read("latency_s", p.latency_s);
     m.read("detector_covariance_scale", p.detector_covariance_scale);
+    read_array6(m, "world_variance_scale", p.world_variance_scale);
     m.read("resolve_yaw_symmetry", p.resolve_yaw_symmetry);
     m.finish();
   }
@@ -247,6 +251,7 @@ void read_scenario(io::YamlMap& root, ScenarioParams& s, std::uint64_t& seed) {
       f.read("seed", s.spectrum_fit_seed);
       f.read("duration_s", s.spectrum_fit_duration_s);
       f.read("bandwidth_factor", s.spectrum_fit_bandwidth_factor);
+      f.read("poly5_mean_frequency", s.poly5_mean_frequency);
       f.finish();
       if (!(s.spectrum_fit_duration_s >= 300.0 && s.spectrum_fit_duration_s <= 36000.0))
         throw InputError(fmt::format("{}: expected 300 <= d <= 36000 s, got {}", f.where("duration_s"),
@@ -420,7 +425,7 @@ void prior_from_sea_state(const ScenarioParams& s, DeckMotionPrior& prior) {
 /// The harmonic model's oscillators fitted to the sea state's deck-motion spectrum: an independent
 /// calibration realisation of the sea stage (seed spectrum_fit_seed, not the scenario's), scaled like
 /// the truth, its Welch PSD per DOF (256 s Hann segments at 4 Hz) and fit_oscillators on 0-1 Hz.
-void harmonic_from_sea_spectrum(const ScenarioParams& s, HarmonicParams& h) {
+void harmonic_from_sea_spectrum(const ScenarioParams& s, HarmonicParams& h, Poly5Params& poly) {
   sea::SeaScenario cal = s.sea;
   cal.seed = s.spectrum_fit_seed;
   constexpr double kRate = 4.0;
@@ -443,6 +448,7 @@ void harmonic_from_sea_spectrum(const ScenarioParams& s, HarmonicParams& h) {
     h.frequencies_hz[j] = fit.frequency_hz;
     h.damping_ratios[j] = fit.damping_ratio;
     h.variance_shares[j] = fit.variance_share;
+    if (s.poly5_mean_frequency) poly.frequency_hz[j] = fit.mean_frequency_hz;
   }
 }
 
@@ -726,6 +732,11 @@ nlohmann::json run_and_write(const Inputs& in, TrackRunParams p, const std::file
       osc[kDofNames[j]] = {{"frequency_hz", fq}, {"damping_ratio", z}, {"variance_share", v}};
     }
     summary["harmonic_oscillators"] = osc;
+    const Poly5Model pm(p.tracker.motion, p.tracker.poly5);
+    std::vector<double> q;
+    for (int j = 0; j < kDofs; ++j) q.push_back(pm.psd(j));
+    summary["poly5_psd"] = q;
+    summary["poly5_frequency_hz"] = p.tracker.poly5.frequency_hz;
   }
   summary["motion_prior"] = {{"sigma", p.tracker.motion.sigma}, {"peak_frequency_hz", p.tracker.motion.peak_frequency_hz},
                              {"peak_frequency_hz_dof", p.tracker.motion.peak_frequency_hz_dof}};
@@ -795,7 +806,7 @@ int run_cmd(const TrackOptions& o) {
     sc.sea.seed = seed;
     if (sc.truth_source != "sinusoids" && sc.prior_from_sea_state) {
       prior_from_sea_state(sc, p.tracker.motion);
-      if (sc.spectrum_fit) harmonic_from_sea_spectrum(sc, p.tracker.harmonic);
+      if (sc.spectrum_fit) harmonic_from_sea_spectrum(sc, p.tracker.harmonic, p.tracker.poly5);
     }
     read_tracking_config(cfg, p);  // an explicit motion: section overrides the sea-state prior
     cfg.finish();
@@ -846,7 +857,7 @@ const bool registered_demo = register_demo_step(DemoStep{50, "track", [](const D
   sc.sea.seed = ctx.seed;
   if (sc.truth_source != "sinusoids" && sc.prior_from_sea_state) {
     prior_from_sea_state(sc, p.tracker.motion);
-    if (sc.spectrum_fit) harmonic_from_sea_spectrum(sc, p.tracker.harmonic);
+    if (sc.spectrum_fit) harmonic_from_sea_spectrum(sc, p.tracker.harmonic, p.tracker.poly5);
   }
   read_tracking_config(cfg, p);
   cfg.finish();

@@ -28,6 +28,7 @@ scenario:
       seed: 1000003            # the calibration realisation's own seed (never the scenario's)
       duration_s: 1800
       bandwidth_factor: 0.43   # tuned on held-out seeds 2-8 (docs/estimation.md "Tuning"), not on seed 1
+      poly5_mean_frequency: true  # poly5's q from the spectrum's mean frequency per DOF (not the peak)
   sim:                         # helicopter and (for measurements: simulated) detector noise model
     camera_height_m: 1.0
     hover_drift_m: 0.01
@@ -44,6 +45,8 @@ scenario:
     outlier_ang_rad: 0.35
     yaw_flip_probability: 0.1   # the H's 180 deg symmetry (simulated measurements only)
 model: harmonic                 # beyond the paper (bridges the 2 s bursts); poly5 = the paper's model
+poly5:
+  psd_factor: 3                 # with the spectrum's mean frequency; tuned on held-out seeds 2-8 (sweep 1-10)
 filter:
   gate_probability: 0.999999    # chi^2_6 gate 35.9 (tuned on held-out seeds 2-8: the 0.999 gate rejected good
                                 # detections after bursts and restarted the track; gross outliers still fail it)
@@ -52,3 +55,6 @@ measurement:
   heli_sigma_ang_rad: 0.001
   latency_s: 0.05
   detector_covariance_scale: 2.0  # measured: e^T R^-1 e of the detections vs truth is 9.6 at scale 1
+  # Per-DOF calibration of the world covariance (x y z roll pitch yaw), an estimate: the mean e_j^2/R_jj
+  # of the detections vs truth on held-out seeds 2-8 (summary.json measurement_variance_ratio).
+  world_variance_scale: [0.99, 1.01, 0.96, 1.17, 1.12, 1.34]

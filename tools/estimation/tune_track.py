@@ -33,6 +33,8 @@ def replay_yaml(summary, scenario_yaml):
     lines.append("  sigma: %s" % json.dumps(mp["sigma"]))
     lines.append("  peak_frequency_hz: %r" % mp["peak_frequency_hz"])
     lines.append("  peak_frequency_hz_dof: %s" % json.dumps(mp["peak_frequency_hz_dof"]))
+    lines.append("poly5:")
+    lines.append("  frequency_hz: %s" % json.dumps(summary["poly5_frequency_hz"]))
     osc = summary["harmonic_oscillators"]
     lines.append("harmonic:")
     for key, name in (("frequencies_hz", "frequency_hz"), ("damping_ratios", "damping_ratio"),

@@ -42,6 +42,10 @@ void Poly5Params::check() const {
   for (int i = 0; i < kDofs; ++i)
     if (!(psd_override[i] >= 0.0) || !std::isfinite(psd_override[i]))
       throw InputError(fmt::format("poly5.psd_override.{}: expected >= 0, got {}", kDofNames[i], psd_override[i]));
+  for (int i = 0; i < kDofs; ++i)
+    if (!(frequency_hz[i] >= 0.0) || !std::isfinite(frequency_hz[i]))
+      throw InputError(fmt::format("poly5.frequency_hz.{}: expected >= 0 (0 = the peak), got {}", kDofNames[i],
+                                   frequency_hz[i]));
 }
 
 void HarmonicParams::check() const {
@@ -143,6 +147,9 @@ OscillatorFit fit_oscillators(const std::vector<double>& f, const std::vector<do
   if (!(total > 0.0)) throw InputError("fit_oscillators: the spectrum has no variance");
   OscillatorFit out;
   out.variance = total;
+  double m1 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) m1 += v[i] * fm[i];
+  out.mean_frequency_hz = m1 / total;
   // Walk the cells, splitting a cell's variance across a band edge in proportion.
   std::array<double, K> s0{}, s1{}, s2{};
   int band = 0;
@@ -177,7 +184,7 @@ Poly5Model::Poly5Model(const DeckMotionPrior& prior, const Poly5Params& params) 
   prior.check();
   params.check();
   for (int i = 0; i < kDofs; ++i) {
-    const double w = kTwoPi * prior.peak_hz(i);
+    const double w = kTwoPi * (params.frequency_hz[i] > 0.0 ? params.frequency_hz[i] : prior.peak_hz(i));
     q_[i] = params.psd_override[i] > 0.0 ? params.psd_override[i]
                                          : params.psd_factor * prior.sigma[i] * prior.sigma[i] * std::pow(w, 9);
   }

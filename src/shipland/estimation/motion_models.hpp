@@ -41,12 +41,17 @@ struct DeckMotionPrior {
 
 /// The paper's polynomial model.
 struct Poly5Params {
-  /// Noise PSD on the 5th derivative, per DOF, q_i = psd_factor * sigma_i^2 * (2 pi f_peak)^9
+  /// Noise PSD on the 5th derivative, per DOF, q_i = psd_factor * sigma_i^2 * (2 pi f_i)^9 (f_i the
+  /// peak frequency or frequency_hz[i])
   /// (units m^2/s^9 or rad^2/s^9) unless psd_override[i] > 0. Dimensionless factor, default tuned
   /// for filtering at 20 Hz on narrow-band deck motion (configuration, see docs/estimation.md:
   /// the sweep there gives the lowest estimate RMSE and NEES ~ 6 near 5).
   double psd_factor = 5.0;
   std::array<double, kDofs> psd_override{0, 0, 0, 0, 0, 0};
+  /// Per-DOF frequency f_i (Hz) in q_i instead of the prior's peak frequency; 0 = the peak. `track
+  /// --scenario` sets it to the mean frequency (first spectral moment / variance) of the sea
+  /// state's spectrum of that DOF, so that q follows the spectrum's width, not only its peak.
+  std::array<double, kDofs> frequency_hz{0, 0, 0, 0, 0, 0};
   void check() const;
 };
 
@@ -87,6 +92,7 @@ struct OscillatorFit {
   std::array<double, HarmonicParams::kOscillators> damping_ratio{};
   std::array<double, HarmonicParams::kOscillators> variance_share{};
   double variance = 0.0;  ///< total variance of the spectrum (units^2)
+  double mean_frequency_hz = 0.0;  ///< first spectral moment / variance (Hz)
 };
 /// `freq_hz` increasing, `psd` one-sided (units^2/Hz) at those frequencies (>= 0, not all 0); the
 /// variance is integrated with the trapezoidal rule. Throws InputError on bad input.

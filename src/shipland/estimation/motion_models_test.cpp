@@ -168,8 +168,23 @@ TEST(FitOscillators, FlatBandIsSplitIntoEqualThirds) {
     EXPECT_NEAR(fit.frequency_hz[k], centre[k], 2e-4);
     EXPECT_NEAR(fit.damping_ratio[k], std::sqrt(3.0) * (0.03 / std::sqrt(12.0)) / centre[k], 3e-3);
   }
+  EXPECT_NEAR(fit.mean_frequency_hz, 0.105, 2e-4);
   EXPECT_THROW(fit_oscillators({0.1, 0.2}, {1.0, 1.0}), std::exception);
   EXPECT_THROW(fit_oscillators(f, std::vector<double>(f.size(), 0.0)), std::exception);
+}
+
+// poly5's q_i = psd_factor sigma_i^2 (2 pi f_i)^9 with f_i the per-DOF frequency when given.
+TEST(Poly5Model, PsdFollowsThePerDofFrequency) {
+  DeckMotionPrior prior;
+  Poly5Params pp;
+  pp.psd_factor = 3.0;
+  pp.frequency_hz[2] = 0.2;
+  const Poly5Model m(prior, pp);
+  const double w = 2 * std::numbers::pi * 0.2, w0 = 2 * std::numbers::pi * prior.peak_hz(0);
+  EXPECT_NEAR(m.psd(2), 3.0 * prior.sigma[2] * prior.sigma[2] * std::pow(w, 9), 1e-12 * m.psd(2));
+  EXPECT_NEAR(m.psd(0), 3.0 * prior.sigma[0] * prior.sigma[0] * std::pow(w0, 9), 1e-12 * m.psd(0));
+  pp.frequency_hz[1] = -1.0;
+  EXPECT_THROW(Poly5Model(prior, pp), std::exception);
 }
 
 TEST(Params, CheckNamesTheBadValue) {

@@ -175,6 +175,10 @@ void TrackRunParams::check() const {
   nonneg(quiescence_interval_s, "quiescence.interval_s");
   if (!(detector_covariance_scale > 0.0) || !std::isfinite(detector_covariance_scale))
     throw InputError(fmt::format("measurement.detector_covariance_scale: expected > 0, got {}", detector_covariance_scale));
+  for (int j = 0; j < kDofs; ++j)
+    if (!(world_variance_scale[j] > 0.0) || !std::isfinite(world_variance_scale[j]))
+      throw InputError(fmt::format("measurement.world_variance_scale.{}: expected > 0, got {}", kDofNames[j],
+                                   world_variance_scale[j]));
   if (!(default_sigma_pos_m > 0.0))
     throw InputError(fmt::format("measurement.default_sigma_pos_m: expected > 0, got {}", default_sigma_pos_m));
   if (!(default_sigma_ang_rad > 0.0))
@@ -223,6 +227,9 @@ TrackRun run_track(const std::vector<TrackInput>& inputs, const TrackRunParams& 
     row.has_meas = true;
     row.meas = wm.z;
     row.meas_cov = wm.R;
+    for (int a = 0; a < kDofs; ++a)
+      for (int b = 0; b < kDofs; ++b)
+        row.meas_cov(a, b) *= std::sqrt(p.world_variance_scale[a] * p.world_variance_scale[b]);
     row.update = tracker.update(DeckMeasurement{in.t, wm.z, row.meas_cov});
     if (row.update.accepted && tracker.initialized() && tracker.time() == in.t) {
       row.has_post = true;

@@ -56,6 +56,10 @@ struct TrackRunParams {
   /// Multiplies every detector covariance (file sigmas squared or the detector's own matrix);
   /// >= 1 inflates an optimistic detector (dimensionless, > 0).
   double detector_covariance_scale = 1.0;
+  /// Per-DOF calibration of the world measurement covariance: R_ij *= sqrt(s_i s_j) (x..yaw; > 0;
+  /// 1 = none). What `measurement_variance_ratio` measures against the truth; a fitted value is an
+  /// estimate of the detector's per-DOF error, to be documented as such.
+  std::array<double, kDofs> world_variance_scale{1, 1, 1, 1, 1, 1};
   double latency_s = 0.0;                ///< camera + detection latency (s, >= 0)
   /// Pick the H's 180 deg yaw solution nearer the predicted deck yaw (before the track starts:
   /// nearer the helicopter's heading).
