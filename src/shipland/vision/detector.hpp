@@ -59,6 +59,9 @@ struct Detection {
   std::array<Vec2, 12> h_corners_px{}; ///< the H's 12 corners, helipad.md order, pixels
   int h_corners_refined = 0;           ///< how many of them came from sub-pixel edge fits
   int ring_edge_points = 0;            ///< ring edge points used by the pose
+  int square_edges_used = 0;           ///< sides of the heliport square used by the pose (0-4)
+  double edge_sigma_px = 0.0;          ///< noise of one H edge sample (pooled line-fit scatter, floored), px
+  double pose_chi2_per_dof = 0.0;      ///< the pose fit's chi-square per degree of freedom (~1 if consistent)
   bool ring_found = false;             ///< a ring blob passed levels 6-7 (else: H + model check only)
   /// Always true for the canonical H: the deck yaw is known modulo 180 degrees; T_C_D is the
   /// solution chosen by continuity (tracking) or the deck-x-up preference.

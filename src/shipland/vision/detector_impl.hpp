@@ -142,8 +142,29 @@ struct Detector::Impl {
 
   // Step 5 (detector_pose.cpp).
   std::array<Vec2, 4> outer_corners(const HCandidate& hc) const;
-  int refine_h_corners(const cv::Mat& bgr, const Mat3& Hu, double stroke_px, std::array<Vec2, 12>& corners_und, std::array<bool, 12>& valid);
+  // ---- Pose accuracy (vpose): 5a-5c's edge measurements ----
+  // One straight edge measured in the image: its samples' line (undistorted px), their moments for
+  // the pose fit and their scatter about the line (sum of squares, degrees of freedom).
+  struct EdgeFit {
+    bool ok = false;
+    Vec2 c = Vec2::Zero(), d = Vec2::UnitX();  // centre and unit direction of the fitted line
+    LineObservation line;
+    double ss_px2 = 0;  // squared distances of the inliers to their line
+    int dof = 0;        // inliers - 2
+  };
+  std::array<EdgeFit, 12> h_edges;
+  std::array<EdgeFit, 4> square_edges;
+  // Samples the segment a -> b (undistorted px) every edge_sample_spacing_px (at most max_samples,
+  // margin_px kept from both ends), locates the step along nout within +-half_px (area method over
+  // +-window_px), fits a line with outlier rejection. bright_inside: the inner side is the marks'
+  // side; else the polarity is taken from each profile's ends.
+  bool measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2& b, const Vec2& nout, double half_px,
+                    double window_px, double margin_px, int max_samples, bool bright_inside, EdgeFit& out);
+  int refine_h_corners(const cv::Mat& bgr, const Mat3& Hu, double stroke_px, double half_px, int max_samples,
+                       std::array<Vec2, 12>& corners_und, std::array<bool, 12>& valid);
+  int measure_square_edges(const cv::Mat& bgr, const Mat3& Hu, double side_px);
   int collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, double ring_width_px);
+  // ---- end of vpose's block ----
   bool model_check(const cv::Mat& bgr, const Pose& T, bool ring_found);
   Pose choose_yaw_branch(const Pose& T) const;
   int reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool ring_found, Detection& det);

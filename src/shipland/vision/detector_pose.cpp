@@ -2,6 +2,7 @@
 // corners, 5b ring edges, 5c IPPE + LM pose and covariance, 5d model check.
 #include "shipland/vision/detector_impl.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -28,61 +29,202 @@ std::array<Vec2, 4> Detector::Impl::outer_corners(const HCandidate& hc) const {
   return out;
 }
 
-// 5a. Sub-pixel H corners: each of the 12 outline edges, predicted by the homography Hu
-// (deck metres -> undistorted pixels), is located by the steepest intensity step along its
-// normal at edge_samples places; a line is fitted per edge and neighbouring lines intersect
-// at the corners. Returns how many corners were refined (valid[k] says which).
-int Detector::Impl::refine_h_corners(const cv::Mat& bgr, const Mat3& Hu, double stroke_px, std::array<Vec2, 12>& corners_und, std::array<bool, 12>& valid) {
-  const auto deck = params.helipad.h_corners_D();
-  std::array<Vec2, 12> pred;
-  for (int k = 0; k < 12; ++k) pred[static_cast<std::size_t>(k)] = apply_homography(Hu, deck[static_cast<std::size_t>(k)].head<2>());
-  std::array<Vec2, 12> lc, ld;
-  std::array<bool, 12> line_ok{};
-  const double half = std::max(1.5, params.edge_search_frac * stroke_px);
+namespace {
+
+// Sub-pixel location of an intensity step along a profile P (n samples at `step` px from -half - w
+// to +half + w, the bright side first). The steepest descent within +-half gives the step's
+// neighbourhood; the position is then the area method over +-w around it: with the plateaus hi
+// and lo taken at the window's ends, x_e = x_start + integral of (P - lo) / (hi - lo). For a step
+// blurred by any symmetric kernel and area-sampled pixels this is unbiased (no "pixel locking" of a
+// parabola through differences). Returns false if the contrast is below min_step or a sample lies
+// outside the image (P < 0 there).
+bool locate_step(const double* P, int n, double step, int w, double min_step, double& offset, double& contrast) {
+  const int c = n / 2;
+  const int reach = c - w;  // the search range in samples on each side of the centre
+  int best = -1;
+  double best_g = 0;
+  for (int i = 0; i < n; ++i)
+    if (P[i] < 0) return false;
+  for (int i = std::max(1, c - reach); i <= std::min(n - 2, c + reach); ++i) {
+    const double g = P[i - 1] - P[i + 1];
+    if (g > best_g) {
+      best_g = g;
+      best = i;
+    }
+  }
+  if (best < 0) return false;
+  const int ww = std::min({w, best, n - 1 - best});
+  if (ww < 2) return false;
+  const int i0 = best - ww, i1 = best + ww;
+  const double hi = 0.5 * (P[i0] + P[i0 + 1]), lo = 0.5 * (P[i1] + P[i1 - 1]);
+  contrast = hi - lo;
+  if (contrast < min_step) return false;
+  double area = 0.5 * (P[i0] + P[i1]);
+  for (int i = i0 + 1; i < i1; ++i) area += P[i];
+  area = (area - (i1 - i0) * lo) / contrast * step;  // integral of the normalised profile, px
+  const double x0 = (i0 - c) * step;
+  offset = std::clamp(x0 + area, x0, (i1 - c) * step);
+  return true;
+}
+
+// Total-least-squares line of pts (centre c, unit direction d) and the inliers' squared distances.
+void tls_line(const Vec2* pts, int n, Vec2& c, Vec2& d, Eigen::Matrix2d& scatter) {
+  c = Vec2::Zero();
+  for (int i = 0; i < n; ++i) c += pts[i];
+  c /= n;
+  scatter.setZero();
+  for (int i = 0; i < n; ++i) scatter += (pts[i] - c) * (pts[i] - c).transpose();
+  // Direction: the major eigenvector of the 2x2 scatter, in closed form.
+  const double a = scatter(0, 0), b = scatter(0, 1), e = scatter(1, 1);
+  const double theta = 0.5 * std::atan2(2 * b, a - e);
+  d = Vec2(std::cos(theta), std::sin(theta));
+}
+
+}  // namespace
+
+bool Detector::Impl::measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2& b, const Vec2& nout, double half_px,
+                                  double window_px, double margin_px, int max_samples, bool bright_inside,
+                                  EdgeFit& out) {
+  out.ok = false;
+  const Vec2 ab = b - a;
+  const double len = ab.norm();
+  const double usable = len - 2 * margin_px;
+  if (usable < 0.2) return false;
+  const Vec2 t = ab / len;
+  const int n_s = std::clamp(static_cast<int>(usable / params.edge_sample_spacing_px) + 1, 3, max_samples);
   const double step = 0.5;
-  const int np = 2 * static_cast<int>(std::ceil(half / step)) + 1;
+  const int w = std::max(2, static_cast<int>(std::lround(window_px / step)));
+  const int reach = std::max(1, static_cast<int>(std::ceil(half_px / step)));
+  const int np = 2 * (reach + w) + 1;
   profile.resize(static_cast<std::size_t>(np));
   const bool dark = params.polarity == Polarity::kDarkMarks;
   const double min_step = params.min_verify_contrast * 255.0;
-  for (int e = 0; e < 12; ++e) {
-    const Vec2 a = pred[static_cast<std::size_t>(e)], b = pred[static_cast<std::size_t>((e + 1) % 12)];
-    const Vec2 dir = b - a;
-    const double len = dir.norm();
-    if (len < 3.0) continue;
-    const Vec2 t = dir / len;
-    const Vec2 nout(t.y(), -t.x());  // outward normal of a positively oriented outline
-    edge_pts.clear();
-    // Stay away from the corners by the search half-width: there the profile meets the next edge.
-    const double margin = std::min(0.45 * len, half + 1.0);
-    for (int s = 0; s < params.edge_samples; ++s) {
-      const double f = (s + 0.5) / params.edge_samples;
-      const Vec2 base = a + t * (margin + f * (len - 2 * margin));
-      for (int i = 0; i < np; ++i) {
-        const Vec2 q = base + nout * (-half + i * step);
-        profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(q), dark);
-      }
-      double off = 0;
-      if (!steepest_descent(profile.data(), np, step, half, min_step, off)) continue;
-      edge_pts.push_back(base + nout * off);
+  edge_pts.clear();
+  for (int s = 0; s < n_s; ++s) {
+    const double f = (s + 0.5) / n_s;
+    const Vec2 base = a + t * (margin_px + f * usable);
+    for (int i = 0; i < np; ++i)
+      profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(base + nout * ((i - np / 2) * step)), dark);
+    if (!bright_inside) {
+      // The heliport's edge: ground against deck, either may be the brighter.
+      const double in = profile[0], outside = profile[static_cast<std::size_t>(np - 1)];
+      if (in < 0 || outside < 0) continue;
+      if (in < outside)
+        for (double& v : profile) v = 255.0 - v;
     }
-    Vec2 c, d;
-    if (static_cast<int>(edge_pts.size()) < std::max(3, params.edge_samples / 2)) continue;
-    if (!fit_line(edge_pts.data(), static_cast<int>(edge_pts.size()), c, d)) continue;
-    lc[static_cast<std::size_t>(e)] = c;
-    ld[static_cast<std::size_t>(e)] = d;
-    line_ok[static_cast<std::size_t>(e)] = true;
+    double off = 0, contrast = 0;
+    if (!locate_step(profile.data(), np, step, w, min_step, off, contrast)) continue;
+    edge_pts.push_back(base + nout * off);
+  }
+  int n = static_cast<int>(edge_pts.size());
+  if (n < std::max(3, n_s / 2)) return false;
+  Vec2 c, d;
+  Eigen::Matrix2d S;
+  tls_line(edge_pts.data(), n, c, d, S);
+  // Outliers: beyond max(edge_outlier_px, 3 x the robust spread) of the line, once.
+  {
+    Vec2 nr(-d.y(), d.x());
+    double mad_sum = 0;
+    for (int i = 0; i < n; ++i) mad_sum += std::abs(nr.dot(edge_pts[static_cast<std::size_t>(i)] - c));
+    const double lim = std::max(params.edge_outlier_px, 3.0 * 1.25 * mad_sum / n);
+    int k = 0;
+    for (int i = 0; i < n; ++i)
+      if (std::abs(nr.dot(edge_pts[static_cast<std::size_t>(i)] - c)) <= lim) edge_pts[static_cast<std::size_t>(k++)] = edge_pts[static_cast<std::size_t>(i)];
+    if (k < n) {
+      n = k;
+      if (n < std::max(3, n_s / 2)) return false;
+      tls_line(edge_pts.data(), n, c, d, S);
+    }
+  }
+  const Vec2 nr(-d.y(), d.x());
+  out.c = c;
+  out.d = d;
+  out.ss_px2 = nr.dot(S * nr);
+  out.dof = n - 2;
+  out.line.centroid_px = c;
+  out.line.scatter = S;
+  out.line.count = n;
+  out.ok = true;
+  return true;
+}
+
+// 5a. Sub-pixel H corners: each of the 12 outline edges, predicted by the homography Hu
+// (deck metres -> undistorted pixels), is located along its normal (area method) every
+// edge_sample_spacing_px (at most max_samples); a line is fitted per edge (kept in h_edges for the
+// pose fit) and neighbouring lines intersect at the corners. Returns how many corners were refined.
+int Detector::Impl::refine_h_corners(const cv::Mat& bgr, const Mat3& Hu, double stroke_px, double half_px,
+                                     int max_samples, std::array<Vec2, 12>& corners_und, std::array<bool, 12>& valid) {
+  const auto deck = params.helipad.h_corners_D();
+  std::array<Vec2, 12> pred;
+  for (int k = 0; k < 12; ++k) pred[static_cast<std::size_t>(k)] = apply_homography(Hu, deck[static_cast<std::size_t>(k)].head<2>());
+  const double window = std::clamp(0.4 * stroke_px, 1.5, 4.0);
+  for (int e = 0; e < 12; ++e) {
+    EdgeFit& ef = h_edges[static_cast<std::size_t>(e)];
+    ef.ok = false;
+    const Vec2 a = pred[static_cast<std::size_t>(e)], b = pred[static_cast<std::size_t>((e + 1) % 12)];
+    const double len = (b - a).norm();
+    if (len < 3.0) continue;
+    const Vec2 t = (b - a) / len;
+    const Vec2 nout(t.y(), -t.x());  // outward normal of a positively oriented outline
+    // Stay away from the corners by the prediction's uncertainty (the profiles run parallel to the
+    // neighbouring edges, which are at right angles, so only that and the blur matter).
+    const double margin = std::min(0.45 * len, half_px + 1.5);
+    if (!measure_edge(bgr, a, b, nout, half_px, window, margin, max_samples, true, ef)) continue;
+    ef.line.a_D = deck[static_cast<std::size_t>(e)];
+    ef.line.b_D = deck[static_cast<std::size_t>((e + 1) % 12)];
   }
   int n = 0;
   for (int k = 0; k < 12; ++k) {
     // Corner k joins edge k-1 (from corner k-1) and edge k (to corner k+1).
-    const int e0 = (k + 11) % 12, e1 = k;
+    const EdgeFit& e0 = h_edges[static_cast<std::size_t>((k + 11) % 12)];
+    const EdgeFit& e1 = h_edges[static_cast<std::size_t>(k)];
     valid[static_cast<std::size_t>(k)] = false;
-    if (!line_ok[static_cast<std::size_t>(e0)] || !line_ok[static_cast<std::size_t>(e1)]) continue;
+    if (!e0.ok || !e1.ok) continue;
     Vec2 p;
-    if (!intersect_lines(lc[static_cast<std::size_t>(e0)], ld[static_cast<std::size_t>(e0)], lc[static_cast<std::size_t>(e1)], ld[static_cast<std::size_t>(e1)], p)) continue;
+    if (!intersect_lines(e0.c, e0.d, e1.c, e1.d, p)) continue;
     if ((p - pred[static_cast<std::size_t>(k)]).norm() > std::max(1.5, 0.6 * stroke_px)) continue;
     corners_und[static_cast<std::size_t>(k)] = p;
     valid[static_cast<std::size_t>(k)] = true;
+    ++n;
+  }
+  return n;
+}
+
+// 5c (beyond the H). The heliport square's four outer edges, the pad's ground against the deck:
+// long lines far from the centre, the strongest leverage on the angles. An edge is kept only if
+// enough of its samples see a step and lie on one line (the deck around a real pad may be of the
+// pad's colour, cluttered or in shadow).
+int Detector::Impl::measure_square_edges(const cv::Mat& bgr, const Mat3& Hu, double side_px) {
+  const auto& g = params.helipad;
+  const auto sq = g.square_corners_D();
+  const Vec2 centre = apply_homography(Hu, Vec2::Zero());
+  // The band between the ring and the square's edge bounds the window; the homography of the H
+  // extrapolated to the square bounds the search.
+  const double gap_px = (0.5 - g.ring_outer_frac) * side_px;
+  const double window = std::clamp(0.35 * gap_px, 1.5, 4.0);
+  const double half = std::clamp(0.012 * side_px, 1.5, 6.0);
+  int n = 0;
+  for (int e = 0; e < 4; ++e) {
+    EdgeFit& ef = square_edges[static_cast<std::size_t>(e)];
+    ef.ok = false;
+    const Vec3 A = sq[static_cast<std::size_t>(e)], B = sq[static_cast<std::size_t>((e + 1) % 4)];
+    const Vec2 a = apply_homography(Hu, A.head<2>()), b = apply_homography(Hu, B.head<2>());
+    const double len = (b - a).norm();
+    if (len < 8.0) continue;
+    const Vec2 t = (b - a) / len;
+    Vec2 nout(t.y(), -t.x());
+    if (nout.dot(0.5 * (a + b) - centre) < 0) nout = -nout;
+    const double margin = std::min(0.45 * len, half + 2.0);
+    if (!measure_edge(bgr, a, b, nout, half, window, margin, params.max_square_edge_samples, false, ef)) continue;
+    // Most of the side must be seen (an occluded or cluttered side is left out).
+    const int n_expected = std::clamp(static_cast<int>((len - 2 * margin) / params.edge_sample_spacing_px) + 1, 3,
+                                      params.max_square_edge_samples);
+    if (ef.line.count < (3 * n_expected) / 4) {
+      ef.ok = false;
+      continue;
+    }
+    ef.line.a_D = A;
+    ef.line.b_D = B;
     ++n;
   }
   return n;
@@ -92,9 +234,12 @@ int Detector::Impl::refine_h_corners(const cv::Mat& bgr, const Mat3& Hu, double 
 int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, double ring_width_px) {
   const int m = params.ring_edge_samples;
   if (m <= 0) return 0;
-  const double half = std::max(1.5, 0.35 * ring_width_px);
+  const double window = std::clamp(0.4 * ring_width_px, 1.5, 4.0);
+  const double half = std::clamp(0.25 * ring_width_px, 1.0, 3.0);
   const double step = 0.5;
-  const int np = 2 * static_cast<int>(std::ceil(half / step)) + 1;
+  const int w = std::max(2, static_cast<int>(std::lround(window / step)));
+  const int reach = std::max(1, static_cast<int>(std::ceil(half / step)));
+  const int np = 2 * (reach + w) + 1;
   profile.resize(static_cast<std::size_t>(np));
   const bool dark = params.polarity == Polarity::kDarkMarks;
   const double min_step = params.min_verify_contrast * 255.0;
@@ -111,11 +256,11 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
       const Vec2 p2 = apply_homography(Hu, (rho + 0.01 * params.helipad.size_m) * dirD);
       if ((p2 - p).norm() < 1e-9) continue;
       const Vec2 nrm = sign * (p2 - p).normalized();
-      if (!camera.in_image(image_px(p), half + 2.0)) continue;
+      if (!camera.in_image(image_px(p), half + window + 2.0)) continue;
       for (int i = 0; i < np; ++i)
-        profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(p + nrm * (-half + i * step)), dark);
-      double off = 0;
-      if (!steepest_descent(profile.data(), np, step, half, min_step, off)) continue;
+        profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(p + nrm * ((i - np / 2) * step)), dark);
+      double off = 0, contrast = 0;
+      if (!locate_step(profile.data(), np, step, w, min_step, off, contrast)) continue;
       obs.edge_px.push_back(image_px(p + nrm * off));
       obs.edge_normal.push_back(sign * nrm);
       obs.edge_radius_m.push_back(rho);
@@ -238,11 +383,14 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     pose_residuals(camera, obs, T, r, nullptr);
     det.reprojection_rms_px = std::sqrt(r.squaredNorm() / std::max<Eigen::Index>(1, r.size()));
   } else {
-    // 5a. All 12 corners, sub-pixel, in two passes (the second from the first's homography).
+    // 5a. All 12 corners, sub-pixel, in two passes: a coarse one (edge_samples per edge, the
+    // search as wide as the signature's corners need), then a dense one from its homography.
     std::array<Vec2, 12> cu;
     std::array<bool, 12> valid{};
     for (int pass = 0; pass < 2; ++pass) {
-      n_refined = refine_h_corners(bgr, Hu, stroke_px, cu, valid);
+      const double half = pass == 0 ? std::max(1.5, params.edge_search_frac * stroke_px) : std::clamp(0.1 * stroke_px, 1.0, 2.0);
+      const int max_s = pass == 0 ? params.edge_samples : params.max_edge_samples;
+      n_refined = refine_h_corners(bgr, Hu, stroke_px, half, max_s, cu, valid);
       if (n_refined < 6) return kLevelPose;
       std::array<Vec2, 12> xy, uv;
       int n = 0;
@@ -252,7 +400,6 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
           uv[static_cast<std::size_t>(n++)] = cu[static_cast<std::size_t>(k)];
         }
       if (!homography_dlt(xy.data(), uv.data(), n, Hu)) return kLevelPose;
-      stroke_px = std::max(1.0, 0.6 * stroke_px);  // the second pass searches closer
     }
     obs.clear();
     for (int k = 0; k < 12; ++k)
@@ -265,9 +412,55 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     std::array<double, 2> rms{};
     const int nc = planar_pose_candidates(camera, obs.points_D, obs.points_px, cand, rms);
     if (nc == 0) return kLevelPose;
+    // The corners' reprojection error is checked at the end; the fit itself uses the edges they
+    // came from (corners and their edges together would count the same samples twice).
+    std::array<Vec3, 12> corner_D;
+    std::array<Vec2, 12> corner_px;
+    const int n_corners = static_cast<int>(obs.points_D.size());
+    std::copy(obs.points_D.begin(), obs.points_D.end(), corner_D.begin());
+    std::copy(obs.points_px.begin(), obs.points_px.end(), corner_px.begin());
+    obs.points_D.clear();
+    obs.points_px.clear();
+    // The noise of one edge sample: the pooled scatter of the H's edge samples about their lines
+    // (independent of the pose), never below pixel_sigma_floor_px. The ring's edges are the same
+    // kind of step (mark against ground) and get the same sigma; the square's sides their own.
+    double ss = 0;
+    int dof = 0;
+    for (const EdgeFit& ef : h_edges)
+      if (ef.ok) {
+        ss += ef.ss_px2;
+        dof += ef.dof;
+      }
+    const double sigma_h = std::max(params.pixel_sigma_floor_px, dof > 0 ? std::sqrt(ss / dof) : 0.0);
+    for (EdgeFit& ef : h_edges)
+      if (ef.ok) {
+        ef.line.sigma_px = sigma_h;
+        obs.lines.push_back(ef.line);
+      }
+    const double side_px = diag_full / std::hypot(g.h_height_frac, g.h_width_frac);
+    int n_square = 0;
+    if (params.use_square_edges) {
+      n_square = measure_square_edges(bgr, Hu, side_px);
+      double ss_sq = 0;
+      int dof_sq = 0;
+      for (const EdgeFit& ef : square_edges)
+        if (ef.ok) {
+          ss_sq += ef.ss_px2;
+          dof_sq += ef.dof;
+        }
+      const double sigma_sq = std::max(params.pixel_sigma_floor_px, dof_sq > 0 ? std::sqrt(ss_sq / dof_sq) : 0.0);
+      for (EdgeFit& ef : square_edges)
+        if (ef.ok) {
+          ef.line.sigma_px = sigma_sq;
+          obs.lines.push_back(ef.line);
+        }
+    }
+    det.square_edges_used = n_square;
     // 5b. Ring edges, predicted by the corner homography.
     const double ring_w_px = stroke_from_diag(diag_full) * (g.ring_outer_frac - g.ring_inner_frac) / g.h_stroke_frac;
     det.ring_edge_points = collect_ring_edges(bgr, Hu, ring_w_px);
+    obs.edge_sigma_px = sigma_h;
+    obs.sigmas_known = true;
     // 5c. LM on both, with all measurements; the lower cost wins (continuity when ambiguous).
     std::array<PoseFit, 2> fits;
     std::array<bool, 2> ok{};
@@ -297,7 +490,16 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     }
     T = cand[static_cast<std::size_t>(best)];
     det.covariance = fits[static_cast<std::size_t>(best)].covariance;
-    det.reprojection_rms_px = fits[static_cast<std::size_t>(best)].point_rms_px;
+    det.pose_chi2_per_dof = fits[static_cast<std::size_t>(best)].chi2_per_dof;
+    det.edge_sigma_px = sigma_h;
+    // The corners' RMS against the final pose (the consistency check of the edges' intersections).
+    double css = 0;
+    for (int k = 0; k < n_corners; ++k) {
+      Vec2 uv;
+      if (!camera.project(T * corner_D[static_cast<std::size_t>(k)], uv)) return kLevelPose;
+      css += (uv - corner_px[static_cast<std::size_t>(k)]).squaredNorm();
+    }
+    det.reprojection_rms_px = std::sqrt(css / (2.0 * std::max(1, n_corners)));
     if (det.reprojection_rms_px > params.max_reprojection_rms_px) return kLevelPose;
   }
   // 5d. The model check, against false positives (beyond the paper: not in its pipeline).

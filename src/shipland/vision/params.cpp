@@ -71,6 +71,13 @@ void DetectorParams::check() const {
   fraction(verify_ring_fraction_h_only, "verify_ring_fraction_h_only");
   require(std::isfinite(max_reprojection_rms_px) && max_reprojection_rms_px > 0, "max_reprojection_rms_px",
           max_reprojection_rms_px, "> 0 pixels");
+  require(std::isfinite(edge_sample_spacing_px) && edge_sample_spacing_px >= 0.5 && edge_sample_spacing_px <= 50,
+          "edge_sample_spacing_px", edge_sample_spacing_px, "in [0.5, 50] pixels");
+  require(max_edge_samples >= 3 && max_edge_samples <= 256, "max_edge_samples", max_edge_samples, "3..256");
+  require(max_square_edge_samples >= 3 && max_square_edge_samples <= 512, "max_square_edge_samples",
+          max_square_edge_samples, "3..512");
+  require(std::isfinite(edge_outlier_px) && edge_outlier_px > 0 && edge_outlier_px <= 10, "edge_outlier_px",
+          edge_outlier_px, "in (0, 10] pixels");
   require(std::isfinite(pixel_sigma_floor_px) && pixel_sigma_floor_px > 0 && pixel_sigma_floor_px < 10,
           "pixel_sigma_floor_px", pixel_sigma_floor_px, "in (0, 10) pixels");
   require(std::isfinite(track_margin_frac) && track_margin_frac >= 0 && track_margin_frac <= 5, "track_margin_frac",

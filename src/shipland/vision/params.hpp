@@ -88,6 +88,17 @@ struct DetectorParams {
   /// tracking mode the one nearer the previous yaw.
   bool prefer_deck_x_up = true;
 
+  // --- Pose accuracy (vpose): dense edge measurements of 5a-5c ---
+  /// Spacing of the edge samples along each straight edge (H outline, square), full-resolution px.
+  double edge_sample_spacing_px = 2.0;
+  int max_edge_samples = 24;            ///< at most this many samples per H edge
+  int max_square_edge_samples = 40;     ///< at most this many per side of the heliport square
+  /// Use the heliport square's four outer edges (pad ground against the deck) as line measurements
+  /// when their contrast is at least min_verify_contrast and their samples lie on a line.
+  bool use_square_edges = true;
+  /// A line's samples are dropped as outliers beyond max(this, 3 x their robust spread), px.
+  double edge_outlier_px = 0.5;
+
   // --- Tracking mode ---
   bool tracking = false;                ///< search around the previous detection first
   double track_margin_frac = 0.3;       ///< ROI = previous square's box grown by this x its size

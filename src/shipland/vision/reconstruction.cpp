@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include <Eigen/Dense>
-#include <opencv2/calib3d.hpp>
 
 namespace shipland::vision {
 
@@ -160,39 +159,99 @@ bool paper_pose_from_square(const CameraModel& camera, const std::array<Vec2, 4>
   return T_C_D.R.allFinite() && T_C_D.t.allFinite();
 }
 
-int planar_pose_candidates(const CameraModel& camera, const std::vector<Vec3>& points_D,
-                           const std::vector<Vec2>& points_px, std::array<Pose, 2>& T_C_D,
-                           std::array<double, 2>& rms_px) {
-  const std::size_t n = points_D.size();
-  if (n < 4 || points_px.size() != n) return 0;
-  std::vector<cv::Point3d> obj(n);
-  std::vector<cv::Point2d> img(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    obj[i] = cv::Point3d(points_D[i].x(), points_D[i].y(), 0.0);
-    // Undistorted pixels, so that IPPE sees a pure pinhole camera.
-    const Vec2 xn = camera.normalized_from_pixel(points_px[i]);
-    img[i] = cv::Point2d(camera.fx_px * xn.x() + camera.cx_px, camera.fy_px * xn.y() + camera.cy_px);
+namespace {
+
+// t of a planar pose with known R, by linear least squares on the normalised image points:
+// (R x + t)_x - u (R x + t)_z = 0 and the same for v, for every point.
+bool translation_for_rotation(const Mat3& R, const Vec3* x_D, const Vec2* xn, int n, Vec3& t) {
+  Mat3 A = Mat3::Zero();
+  Vec3 rhs = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    Eigen::Matrix<double, 2, 3> P;
+    P << 1, 0, -xn[i].x(), 0, 1, -xn[i].y();
+    const Vec3 Rx = R * x_D[i];
+    A += P.transpose() * P;
+    rhs -= P.transpose() * (P * Rx);
   }
-  const cv::Matx33d K(camera.fx_px, 0, camera.cx_px, 0, camera.fy_px, camera.cy_px, 0, 0, 1);
-  std::vector<cv::Mat> rvecs, tvecs;
-  cv::Mat errors;
+  const Eigen::LDLT<Mat3> ldlt(A);
+  if (ldlt.info() != Eigen::Success) return false;
+  t = ldlt.solve(rhs);
+  return t.allFinite();
+}
+
+}  // namespace
+
+int planar_pose_candidates(const CameraModel& camera, const Vec3* points_D, const Vec2* points_px, int n,
+                           std::array<Pose, 2>& T_C_D, std::array<double, 2>& rms_px) {
+  constexpr int kMax = 64;
+  if (n < 4 || n > kMax) return 0;
+  // IPPE (Collins & Bartoli 2014), derived for this code: the homography H (deck plane -> normalised
+  // image) and its Jacobian J at the deck origin p0 = H(0, 0). With t = z0 (p0, 1) and
+  // P = [I2 | -p0], z0 J = P R[:, 0:2]. An orthonormal Rv whose third column is (p0, 1)/|.| turns it
+  // into z0 J = B Q_top with B = P Rv[:, 0:2] and Q = Rv^T R[:, 0:2] (orthonormal columns): hence
+  // 1/z0 = the largest singular value of A = B^-1 J, Q_top = z0 A, and Q's last row b satisfies
+  // b b^T = I - Q_top^T Q_top, known up to its sign: the two solutions. t then by least squares.
+  std::array<Vec2, kMax> xy, xn;
+  for (int i = 0; i < n; ++i) {
+    xy[static_cast<std::size_t>(i)] = points_D[i].head<2>();
+    xn[static_cast<std::size_t>(i)] = camera.normalized_from_pixel(points_px[i]);
+  }
+  Mat3 H;
+  if (!homography_dlt(xy.data(), xn.data(), n, H)) return 0;
+  if (!(std::abs(H(2, 2)) > 1e-300)) return 0;
+  H /= H(2, 2);
+  const Vec2 p0(H(0, 2), H(1, 2));
+  Eigen::Matrix2d J;
+  J << H(0, 0) - H(2, 0) * p0.x(), H(0, 1) - H(2, 1) * p0.x(), H(1, 0) - H(2, 0) * p0.y(), H(1, 1) - H(2, 1) * p0.y();
+  const Vec3 v3 = Vec3(p0.x(), p0.y(), 1.0).normalized();
+  const Vec3 v1 = Vec3::UnitY().cross(v3).normalized();  // v3 is never along y (its z is >= 1/|.|)
+  const Vec3 v2 = v3.cross(v1);
+  Eigen::Matrix<double, 2, 3> P;
+  P << 1, 0, -p0.x(), 0, 1, -p0.y();
+  Eigen::Matrix2d B;
+  B.col(0) = P * v1;
+  B.col(1) = P * v2;
+  if (!(std::abs(B.determinant()) > 1e-300)) return 0;
+  const Eigen::Matrix2d A = B.inverse() * J;
+  // Largest singular value of the 2x2 A in closed form.
+  const Eigen::Matrix2d AtA = A.transpose() * A;
+  const double tr = AtA.trace(), det = AtA.determinant();
+  const double gamma = std::sqrt(std::max(0.0, 0.5 * tr + std::sqrt(std::max(0.0, 0.25 * tr * tr - det))));
+  if (!(gamma > 1e-300)) return 0;
+  const Eigen::Matrix2d Qt = A / gamma;
+  const Eigen::Matrix2d M = Eigen::Matrix2d::Identity() - Qt.transpose() * Qt;
+  Vec2 b(std::sqrt(std::max(0.0, M(0, 0))), std::sqrt(std::max(0.0, M(1, 1))));
+  if (M(0, 1) < 0) b.y() = -b.y();
+  Mat3 Rv;
+  Rv.col(0) = v1;
+  Rv.col(1) = v2;
+  Rv.col(2) = v3;
   int count = 0;
-  try {
-    count = cv::solvePnPGeneric(obj, img, K, cv::noArray(), rvecs, tvecs, false, cv::SOLVEPNP_IPPE, cv::noArray(),
-                                cv::noArray(), errors);
-  } catch (const cv::Exception&) {
-    return 0;
-  }
-  count = std::min(count, 2);
-  for (int s = 0; s < count; ++s) {
-    cv::Matx33d Rm;
-    cv::Rodrigues(rvecs[static_cast<std::size_t>(s)], Rm);
-    Pose& p = T_C_D[static_cast<std::size_t>(s)];
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) p.R(r, c) = Rm(r, c);
-      p.t(r) = tvecs[static_cast<std::size_t>(s)].at<double>(r);
+  for (int s = 0; s < 2; ++s) {
+    const double sign = s == 0 ? 1.0 : -1.0;
+    Eigen::Matrix<double, 3, 2> Q;
+    Q.topRows<2>() = Qt;
+    Q.row(2) = sign * b.transpose();
+    Pose T;
+    T.R.leftCols<2>() = Rv * Q;
+    // Re-orthonormalise (Q's columns are orthonormal only up to rounding), then the third axis.
+    const Vec3 r1 = T.R.col(0).normalized();
+    const Vec3 r2 = (T.R.col(1) - r1.dot(T.R.col(1)) * r1).normalized();
+    T.R.col(0) = r1;
+    T.R.col(1) = r2;
+    T.R.col(2) = r1.cross(r2);
+    if (!T.R.allFinite() || !translation_for_rotation(T.R, points_D, xn.data(), n, T.t) || T.t.z() <= 0) continue;
+    double ss = 0;
+    bool front = true;
+    for (int i = 0; i < n && front; ++i) {
+      Vec2 uv;
+      front = camera.project(T * points_D[i], uv);
+      ss += (uv - points_px[i]).squaredNorm();
     }
-    rms_px[static_cast<std::size_t>(s)] = errors.empty() ? 0.0 : errors.at<double>(s);
+    if (!front) continue;
+    T_C_D[static_cast<std::size_t>(count)] = T;
+    rms_px[static_cast<std::size_t>(count)] = std::sqrt(ss / (2.0 * n));
+    ++count;
   }
   if (count == 2 && rms_px[1] < rms_px[0]) {
     std::swap(T_C_D[0], T_C_D[1]);
@@ -201,35 +260,69 @@ int planar_pose_candidates(const CameraModel& camera, const std::vector<Vec3>& p
   return count;
 }
 
+int planar_pose_candidates(const CameraModel& camera, const std::vector<Vec3>& points_D,
+                           const std::vector<Vec2>& points_px, std::array<Pose, 2>& T_C_D,
+                           std::array<double, 2>& rms_px) {
+  if (points_px.size() != points_D.size()) return 0;
+  return planar_pose_candidates(camera, points_D.data(), points_px.data(), static_cast<int>(points_D.size()), T_C_D,
+                                rms_px);
+}
+
 void PoseObservations::clear() {
   points_D.clear();
   points_px.clear();
   edge_px.clear();
   edge_normal.clear();
   edge_radius_m.clear();
+  lines.clear();
+}
+
+int PoseObservations::line_sample_count() const {
+  int n = 0;
+  for (const LineObservation& l : lines) n += l.count;
+  return n;
 }
 
 namespace {
 
 using Row6 = Eigen::Matrix<double, 1, 6>;
+using Mat36 = Eigen::Matrix<double, 3, 6>;
+enum Group { kPointRow = 0, kEdgeRow = 1, kLineRow = 2 };
 
-// Visits every residual with its Jacobian row; returns false if a point is behind the camera.
+// Lower Cholesky factor of a 2x2 positive semi-definite matrix (zero where it is singular).
+Eigen::Matrix2d cholesky2(const Eigen::Matrix2d& C) {
+  Eigen::Matrix2d L = Eigen::Matrix2d::Zero();
+  const double l00 = std::sqrt(std::max(0.0, C(0, 0)));
+  if (l00 <= 1e-300) {
+    L(1, 1) = std::sqrt(std::max(0.0, C(1, 1)));
+    return L;
+  }
+  L(0, 0) = l00;
+  L(1, 0) = C(1, 0) / l00;
+  L(1, 1) = std::sqrt(std::max(0.0, C(1, 1) - L(1, 0) * L(1, 0)));
+  return L;
+}
+
+// Visits every residual (divided by its sigma) with its Jacobian row and group; returns false if a
+// point is behind the camera.
 template <typename Visit>
 bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, const Pose& T, Visit&& visit) {
   Eigen::Matrix<double, 2, 3> Jp;
   Vec2 uv;
+  const double wp = 1.0 / obs.point_sigma_px;
   for (std::size_t i = 0; i < obs.points_D.size(); ++i) {
     const Vec3 Rp = T.R * obs.points_D[i];
     if (!camera.project(Rp + T.t, uv, &Jp)) return false;
     Eigen::Matrix<double, 2, 6> J;
-    J.leftCols<3>() = Jp;
-    J.rightCols<3>() = -Jp * skew(Rp);
-    const Vec2 r = uv - obs.points_px[i];
-    visit(r.x(), J.row(0));
-    visit(r.y(), J.row(1));
+    J.leftCols<3>() = wp * Jp;
+    J.rightCols<3>() = -wp * Jp * skew(Rp);
+    const Vec2 r = wp * (uv - obs.points_px[i]);
+    visit(kPointRow, r.x(), J.row(0));
+    visit(kPointRow, r.y(), J.row(1));
   }
   const Vec3 e3_D = T.R.col(2);  // the deck normal in C
   const double plane_offset = e3_D.dot(T.t);
+  const double we = 1.0 / obs.edge_sigma_px;
   for (std::size_t i = 0; i < obs.edge_px.size(); ++i) {
     // Closest point of the deck circle to the measured edge point, through the deck plane.
     const Vec2 xn = camera.normalized_from_pixel(obs.edge_px[i]);
@@ -242,18 +335,49 @@ bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, c
     const Vec3 Rq = T.R * Vec3(rho * std::cos(phi), rho * std::sin(phi), 0.0);
     if (!camera.project(Rq + T.t, uv, &Jp)) return false;
     // The normal of the projected circle at phi (perspective does not keep the radial direction
-    // normal to the image of a circle), signed like the measured edge's normal.
-    Vec2 uv_next;
-    const double dphi = 1e-4;
-    if (!camera.project(T.R * Vec3(rho * std::cos(phi + dphi), rho * std::sin(phi + dphi), 0.0) + T.t, uv_next))
-      return false;
-    Vec2 nrm = Vec2(uv_next.y() - uv.y(), uv.x() - uv_next.x()).normalized();
+    // normal to the image of a circle): the image of the circle's tangent, turned a quarter.
+    const Vec2 tangent = Jp * (T.R * Vec3(-std::sin(phi), std::cos(phi), 0.0));
+    if (tangent.squaredNorm() < 1e-300) return false;
+    Vec2 nrm = Vec2(tangent.y(), -tangent.x()).normalized();
     if (nrm.dot(obs.edge_normal[i]) < 0) nrm = -nrm;
     const Eigen::RowVector2d n = nrm.transpose();
     Row6 J;
-    J.leftCols<3>() = obs.edge_weight * n * Jp;
-    J.rightCols<3>() = -obs.edge_weight * n * Jp * skew(Rq);
-    visit(obs.edge_weight * n.dot(uv - obs.edge_px[i]), J);
+    J.leftCols<3>() = we * n * Jp;
+    J.rightCols<3>() = -we * n * Jp * skew(Rq);
+    visit(kEdgeRow, we * n.dot(uv - obs.edge_px[i]), J);
+  }
+  if (obs.lines.empty()) return true;
+  const Mat3 K = camera.K();
+  for (const LineObservation& L : obs.lines) {
+    // The deck line's image in undistorted pixels: l = (K A) x (K B), scaled to a unit normal.
+    const Vec3 RA = T.R * L.a_D, RB = T.R * L.b_D;
+    const Vec3 A = RA + T.t, B = RB + T.t;
+    if (A.z() <= 1e-9 || B.z() <= 1e-9) return false;
+    const Vec3 a = K * A, b = K * B;
+    const Vec3 l = a.cross(b);
+    const double s = l.head<2>().norm();
+    if (s < 1e-300) return false;
+    const Vec3 lh = l / s;
+    Mat36 dA, dB;
+    dA.leftCols<3>() = K;
+    dA.rightCols<3>() = -K * skew(RA);
+    dB.leftCols<3>() = K;
+    dB.rightCols<3>() = -K * skew(RB);
+    const Mat36 dl = -skew(b) * dA + skew(a) * dB;
+    const Vec3 p(lh.x(), lh.y(), 0.0);
+    const Mat36 dlh = (Mat3::Identity() - lh * p.transpose()) * dl / s;
+    const double w = 1.0 / L.sigma_px;
+    // Sum over the samples of (n.q + l2)^2 = count d^2 + n^T scatter n, d = n.centroid + l2:
+    // three rows, the offset at the centroid, and the normal against the scatter's Cholesky factor.
+    const double sq = std::sqrt(static_cast<double>(L.count));
+    const Eigen::RowVector3d cd(L.centroid_px.x(), L.centroid_px.y(), 1.0);
+    visit(kLineRow, w * sq * cd.dot(lh), w * sq * cd * dlh);
+    const Eigen::Matrix2d Lc = cholesky2(L.scatter);  // scatter = Lc Lc^T
+    const Eigen::Matrix<double, 2, 6> dn = dlh.topRows<2>();
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::RowVector2d lk = Lc.col(k).transpose();
+      visit(kLineRow, w * lk.dot(lh.head<2>().transpose()), w * lk * dn);
+    }
   }
   return true;
 }
@@ -262,18 +386,16 @@ struct Normal {
   Mat6 H = Mat6::Zero();
   Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
   double cost = 0;
-  double point_ss = 0, edge_ss = 0;
+  std::array<double, 3> ss{};  // per group, sigma-scaled
 };
 
 bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, Normal& ne) {
   ne = Normal{};
-  std::size_t k = 0;
-  const std::size_t n_point_rows = 2 * obs.points_D.size();
-  return for_each_residual(camera, obs, T, [&](double r, const Row6& J) {
-    ne.H += J.transpose() * J;
+  return for_each_residual(camera, obs, T, [&](int group, double r, const Row6& J) {
+    ne.H.selfadjointView<Eigen::Upper>().rankUpdate(J.transpose());
     ne.g += J.transpose() * r;
     ne.cost += r * r;
-    (k++ < n_point_rows ? ne.point_ss : ne.edge_ss) += r * r;
+    ne.ss[static_cast<std::size_t>(group)] += r * r;
   });
 }
 
@@ -292,7 +414,7 @@ bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, cons
   r.resize(m);
   if (J) J->resize(m, 6);
   int k = 0;
-  return for_each_residual(camera, obs, T, [&](double ri, const Row6& Ji) {
+  return for_each_residual(camera, obs, T, [&](int, double ri, const Row6& Ji) {
     r(k) = ri;
     if (J) J->row(k) = Ji;
     ++k;
@@ -302,15 +424,22 @@ bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, cons
 bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T, PoseFit& fit,
                  double sigma_floor_px, int max_iterations) {
   fit = PoseFit{};
-  const int m = obs.residual_count();
-  if (m < 6) return false;
+  const int m = obs.measurement_count();
+  if (m < 6 || !(obs.point_sigma_px > 0) || !(obs.edge_sigma_px > 0)) return false;
+  for (const LineObservation& L : obs.lines)
+    if (L.count < 2 || !(L.sigma_px > 0)) return false;
   Normal ne;
   if (!normal_equations(camera, obs, T, ne)) return false;
-  double lambda = 1e-4 * std::max(1e-12, ne.H.diagonal().mean());
+  const auto full = [](const Mat6& upper) {
+    Mat6 Hf = upper.selfadjointView<Eigen::Upper>();
+    return Hf;
+  };
+  Mat6 H = full(ne.H);
+  double lambda = 1e-4 * std::max(1e-12, H.diagonal().mean());
   int it = 0;
   for (; it < max_iterations; ++it) {
-    Mat6 A = ne.H;
-    A.diagonal() += lambda * (Eigen::Matrix<double, 6, 1>::Ones() + ne.H.diagonal());
+    Mat6 A = H;
+    A.diagonal() += lambda * (Eigen::Matrix<double, 6, 1>::Ones() + H.diagonal());
     const Eigen::Matrix<double, 6, 1> d = A.ldlt().solve(-ne.g);
     if (!d.allFinite()) return false;
     const Pose trial = perturbed(T, d);
@@ -321,6 +450,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
       const bool small = d.head<3>().norm() < 1e-10 * std::max(1.0, T.t.norm()) && d.tail<3>().norm() < 1e-10;
       const bool flat = ne.cost - nt.cost <= 1e-12 * std::max(ne.cost, 1e-30);
       ne = nt;
+      H = full(ne.H);
       lambda = std::max(lambda / 4.0, 1e-15);
       if (small || flat) {
         fit.converged = true;
@@ -338,13 +468,31 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   fit.cost = ne.cost;
   const int n_point_rows = 2 * static_cast<int>(obs.points_D.size());
   const int n_edge = static_cast<int>(obs.edge_px.size());
-  fit.point_rms_px = n_point_rows > 0 ? std::sqrt(ne.point_ss / n_point_rows) : 0.0;
-  fit.edge_rms_px = n_edge > 0 ? std::sqrt(ne.edge_ss / n_edge) / obs.edge_weight : 0.0;
+  const int n_line = obs.line_sample_count();
+  fit.point_rms_px = n_point_rows > 0 ? std::sqrt(ne.ss[kPointRow] / n_point_rows) * obs.point_sigma_px : 0.0;
+  fit.edge_rms_px = n_edge > 0 ? std::sqrt(ne.ss[kEdgeRow] / n_edge) * obs.edge_sigma_px : 0.0;
+  if (n_line > 0) {
+    // Unscaled: each line's share of the sigma-scaled sum times its sigma^2 is not separable after
+    // the fact, so recompute it at the final pose.
+    double ss = 0;
+    const Mat3 K = camera.K();
+    for (const LineObservation& L : obs.lines) {
+      const Vec3 a = K * (T.R * L.a_D + T.t), b = K * (T.R * L.b_D + T.t);
+      const Vec3 l = a.cross(b);
+      const Vec3 lh = l / std::max(1e-300, l.head<2>().norm());
+      const double d = lh.head<2>().dot(L.centroid_px) + lh.z();
+      ss += L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>());
+    }
+    fit.line_rms_px = std::sqrt(ss / n_line);
+  }
   const double dof = std::max(1, m - 6);
-  fit.sigma_px = std::max(sigma_floor_px, std::sqrt(ne.cost / dof));
-  const Eigen::LDLT<Mat6> ldlt(ne.H);
+  fit.chi2_per_dof = ne.cost / dof;
+  const double s2 = obs.sigmas_known ? std::max(1.0, fit.chi2_per_dof)
+                                     : std::max(sigma_floor_px * sigma_floor_px, fit.chi2_per_dof);
+  fit.sigma_px = std::sqrt(s2);
+  const Eigen::LDLT<Mat6> ldlt(H);
   if (ldlt.info() != Eigen::Success) return false;
-  fit.covariance = fit.sigma_px * fit.sigma_px * ldlt.solve(Mat6::Identity());
+  fit.covariance = s2 * ldlt.solve(Mat6::Identity());
   fit.covariance = 0.5 * (fit.covariance + fit.covariance.transpose()).eval();
   return T.R.allFinite() && T.t.allFinite() && fit.covariance.allFinite();
 }

@@ -33,41 +33,78 @@ bool paper_pose_from_square(const CameraModel& camera, const std::array<Vec2, 4>
                             Pose& T_C_D);
 
 /// Both IPPE solutions for points on the deck plane (z_D = 0), sorted by reprojection error
-/// (first = smaller). Uses cv::solvePnPGeneric(SOLVEPNP_IPPE) on undistorted pixels. Returns the
-/// number of solutions (0 on failure). rms_px receives each solution's RMS reprojection error.
+/// (first = smaller): our own closed form (Collins & Bartoli 2014) on the homography of the
+/// undistorted points, fixed-size, no allocation (n <= 64). Returns the number of solutions (0 on
+/// failure; near fronto-parallel the two coincide). rms_px receives each solution's RMS
+/// reprojection error (per coordinate, distorted pixels).
+int planar_pose_candidates(const CameraModel& camera, const Vec3* points_D, const Vec2* points_px, int n,
+                           std::array<Pose, 2>& T_C_D, std::array<double, 2>& rms_px);
 int planar_pose_candidates(const CameraModel& camera, const std::vector<Vec3>& points_D,
                            const std::vector<Vec2>& points_px, std::array<Pose, 2>& T_C_D,
                            std::array<double, 2>& rms_px);
 
-/// Measurements for the refinement. Point correspondences (deck point, its pixel), and edge points:
-/// a pixel on the image of the deck circle of radius edge_radius_m[i] around the deck origin, with
-/// the edge's unit normal in the image (for its sign); their residual is the distance to that image
-/// along its normal at the closest point (the curve's normal under the current pose).
+/// A straight edge of the deck's marks or of the heliport square seen in the image: the deck line
+/// through a_D and b_D (z_D = 0) and the moments of its edge samples in UNDISTORTED pixels (the
+/// pinhole image K [R | t], where a deck line stays a line). The samples enter the fit as their
+/// distances to the projected line; the moments hold them exactly: sum of r^2 over the samples =
+/// count d^2 + n^T scatter n, with d the line's distance from the centroid and n its unit normal.
+struct LineObservation {
+  Vec3 a_D = Vec3::Zero();
+  Vec3 b_D = Vec3::Zero();
+  Vec2 centroid_px = Vec2::Zero();                 ///< mean of the samples, undistorted px
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();  ///< sum of (p - centroid)(p - centroid)^T, px^2
+  int count = 0;                                   ///< samples (>= 2)
+  double sigma_px = 1.0;                           ///< noise of one sample across the edge, px (> 0)
+};
+
+/// Measurements for the refinement. Point correspondences (deck point, its pixel), straight edges
+/// (LineObservation), and edge points: a pixel on the image of the deck circle of radius
+/// edge_radius_m[i] around the deck origin, with the edge's unit normal in the image (for its sign);
+/// their residual is the distance to that image along its normal at the closest point (the curve's
+/// normal under the current pose). Every residual is divided by its sigma; with sigmas_known the
+/// sigmas are the noise (the covariance is (J^T J)^-1, inflated by the chi-square per degree of
+/// freedom when that is above 1), otherwise they are relative weights and the noise scale is
+/// estimated from the residuals (PoseFit::covariance).
 struct PoseObservations {
   std::vector<Vec3> points_D;
   std::vector<Vec2> points_px;
   std::vector<Vec2> edge_px;
   std::vector<Vec2> edge_normal;
   std::vector<double> edge_radius_m;
-  /// Weight of an edge residual relative to a point coordinate (edge points are many and
-  /// correlated along an edge).
-  double edge_weight = 0.5;
+  std::vector<LineObservation> lines;
+  double point_sigma_px = 1.0;  ///< of a point coordinate, px (> 0)
+  /// Of an edge point across the edge, px (> 0). The default 2 weighs an edge point half as much as
+  /// a point coordinate (edge points are many and correlated along an edge).
+  double edge_sigma_px = 2.0;
+  bool sigmas_known = false;
 
   void clear();
-  int residual_count() const { return 2 * static_cast<int>(points_D.size()) + static_cast<int>(edge_px.size()); }
+  int line_sample_count() const;
+  /// Independent scalar measurements (point coordinates, edge points, line samples).
+  int measurement_count() const {
+    return 2 * static_cast<int>(points_D.size()) + static_cast<int>(edge_px.size()) + line_sample_count();
+  }
+  /// Rows of pose_residuals(): 2 per point, 1 per edge point, 3 per line (its offset, its turn and
+  /// the samples' own scatter about their best line, which no pose changes).
+  int residual_count() const {
+    return 2 * static_cast<int>(points_D.size()) + static_cast<int>(edge_px.size()) + 3 * static_cast<int>(lines.size());
+  }
 };
 
 struct PoseFit {
-  double cost = 0.0;            ///< sum of squared (weighted) residuals, px^2
+  double cost = 0.0;            ///< sum of squared residuals, each divided by its sigma
   double point_rms_px = 0.0;    ///< RMS of the point residuals (per coordinate), px
   double edge_rms_px = 0.0;     ///< RMS of the edge residuals, px
+  double line_rms_px = 0.0;     ///< RMS distance of the line samples to their projected lines, px
+  double chi2_per_dof = 0.0;    ///< cost / (measurements - 6)
   int iterations = 0;
   bool converged = false;
   /// Covariance of the pose perturbation (dt_x, dt_y, dt_z [m]; dtheta_x, dtheta_y, dtheta_z [rad]):
-  /// t_C_D + dt and R_C_D <- Exp(dtheta) R_C_D (rotation vector in C). sigma^2 (J^T J)^-1 with
-  /// sigma^2 the residuals' variance, never below pixel_sigma_floor_px^2.
+  /// t_C_D + dt and R_C_D <- Exp(dtheta) R_C_D (rotation vector in C). (J^T J)^-1 of the
+  /// sigma-scaled residuals times s^2: with sigmas_known s^2 = max(1, chi2_per_dof); otherwise
+  /// s^2 = max(pixel_sigma_floor_px^2, chi2_per_dof) (the sigmas then being in px, 1 for a point).
   Mat6 covariance = Mat6::Identity();
-  double sigma_px = 0.0;        ///< the residual standard deviation used
+  double sigma_px = 0.0;        ///< the noise scale s used
 };
 
 /// Levenberg-Marquardt refinement of T_C_D in place (at most max_iterations). Returns false if the
@@ -75,7 +112,7 @@ struct PoseFit {
 bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T_C_D, PoseFit& fit,
                  double pixel_sigma_floor_px = 0.05, int max_iterations = 15);
 
-/// Stacked residuals and their Jacobian (rows = residual_count()) at T_C_D, the perturbation as in
+/// Stacked residuals (each divided by its sigma) and their Jacobian (rows = residual_count()) at T_C_D, the perturbation as in
 /// PoseFit::covariance. Returns false if a point is behind the camera. Exposed for the tests.
 bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, const Pose& T_C_D, Eigen::VectorXd& r,
                     Eigen::MatrixXd* J);
