@@ -172,6 +172,8 @@ int Detector::Impl::refine_h_corners(const cv::Mat& bgr, const Mat3& Hu, double 
     if (!measure_edge(bgr, a, b, nout, half_px, window, margin, max_samples, true, ef)) continue;
     ef.line.a_D = deck[static_cast<std::size_t>(e)];
     ef.line.b_D = deck[static_cast<std::size_t>((e + 1) % 12)];
+    ef.line.dilation_group = 1;
+    ef.line.outward = nout;
   }
   int n = 0;
   for (int k = 0; k < 12; ++k) {
@@ -225,6 +227,8 @@ int Detector::Impl::measure_square_edges(const cv::Mat& bgr, const Mat3& Hu, dou
     }
     ef.line.a_D = A;
     ef.line.b_D = B;
+    ef.line.dilation_group = 0;  // the pad's edge against the deck: no mark dilation
+    ef.line.outward = nout;
     ++n;
   }
   return n;
@@ -379,9 +383,7 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     Pose Tc = T;
     refine_pose(camera, obs, Tc, fit, params.pixel_sigma_floor_px, 0);  // covariance at the paper's pose
     det.covariance = fit.covariance;
-    Eigen::VectorXd r;
-    pose_residuals(camera, obs, T, r, nullptr);
-    det.reprojection_rms_px = std::sqrt(r.squaredNorm() / std::max<Eigen::Index>(1, r.size()));
+    det.reprojection_rms_px = fit.point_rms_px;  // at the paper's pose (no iteration)
   } else {
     // 5a. All 12 corners, sub-pixel, in two passes: a coarse one (edge_samples per edge, the
     // search as wide as the signature's corners need), then a dense one from its homography.
@@ -461,6 +463,7 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     det.ring_edge_points = collect_ring_edges(bgr, Hu, ring_w_px);
     obs.edge_sigma_px = sigma_h;
     obs.sigmas_known = true;
+    obs.estimate_dilation = params.estimate_dilation;
     // 5c. LM on both, with all measurements; the lower cost wins (continuity when ambiguous).
     std::array<PoseFit, 2> fits;
     std::array<bool, 2> ok{};
@@ -488,10 +491,32 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
         if (dist(cand[static_cast<std::size_t>(other)]) < dist(cand[static_cast<std::size_t>(best)])) std::swap(best, other);
       }
     }
+    // Outliers against the chosen pose are dropped and both solutions refitted, at most twice.
+    for (int round = 0; round < 2; ++round) {
+      const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0, params.edge_outlier_px, obs);
+      det.pose_outliers_dropped += dropped;
+      if (dropped == 0) break;
+      for (int s = 0; s < 2; ++s)
+        if (ok[static_cast<std::size_t>(s)])
+          ok[static_cast<std::size_t>(s)] = refine_pose(camera, obs, cand[static_cast<std::size_t>(s)], fits[static_cast<std::size_t>(s)], params.pixel_sigma_floor_px);
+      if (!ok[static_cast<std::size_t>(best)]) return kLevelPose;
+      const int other = 1 - best;
+      if (ok[static_cast<std::size_t>(other)] && !(params.tracking && has_previous && det.mirror_cost_ratio > 0.5)) {
+        if (fits[static_cast<std::size_t>(other)].cost < fits[static_cast<std::size_t>(best)].cost) best = other;
+        det.mirror_cost_ratio = fits[static_cast<std::size_t>(best)].cost / std::max(1e-30, fits[static_cast<std::size_t>(1 - best)].cost);
+        det.T_C_D_mirror = cand[static_cast<std::size_t>(1 - best)];
+      }
+    }
     T = cand[static_cast<std::size_t>(best)];
     det.covariance = fits[static_cast<std::size_t>(best)].covariance;
     det.pose_chi2_per_dof = fits[static_cast<std::size_t>(best)].chi2_per_dof;
     det.edge_sigma_px = sigma_h;
+    {
+      // The mean outward dilation over directions: (a + c) / 2; and its anisotropy (the eigenvalue spread).
+      const Vec3 D = fits[static_cast<std::size_t>(best)].dilation_px;
+      det.mark_dilation_px = 0.5 * (D.x() + D.z());
+      det.mark_dilation_anisotropy_px = std::hypot(0.5 * (D.x() - D.z()), D.y());
+    }
     // The corners' RMS against the final pose (the consistency check of the edges' intersections).
     double css = 0;
     for (int k = 0; k < n_corners; ++k) {

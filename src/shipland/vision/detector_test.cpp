@@ -1,5 +1,6 @@
 // Render-then-detect tests: the detector against the renderer's ground truth.
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/reconstruction.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -9,6 +10,7 @@
 
 #include "shipland/core/error.hpp"
 #include "shipland/core/random.hpp"
+#include "shipland/render/effects.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/render/rasterizer.hpp"
 
@@ -260,6 +262,104 @@ TEST(Detector, ThePapersReconstructionIsCoarserThanTheRefinedPose) {
   EXPECT_LT(coarse.max_pos_rel, 0.1);  // the paper's method still finds the helipad roughly
   EXPECT_LT(refined.max_rot_deg, coarse.max_rot_deg);
   (void)f;
+}
+
+}  // namespace
+}  // namespace shipland::vision
+
+// ---- Pose accuracy (vpose): the covariance against Monte Carlo and against the truth ----
+namespace shipland::vision {
+namespace {
+
+// The pose error as the covariance's perturbation (t_C_D + dt, R <- Exp(dtheta) R), modulo the H's
+// 180-degree turn.
+Eigen::Matrix<double, 6, 1> pose_error_vector(const Pose& est, const Pose& truth) {
+  const Pose e180 = rotated_180_about_deck_z(est);
+  const Pose& e = pose_difference(est, truth).rotation_rad <= pose_difference(e180, truth).rotation_rad ? est : e180;
+  Eigen::Matrix<double, 6, 1> v;
+  v.head<3>() = e.t - truth.t;
+  const Eigen::AngleAxisd aa(e.R * truth.R.transpose());
+  v.tail<3>() = aa.angle() * aa.axis();
+  return v;
+}
+
+render::EffectParams sensor_noise(double read_dn, double shot_dn) {
+  render::EffectParams p;
+  p.read_noise_dn = read_dn;
+  p.shot_noise_dn = shot_dn;
+  return p;
+}
+
+TEST(DetectorPose, CovarianceMatchesTheScatterOverNoiseDrawsOfOneView) {
+  // One view, many sensor-noise draws: the sample covariance of the estimates against the mean
+  // predicted covariance, per degree of freedom (the edges' sigma comes from the fit's own scatter).
+  Fixture& f = fixture();
+  Detector det(DetectorParams{}, f.camera, f.classifier);
+  render::Effects fx;
+  cv::Mat clean, img;
+  for (const double tilt_deg : {10.0, 35.0}) {
+    const Pose T = render::look_at_pad(5.0 * f.pad.size_m, tilt_deg * kDeg, 0.8, 0.4);
+    f.renderer.render(T, f.pad, render::HelipadLook::paper(), clean);
+    const int trials = 120;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> err(6, trials);
+    Mat6 predicted = Mat6::Zero();
+    int n = 0;
+    Rng rng(51, static_cast<std::uint64_t>(tilt_deg));
+    for (int i = 0; i < trials; ++i) {
+      clean.copyTo(img);
+      fx.apply(sensor_noise(4.0, 4.0), img, rng);
+      const Detection d = det.detect(img);
+      if (!d.detected) continue;
+      err.col(n++) = pose_error_vector(d.T_C_D, T);
+      predicted += d.covariance;
+    }
+    ASSERT_GE(n, trials - 2);
+    predicted /= n;
+    const Eigen::Matrix<double, 6, 1> mean = err.leftCols(n).rowwise().mean();
+    const Eigen::MatrixXd centred = err.leftCols(n).colwise() - mean;
+    const Mat6 sample = centred * centred.transpose() / (n - 1);
+    for (int k = 0; k < 6; ++k) {
+      const double ratio = std::sqrt(sample(k, k) / predicted(k, k));
+      std::printf("tilt %.0f deg, dof %d: sample sd %.3g, predicted %.3g, ratio %.2f\n", tilt_deg, k,
+                  std::sqrt(sample(k, k)), std::sqrt(predicted(k, k)), ratio);
+      EXPECT_GT(ratio, 0.6) << "tilt " << tilt_deg << " dof " << k;
+      EXPECT_LT(ratio, 1.5) << "tilt " << tilt_deg << " dof " << k;
+    }
+  }
+}
+
+TEST(DetectorPose, NormalisedErrorAgainstTheTruthIsConsistentOverManyViews) {
+  // NEES e^T P^-1 e of detections against the truth over random views with sensor noise: chi-square
+  // with 6 degrees of freedom if the covariance is honest (mean 6; 5% above 12.59). (With motion
+  // blur the covariance is about 2x optimistic: docs/vision.md "Pose accuracy".)
+  Fixture& f = fixture();
+  Detector det(DetectorParams{}, f.camera, f.classifier);
+  render::Effects fx;
+  cv::Mat img;
+  Rng rng(52, 0);
+  double sum = 0;
+  int n = 0, above = 0, views = 0;
+  for (int i = 0; i < 150; ++i) {
+    const double dist = rng.uniform(3.0, 8.0), tilt = rng.uniform(0.0, 45.0) * kDeg;
+    const Pose T = render::look_at_pad(dist * f.pad.size_m, tilt, rng.uniform(0, 2 * std::numbers::pi),
+                                       rng.uniform(0, 2 * std::numbers::pi));
+    f.renderer.render(T, f.pad, render::HelipadLook::paper(), img);
+    fx.apply(sensor_noise(rng.uniform(1.0, 5.0), rng.uniform(1.0, 5.0)), img, rng);
+    ++views;
+    const Detection d = det.detect(img);
+    if (!d.detected) continue;
+    const Eigen::Matrix<double, 6, 1> e = pose_error_vector(d.T_C_D, T);
+    const double nees = e.dot(d.covariance.ldlt().solve(e));
+    sum += nees;
+    above += nees > 12.59;
+    ++n;
+  }
+  ASSERT_GE(n, static_cast<int>(0.95 * views));
+  const double mean = sum / n;
+  std::printf("NEES over %d views: mean %.2f (6 expected), %.1f%% above the 95%% quantile\n", n, mean, 100.0 * above / n);
+  EXPECT_GT(mean, 3.0);
+  EXPECT_LT(mean, 9.0);
+  EXPECT_LT(static_cast<double>(above) / n, 0.15);
 }
 
 }  // namespace

@@ -96,6 +96,10 @@ struct DetectorParams {
   /// Use the heliport square's four outer edges (pad ground against the deck) as line measurements
   /// when their contrast is at least min_verify_contrast and their samples lie on a line.
   bool use_square_edges = true;
+  /// Fit the apparent dilation of the marks' and of the square's edges with the pose
+  /// (PoseObservations::estimate_dilation): blur through the camera's non-linear response widens
+  /// bright marks; without it the pose's scale absorbs that.
+  bool estimate_dilation = true;
   /// A line's samples are dropped as outliers beyond max(this, 3 x their robust spread), px.
   double edge_outlier_px = 0.5;
 

@@ -275,6 +275,9 @@ void PoseObservations::clear() {
   edge_normal.clear();
   edge_radius_m.clear();
   lines.clear();
+  point_sigma_px = 1.0;
+  edge_sigma_px = 2.0;
+  sigmas_known = false;
 }
 
 int PoseObservations::line_sample_count() const {
@@ -285,7 +288,13 @@ int PoseObservations::line_sample_count() const {
 
 namespace {
 
-using Row6 = Eigen::Matrix<double, 1, 6>;
+using Row8 = Eigen::Matrix<double, 1, 9>;  // a residual's row: 6 pose + 3 dilation-tensor columns
+using Mat8 = Eigen::Matrix<double, 9, 9>;
+using Vec8 = Eigen::Matrix<double, 9, 1>;
+
+// The marks' dilation along the outward unit normal o: o^T D o with D = [[a, b], [b, c]], and its
+// gradient with respect to (a, b, c).
+Vec3 dilation_gradient(const Vec2& o) { return Vec3(o.x() * o.x(), 2.0 * o.x() * o.y(), o.y() * o.y()); }
 using Mat36 = Eigen::Matrix<double, 3, 6>;
 enum Group { kPointRow = 0, kEdgeRow = 1, kLineRow = 2 };
 
@@ -305,17 +314,19 @@ Eigen::Matrix2d cholesky2(const Eigen::Matrix2d& C) {
 
 // Visits every residual (divided by its sigma) with its Jacobian row and group; returns false if a
 // point is behind the camera.
+// The fit's state: the pose and the marks' dilation tensor (a, b, c) (PoseFit::dilation_px).
 template <typename Visit>
-bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, const Pose& T, Visit&& visit) {
+bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Vec3& dil,
+                       Visit&& visit) {
   Eigen::Matrix<double, 2, 3> Jp;
   Vec2 uv;
   const double wp = 1.0 / obs.point_sigma_px;
   for (std::size_t i = 0; i < obs.points_D.size(); ++i) {
     const Vec3 Rp = T.R * obs.points_D[i];
     if (!camera.project(Rp + T.t, uv, &Jp)) return false;
-    Eigen::Matrix<double, 2, 6> J;
+    Eigen::Matrix<double, 2, 9> J = Eigen::Matrix<double, 2, 9>::Zero();
     J.leftCols<3>() = wp * Jp;
-    J.rightCols<3>() = -wp * Jp * skew(Rp);
+    J.middleCols<3>(3) = -wp * Jp * skew(Rp);
     const Vec2 r = wp * (uv - obs.points_px[i]);
     visit(kPointRow, r.x(), J.row(0));
     visit(kPointRow, r.y(), J.row(1));
@@ -341,10 +352,19 @@ bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, c
     Vec2 nrm = Vec2(tangent.y(), -tangent.x()).normalized();
     if (nrm.dot(obs.edge_normal[i]) < 0) nrm = -nrm;
     const Eigen::RowVector2d n = nrm.transpose();
-    Row6 J;
+    // The marks' dilation moves the measured edge by dil(0) along its outward normal (from the mark
+    // to the ground, edge_normal): the model point minus the corrected measurement.
+    Row8 J = Row8::Zero();
     J.leftCols<3>() = we * n * Jp;
-    J.rightCols<3>() = -we * n * Jp * skew(Rq);
-    visit(kEdgeRow, we * n.dot(uv - obs.edge_px[i]), J);
+    J.middleCols<3>(3) = -we * n * Jp * skew(Rq);
+    double r = n.dot(uv - obs.edge_px[i]);
+    if (obs.estimate_dilation) {
+      const double cd = nrm.dot(obs.edge_normal[i]);
+      const Vec3 gd = dilation_gradient(obs.edge_normal[i]);
+      r += cd * gd.dot(dil);
+      J.rightCols<3>() = we * cd * gd.transpose();
+    }
+    visit(kEdgeRow, we * r, J);
   }
   if (obs.lines.empty()) return true;
   const Mat3 K = camera.K();
@@ -370,33 +390,55 @@ bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, c
     // Sum over the samples of (n.q + l2)^2 = count d^2 + n^T scatter n, d = n.centroid + l2:
     // three rows, the offset at the centroid, and the normal against the scatter's Cholesky factor.
     const double sq = std::sqrt(static_cast<double>(L.count));
+    // A dilation moves every sample by dil along the line's outward direction: only the offset changes.
     const Eigen::RowVector3d cd(L.centroid_px.x(), L.centroid_px.y(), 1.0);
-    visit(kLineRow, w * sq * cd.dot(lh), w * sq * cd * dlh);
+    const bool dg = obs.estimate_dilation && L.dilation_group == 1;
+    Row8 J = Row8::Zero();
+    J.leftCols<6>() = w * sq * cd * dlh;
+    double r1 = cd.dot(lh);
+    if (dg) {
+      const double no = lh.head<2>().dot(L.outward);
+      const Vec3 gd = dilation_gradient(L.outward);
+      r1 -= no * gd.dot(dil);
+      J.rightCols<3>() = -w * sq * no * gd.transpose();
+    }
+    visit(kLineRow, w * sq * r1, J);
     const Eigen::Matrix2d Lc = cholesky2(L.scatter);  // scatter = Lc Lc^T
     const Eigen::Matrix<double, 2, 6> dn = dlh.topRows<2>();
     for (int k = 0; k < 2; ++k) {
       const Eigen::RowVector2d lk = Lc.col(k).transpose();
-      visit(kLineRow, w * lk.dot(lh.head<2>().transpose()), w * lk * dn);
+      J.setZero();
+      J.leftCols<6>() = w * lk * dn;
+      visit(kLineRow, w * lk.dot(lh.head<2>().transpose()), J);
     }
   }
   return true;
 }
 
 struct Normal {
-  Mat6 H = Mat6::Zero();
-  Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+  Mat8 H = Mat8::Zero();
+  Vec8 g = Vec8::Zero();
   double cost = 0;
   std::array<double, 3> ss{};  // per group, sigma-scaled
 };
 
-bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, Normal& ne) {
+bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Vec3& dil,
+                      Normal& ne) {
   ne = Normal{};
-  return for_each_residual(camera, obs, T, [&](int group, double r, const Row6& J) {
+  const bool ok = for_each_residual(camera, obs, T, dil, [&](int group, double r, const Row8& J) {
     ne.H.selfadjointView<Eigen::Upper>().rankUpdate(J.transpose());
     ne.g += J.transpose() * r;
     ne.cost += r * r;
     ne.ss[static_cast<std::size_t>(group)] += r * r;
   });
+  // The dilations' prior (zero, dilation_prior_px), which also keeps an unused one determined.
+  const double wd = 1.0 / obs.dilation_prior_px;
+  for (int k = 0; k < 3; ++k) {
+    ne.H(6 + k, 6 + k) += wd * wd;
+    ne.g(6 + k) += wd * wd * dil(k);
+    ne.cost += wd * wd * dil(k) * dil(k);
+  }
+  return ok;
 }
 
 Pose perturbed(const Pose& T, const Eigen::Matrix<double, 6, 1>& d) {
@@ -414,9 +456,9 @@ bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, cons
   r.resize(m);
   if (J) J->resize(m, 6);
   int k = 0;
-  return for_each_residual(camera, obs, T, [&](int, double ri, const Row6& Ji) {
+  return for_each_residual(camera, obs, T, Vec3::Zero(), [&](int, double ri, const Row8& Ji) {
     r(k) = ri;
-    if (J) J->row(k) = Ji;
+    if (J) J->row(k) = Ji.leftCols<6>();
     ++k;
   });
 }
@@ -428,26 +470,31 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   if (m < 6 || !(obs.point_sigma_px > 0) || !(obs.edge_sigma_px > 0)) return false;
   for (const LineObservation& L : obs.lines)
     if (L.count < 2 || !(L.sigma_px > 0)) return false;
+  if (!(obs.dilation_prior_px > 0)) return false;
+  Vec3 dil = Vec3::Zero();
   Normal ne;
-  if (!normal_equations(camera, obs, T, ne)) return false;
-  const auto full = [](const Mat6& upper) {
-    Mat6 Hf = upper.selfadjointView<Eigen::Upper>();
+  if (!normal_equations(camera, obs, T, dil, ne)) return false;
+  const auto full = [](const Mat8& upper) {
+    Mat8 Hf = upper.selfadjointView<Eigen::Upper>();
     return Hf;
   };
-  Mat6 H = full(ne.H);
+  Mat8 H = full(ne.H);
   double lambda = 1e-4 * std::max(1e-12, H.diagonal().mean());
   int it = 0;
   for (; it < max_iterations; ++it) {
-    Mat6 A = H;
-    A.diagonal() += lambda * (Eigen::Matrix<double, 6, 1>::Ones() + H.diagonal());
-    const Eigen::Matrix<double, 6, 1> d = A.ldlt().solve(-ne.g);
+    Mat8 A = H;
+    A.diagonal() += lambda * (Vec8::Ones() + H.diagonal());
+    const Vec8 d = A.ldlt().solve(-ne.g);
     if (!d.allFinite()) return false;
-    const Pose trial = perturbed(T, d);
+    const Pose trial = perturbed(T, d.head<6>());
+    const Vec3 dil_trial = dil + d.tail<3>();
     Normal nt;
-    const bool ok = normal_equations(camera, obs, trial, nt);
+    const bool ok = normal_equations(camera, obs, trial, dil_trial, nt);
     if (ok && nt.cost <= ne.cost) {
       T = trial;
-      const bool small = d.head<3>().norm() < 1e-10 * std::max(1.0, T.t.norm()) && d.tail<3>().norm() < 1e-10;
+      dil = dil_trial;
+      const bool small = d.head<3>().norm() < 1e-10 * std::max(1.0, T.t.norm()) && d.segment<3>(3).norm() < 1e-10 &&
+                         d.tail<3>().norm() < 1e-8;
       const bool flat = ne.cost - nt.cost <= 1e-12 * std::max(ne.cost, 1e-30);
       ne = nt;
       H = full(ne.H);
@@ -480,7 +527,8 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
       const Vec3 a = K * (T.R * L.a_D + T.t), b = K * (T.R * L.b_D + T.t);
       const Vec3 l = a.cross(b);
       const Vec3 lh = l / std::max(1e-300, l.head<2>().norm());
-      const double d = lh.head<2>().dot(L.centroid_px) + lh.z();
+      double d = lh.head<2>().dot(L.centroid_px) + lh.z();
+      if (obs.estimate_dilation && L.dilation_group == 1) d -= lh.head<2>().dot(L.outward) * dilation_gradient(L.outward).dot(dil);
       ss += L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>());
     }
     fit.line_rms_px = std::sqrt(ss / n_line);
@@ -490,11 +538,72 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   const double s2 = obs.sigmas_known ? std::max(1.0, fit.chi2_per_dof)
                                      : std::max(sigma_floor_px * sigma_floor_px, fit.chi2_per_dof);
   fit.sigma_px = std::sqrt(s2);
-  const Eigen::LDLT<Mat6> ldlt(H);
+  fit.dilation_px = dil;
+  // The pose's block of the inverse: the dilations marginalised (their uncertainty widens the pose's).
+  const Eigen::LDLT<Mat8> ldlt(H);
   if (ldlt.info() != Eigen::Success) return false;
-  fit.covariance = s2 * ldlt.solve(Mat6::Identity());
+  const Mat8 Hinv = ldlt.solve(Mat8::Identity());
+  fit.covariance = s2 * Hinv.topLeftCorner<6, 6>();
   fit.covariance = 0.5 * (fit.covariance + fit.covariance.transpose()).eval();
   return T.R.allFinite() && T.t.allFinite() && fit.covariance.allFinite();
+}
+
+int drop_outliers(const CameraModel& camera, const Pose& T, const Vec3& dilation_px, double k_sigma, double min_px,
+                  PoseObservations& obs) {
+  // Per line: the sum of its three rows' squares times sigma^2 is the samples' sum of squared
+  // distances; per edge point: its row times sigma.
+  const std::size_t n_points = obs.points_D.size(), n_edges = obs.edge_px.size();
+  std::size_t row = 0;
+  double line_ss = 0;
+  bool any = false;
+  const bool ok = for_each_residual(camera, obs, T, dilation_px, [&](int group, double r, const Row8&) {
+    if (group == kEdgeRow) {
+      const std::size_t i = row - 2 * n_points;
+      if (std::abs(r) * obs.edge_sigma_px > std::max(k_sigma * obs.edge_sigma_px, min_px)) {
+        obs.edge_radius_m[i] = -1.0;  // marked
+        any = true;
+      }
+    } else if (group == kLineRow) {
+      const std::size_t j = (row - 2 * n_points - n_edges) / 3;
+      line_ss += r * r;
+      if ((row - 2 * n_points - n_edges) % 3 == 2) {
+        LineObservation& L = obs.lines[j];
+        const double rms_px = L.sigma_px * std::sqrt(line_ss / L.count);
+        if (rms_px > std::max(k_sigma * L.sigma_px, min_px)) {
+          L.count = 0;  // marked
+          any = true;
+        }
+        line_ss = 0;
+      }
+    }
+    ++row;
+  });
+  if (!ok || !any) return 0;
+  int dropped = 0;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n_edges; ++i) {
+    if (obs.edge_radius_m[i] < 0) {
+      ++dropped;
+      continue;
+    }
+    obs.edge_px[k] = obs.edge_px[i];
+    obs.edge_normal[k] = obs.edge_normal[i];
+    obs.edge_radius_m[k] = obs.edge_radius_m[i];
+    ++k;
+  }
+  obs.edge_px.resize(k);
+  obs.edge_normal.resize(k);
+  obs.edge_radius_m.resize(k);
+  k = 0;
+  for (std::size_t j = 0; j < obs.lines.size(); ++j) {
+    if (obs.lines[j].count == 0) {
+      ++dropped;
+      continue;
+    }
+    obs.lines[k++] = obs.lines[j];
+  }
+  obs.lines.resize(k);
+  return dropped;
 }
 
 Mat3 rotation_from_vector(const Vec3& w) {

@@ -55,6 +55,11 @@ struct LineObservation {
   Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();  ///< sum of (p - centroid)(p - centroid)^T, px^2
   int count = 0;                                   ///< samples (>= 2)
   double sigma_px = 1.0;                           ///< noise of one sample across the edge, px (> 0)
+  /// Whether the marks' dilation moves this edge (PoseObservations::estimate_dilation): 0 no (the
+  /// heliport square's sides), 1 yes (the H); `outward` = the unit image normal from the mark
+  /// toward the ground.
+  int dilation_group = 0;
+  Vec2 outward = Vec2::Zero();
 };
 
 /// Measurements for the refinement. Point correspondences (deck point, its pixel), straight edges
@@ -77,6 +82,14 @@ struct PoseObservations {
   /// a point coordinate (edge points are many and correlated along an edge).
   double edge_sigma_px = 2.0;
   bool sigmas_known = false;
+  /// Beyond the pose, fit the marks' dilation: how far the image moves a mark edge outward of the
+  /// mark (edge points: along edge_normal; lines of dilation_group 1), o^T D o px for the outward
+  /// normal o, D = [[a, b], [b, c]] (direction-dependent: motion blur widens the edges across
+  /// its path only). Blur through a non-linear camera response, blooming or the paint make bright
+  /// marks look wider than they are; without this the pose's scale and tilt take it up. a, b, c
+  /// have zero-mean priors of dilation_prior_px; the pose covariance includes their uncertainty.
+  bool estimate_dilation = false;
+  double dilation_prior_px = 0.2;
 
   void clear();
   int line_sample_count() const;
@@ -105,12 +118,20 @@ struct PoseFit {
   /// s^2 = max(pixel_sigma_floor_px^2, chi2_per_dof) (the sigmas then being in px, 1 for a point).
   Mat6 covariance = Mat6::Identity();
   double sigma_px = 0.0;        ///< the noise scale s used
+  Vec3 dilation_px = Vec3::Zero();  ///< the marks' fitted dilation tensor (a, b, c), px; zero unless estimated
 };
 
 /// Levenberg-Marquardt refinement of T_C_D in place (at most max_iterations). Returns false if the
 /// pose leaves the camera's front (a point behind it) or the normal equations are singular.
 bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T_C_D, PoseFit& fit,
                  double pixel_sigma_floor_px = 0.05, int max_iterations = 15);
+
+/// Drops the measurements the fitted pose T explains badly (a shadow's or a deck line's edge taken
+/// for the pad's, dirt on a mark): a line whose samples' RMS distance to its image exceeds
+/// max(k_sigma x its sigma, min_px), an edge point farther than max(k_sigma x edge_sigma_px, min_px).
+/// Points are kept. Returns how many measurements were dropped (no allocation).
+int drop_outliers(const CameraModel& camera, const Pose& T_C_D, const Vec3& dilation_px, double k_sigma, double min_px,
+                  PoseObservations& obs);
 
 /// Stacked residuals (each divided by its sigma) and their Jacobian (rows = residual_count()) at T_C_D, the perturbation as in
 /// PoseFit::covariance. Returns false if a point is behind the camera. Exposed for the tests.
