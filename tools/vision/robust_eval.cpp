@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -50,6 +51,13 @@ double side_px(const render::GroundTruth& t) {
   return s;
 }
 
+// CPU time of this thread, ms (the shared machine is loaded: wall time is not a measure).
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -73,9 +81,9 @@ struct CaseTally {
             {"found_by_ring_fallback", by_ring},
             {"rejections", rej},
             {"missed_reasons", why},
-            {"median_ms_paper_path", median(t_paper)},
-            {"median_ms_bar_path", median(t_fallback)},
-            {"median_ms_missed", median(t_missed)},
+            {"median_cpu_ms_paper_path", median(t_paper)},
+            {"median_cpu_ms_robust_path", median(t_fallback)},
+            {"median_cpu_ms_missed", median(t_missed)},
             {"median_ms_in_fallback", median(fallback_part)}};
   }
 };
@@ -164,7 +172,9 @@ int main(int argc, char** argv) {
       spec.seed = rng.next_u64();
       apply(spec);
       const auto r = renderer.render(spec, img);
+      const double c0 = cpu_ms();
       const vision::Detection d = detector.detect(img);
+      const double cpu = cpu_ms() - c0;
       ++t.frames;
       for (int l = 0; l < vision::kLevelCount; ++l) t.rejections[static_cast<std::size_t>(l)] += d.rejections[static_cast<std::size_t>(l)];
       const bool ok = d.detected && corner_error_px(d, r.truth) <= 0.05 * side_px(r.truth);
@@ -172,8 +182,8 @@ int main(int argc, char** argv) {
       if (ok) ++t.correct;
       if (ok && d.bar_marks) ++t.by_fallback;
       if (ok && d.ring_fallback) ++t.by_ring;
-      if (d.detected) (d.bar_marks ? t.t_fallback : t.t_paper).push_back(d.times.total_ms);
-      else t.t_missed.push_back(d.times.total_ms);
+      if (d.detected) (d.bar_marks ? t.t_fallback : t.t_paper).push_back(cpu);
+      else t.t_missed.push_back(cpu);
       t.fallback_part.push_back(d.times.fallback_ms);
       if (!d.detected) ++t.reasons[d.reason];
       if (verbose) {
@@ -229,17 +239,18 @@ int main(int argc, char** argv) {
       spec.scene.helipad = false;
       spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
       renderer.render(spec, img);
+      const double c0 = cpu_ms();
       const vision::Detection d = detector.detect(img);
+      times.push_back(cpu_ms() - c0);
       fp += d.detected;
-      times.push_back(d.times.total_ms);
       if (d.detected && !dump.empty()) {
         io::ensure_directory(dump);
         cv::imwrite(fmt::format("{}/negative_{:05d}.png", dump, n), img);
       }
       progress.update(static_cast<std::size_t>(n + 1));
     }
-    result["negatives"] = {{"frames", negatives}, {"false_positives", fp}, {"median_ms", median(times)}};
-    std::printf("negatives: %d false positives in %d frames, median %.3f ms\n", fp, negatives, median(times));
+    result["negatives"] = {{"frames", negatives}, {"false_positives", fp}, {"median_cpu_ms", median(times)}};
+    std::printf("negatives: %d false positives in %d frames, median %.3f ms CPU\n", fp, negatives, median(times));
   }
   io::write_json_file(out, result);
   std::printf("robust_eval: wrote %s\n", out.c_str());

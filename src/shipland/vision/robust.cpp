@@ -345,7 +345,7 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
   Rth << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
   const Eigen::Matrix2d D = Eigen::Vector2d(ea / r_mid_m, eb / r_mid_m).asDiagonal();
   const Vec2 c(static_cast<double>(e.center.x), static_cast<double>(e.center.y));
-  int best_ok = -1, best_n = 0;
+  int best_ok = -1, best_n = 0, best_seen = 0;
   Eigen::Matrix2d best_A = Eigen::Matrix2d::Identity();
   for (int k = 0; k < 90; ++k) {
     const double phi = std::numbers::pi * k / 90.0;
@@ -360,10 +360,13 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
     if (ev.h_n >= 10 && ev.h_ok > best_ok) {
       best_ok = ev.h_ok;
       best_n = ev.h_n;
+      best_seen = ev.h_n - ev.h_covered;
       best_A = A;
     }
   }
-  if (best_ok < 0 || best_ok < 0.5 * best_n) return false;
+  // Half the H's samples that are not covered (by dirt, an occluder) must support that yaw, and
+  // at least a third of all; the model check after step 5 is stricter.
+  if (best_ok < 0 || best_ok < 0.5 * best_seen || best_ok < 0.34 * best_n) return false;
   // The four outer H corners it predicts start step 5.
   HCandidate hc;
   hc.blob = members.empty() ? ring_order[0] : members[0];
