@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
   bool baseline = false, verbose = false;
-  double max_rms = 0;
+  double max_rms = 0, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -126,6 +126,13 @@ int main(int argc, char** argv) {
       else if (a == "--cases") cases_arg = argv[++i];
       else if (a == "--dump") dump = argv[++i];
       else if (a == "--max-rms") max_rms = std::stod(argv[++i]);
+      else if (a == "--bar-ratio") bar_ratio = std::stod(argv[++i]);
+      else if (a == "--sizes") {
+        const auto v = split(argv[++i]);
+        if (v.size() != 2) return std::fprintf(stderr, "robust_eval: --sizes MIN,MAX\n"), 2;
+        size_min = std::stod(v[0]);
+        size_max = std::stod(v[1]);
+      }
       else if (a == "--out") out = argv[++i];
       else return std::fprintf(stderr, "robust_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {
@@ -142,6 +149,7 @@ int main(int argc, char** argv) {
     params.local_model_check = false;
   }
   if (max_rms > 0) params.max_reprojection_rms_px = max_rms;
+  if (bar_ratio >= 0) params.bar_mark_ratio = bar_ratio;
   vision::Detector detector(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const std::vector<std::pair<std::string, std::function<void(render::FrameSpec&)>>> all_cases{
       {"clean", [](render::FrameSpec&) {}},
@@ -167,7 +175,7 @@ int main(int argc, char** argv) {
     int dumped = 0;
     for (int n = 0; n < per_case; ++n) {
       render::FrameSpec spec;
-      spec.T_C_D = render::look_at_pad(rng.uniform(3.0, 8.0) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
+      spec.T_C_D = render::look_at_pad(rng.uniform(size_min, size_max) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
                                        rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
       spec.seed = rng.next_u64();
       apply(spec);

@@ -212,6 +212,7 @@ struct Detector::Impl {
   void threshold_marks_bar();
   bool robust_attempt(const cv::Mat& bgr, int n_zones, Detection& det);
   bool model_check_local(const cv::Mat& bgr, const Pose& T, bool ring_found);
+  bool local_check_applies(const Pose& T) const;
 };
 
 }  // namespace shipland::vision

@@ -128,7 +128,8 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
 // 5d. Model check: the whole helipad where the pose puts it. Samples on the H, on the ring and
 // on the ground between and around them must look like marks and ground respectively.
 bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_found, double corner_rms_px) {
-  if (params.local_model_check) return corner_rms_px <= params.verify_max_rms_px && model_check_local(bgr, T, ring_found);  // robust.cpp
+  if (params.local_model_check && local_check_applies(T))  // robust.cpp
+    return corner_rms_px <= params.verify_max_rms_px && model_check_local(bgr, T, ring_found);
   const auto& g = params.helipad;
   const double S = g.size_m;
   const bool dark = params.polarity == Polarity::kDarkMarks;

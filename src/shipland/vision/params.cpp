@@ -83,6 +83,8 @@ void DetectorParams::check() const {
   fraction(verify_local_ring_fraction, "verify_local_ring_fraction");
   fraction(verify_local_ring_fraction_h_only, "verify_local_ring_fraction_h_only");
   fraction(verify_covered_min_fraction, "verify_covered_min_fraction");
+  require(std::isfinite(verify_local_min_stroke_px) && verify_local_min_stroke_px >= 0, "verify_local_min_stroke_px",
+          verify_local_min_stroke_px, ">= 0 pixels");
   require(std::isfinite(verify_max_rms_px) && verify_max_rms_px > 0, "verify_max_rms_px", verify_max_rms_px, "> 0 pixels");
   require(std::isfinite(track_margin_frac) && track_margin_frac >= 0 && track_margin_frac <= 5, "track_margin_frac",
           track_margin_frac, "0..5");

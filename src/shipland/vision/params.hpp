@@ -119,6 +119,10 @@ struct DetectorParams {
   /// edges near the H corrupt a few corner fits; measured (tools/vision/robust_eval, 900 frames of
   /// shadows, dirt, occlusion) the wrong poses had 0.9-1.3 px, the correct ones mostly < 0.8 px.
   double verify_max_rms_px = 0.8;
+  /// The local form is used when the H's stroke is at least this long in the image (px); a
+  /// farther helipad gets the global form (measured at 8-30 sizes: the local one let one more
+  /// wrong pose through at 45 px of square).
+  double verify_local_min_stroke_px = 6.0;
   /// Local check, partly covered marks: samples that look like their partners (flat: dirt or an
   /// occluder over them) are set aside when the rest meets the fractions above, provided the
   /// supporting samples are still this fraction of all the H's and of all the ring's samples,

@@ -229,6 +229,16 @@ double sample_gray(const cv::Mat& img, double x, double y) {
 
 }  // namespace
 
+// The local form needs the partners one stroke away to be a few pixels apart: below
+// verify_local_min_stroke_px (a far helipad) the global form is used, as before.
+bool Detector::Impl::local_check_applies(const Pose& T) const {
+  const double st = params.helipad.h_stroke_frac * params.helipad.size_m;
+  Vec2 a, b, c;
+  if (!camera.project(T * Vec3(0, 0, 0), a) || !camera.project(T * Vec3(st, 0, 0), b) || !camera.project(T * Vec3(0, st, 0), c))
+    return false;
+  return std::min((b - a).norm(), (c - a).norm()) >= params.verify_local_min_stroke_px;
+}
+
 // 5d, local form: the pose puts the helipad in the image; the H and the ring must each be
 // supported by their fractions of local samples. A shadow edge between a sample and its partner
 // costs that sample only, not the whole check.
