@@ -128,8 +128,10 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
 // 5d. Model check: the whole helipad where the pose puts it. Samples on the H, on the ring and
 // on the ground between and around them must look like marks and ground respectively.
 bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_found, double corner_rms_px) {
-  if (params.local_model_check && local_check_applies(T))  // robust.cpp
-    return corner_rms_px <= params.verify_max_rms_px && model_check_local(bgr, T, ring_found);
+  // robust.cpp: with the robust settings, a corner RMS limit for every pose, and the local form of
+  // the check for the poses of the robust pass (the paper's path keeps the global form).
+  if (params.local_model_check && corner_rms_px > params.verify_max_rms_px) return false;
+  if (params.local_model_check && bar_pass && local_check_applies(T)) return model_check_local(bgr, T, ring_found);
   const auto& g = params.helipad;
   const double S = g.size_m;
   const bool dark = params.polarity == Polarity::kDarkMarks;
