@@ -229,6 +229,16 @@ double sample_gray(const cv::Mat& img, double x, double y) {
 
 }  // namespace
 
+// The local form needs the partners one stroke away to be a few pixels apart: below
+// verify_local_min_stroke_px (a far helipad) the global form is used, as before.
+bool Detector::Impl::local_check_applies(const Pose& T) const {
+  const double st = params.helipad.h_stroke_frac * params.helipad.size_m;
+  Vec2 a, b, c;
+  if (!camera.project(T * Vec3(0, 0, 0), a) || !camera.project(T * Vec3(st, 0, 0), b) || !camera.project(T * Vec3(0, st, 0), c))
+    return false;
+  return std::min((b - a).norm(), (c - a).norm()) >= params.verify_local_min_stroke_px;
+}
+
 // 5d, local form: the pose puts the helipad in the image; the H and the ring must each be
 // supported by their fractions of local samples. A shadow edge between a sample and its partner
 // costs that sample only, not the whole check.
@@ -345,7 +355,7 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
   Rth << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
   const Eigen::Matrix2d D = Eigen::Vector2d(ea / r_mid_m, eb / r_mid_m).asDiagonal();
   const Vec2 c(static_cast<double>(e.center.x), static_cast<double>(e.center.y));
-  int best_ok = -1, best_n = 0;
+  int best_ok = -1, best_n = 0, best_seen = 0;
   Eigen::Matrix2d best_A = Eigen::Matrix2d::Identity();
   for (int k = 0; k < 90; ++k) {
     const double phi = std::numbers::pi * k / 90.0;
@@ -360,10 +370,13 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
     if (ev.h_n >= 10 && ev.h_ok > best_ok) {
       best_ok = ev.h_ok;
       best_n = ev.h_n;
+      best_seen = ev.h_n - ev.h_covered;
       best_A = A;
     }
   }
-  if (best_ok < 0 || best_ok < 0.5 * best_n) return false;
+  // Half the H's samples that are not covered (by dirt, an occluder) must support that yaw, and
+  // at least a third of all; the model check after step 5 is stricter.
+  if (best_ok < 0 || best_ok < 0.5 * best_seen || best_ok < 0.34 * best_n) return false;
   // The four outer H corners it predicts start step 5.
   HCandidate hc;
   hc.blob = members.empty() ? ring_order[0] : members[0];
