@@ -130,6 +130,24 @@ double piece_coverage(const DeckShape& piece, const ClipPolygon& quad, double qu
   const double inner = piece.radius_inner_m > 0.0 ? disk(piece.radius_inner_m) : 0.0;
   return (disk(piece.radius_outer_m) - inner) / quad_area;
 }
+
+/// Composites one layer over a pixel's colour (b, g, r) given the layer's coverage `cov` of the
+/// pixel (0..1]: a multiplying layer (a shadow) scales the light reaching the footprint through the
+/// camera response; a colour layer blends by coverage. Returns true for a colour layer.
+bool composite_layer(const DeckLayer& layer, double cov, double& b, double& g, double& r) {
+  if (layer.multiply >= 0.0) {
+    const double m = 1.0 - cov * (1.0 - layer.multiply);
+    const CameraResponse& resp = CameraResponse::standard();
+    b = resp.shade(b, m);
+    g = resp.shade(g, m);
+    r = resp.shade(r, m);
+    return false;
+  }
+  b += cov * (layer.colour.b - b);
+  g += cov * (layer.colour.g - g);
+  r += cov * (layer.colour.r - r);
+  return true;
+}
 }  // namespace
 
 void Rasterizer::write_pixel(int x, int y, double b, double g, double r, double pad_cov) {
@@ -228,19 +246,7 @@ void Rasterizer::pixel_exact(int x, int y, const Footprint& f, const std::uint8_
       cov = std::clamp(cov, 0.0, 1.0);
     }
     if (cov <= 0.0) continue;
-    if (layers[l].multiply >= 0.0) {
-      const double m = 1.0 - cov * (1.0 - layers[l].multiply);  // the light reaching the footprint
-      const CameraResponse& resp = CameraResponse::standard();
-      b = resp.shade(b, m);
-      g = resp.shade(g, m);
-      r = resp.shade(r, m);
-      continue;
-    }
-    const Rgb& col = layers[l].colour;
-    b += cov * (col.b - b);
-    g += cov * (col.g - g);
-    r += cov * (col.r - r);
-    if (static_cast<int>(l) == scene_->pad_layer) pad = cov;
+    if (composite_layer(layers[l], cov, b, g, r) && static_cast<int>(l) == scene_->pad_layer) pad = cov;
   }
   stats_.pad_area_px += pad;
   ++stats_.exact_pixels;
@@ -624,19 +630,7 @@ void Rasterizer::span_pixel_exact(int x, int y, const std::uint8_t* st) {
       cov = std::clamp(cov, 0.0, 1.0);
     }
     if (cov <= 0.0) continue;
-    if (layers[l].multiply >= 0.0) {
-      const double m = 1.0 - cov * (1.0 - layers[l].multiply);
-      const CameraResponse& resp = CameraResponse::standard();
-      b = resp.shade(b, m);
-      g = resp.shade(g, m);
-      r = resp.shade(r, m);
-      continue;
-    }
-    const Rgb& col = layers[l].colour;
-    b += cov * (col.b - b);
-    g += cov * (col.g - g);
-    r += cov * (col.r - r);
-    if (static_cast<int>(l) == scene_->pad_layer) pad = cov;
+    if (composite_layer(layers[l], cov, b, g, r) && static_cast<int>(l) == scene_->pad_layer) pad = cov;
   }
   stats_.pad_area_px += pad;
   ++stats_.exact_pixels;

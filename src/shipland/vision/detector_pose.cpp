@@ -80,6 +80,27 @@ void tls_line(const Vec2* pts, int n, Vec2& c, Vec2& d, Eigen::Matrix2d& scatter
   d = Vec2(std::cos(theta), std::sin(theta));
 }
 
+// The noise of one edge sample of a family of edges (the H's, or the square's sides): the pooled
+// scatter of their samples about their fitted lines, never below floor_px; the valid edges are
+// appended to obs.lines with that sigma. Returns the sigma (px).
+template <std::size_t N, typename Edge>
+double pooled_edges_into_obs(std::array<Edge, N>& edges, double floor_px, PoseObservations& obs) {
+  double ss = 0;
+  int dof = 0;
+  for (const Edge& ef : edges)
+    if (ef.ok) {
+      ss += ef.ss_px2;
+      dof += ef.dof;
+    }
+  const double sigma = std::max(floor_px, dof > 0 ? std::sqrt(ss / dof) : 0.0);
+  for (Edge& ef : edges)
+    if (ef.ok) {
+      ef.line.sigma_px = sigma;
+      obs.lines.push_back(ef.line);
+    }
+  return sigma;
+}
+
 }  // namespace
 
 bool Detector::Impl::measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2& b, const Vec2& nout, double half_px,
@@ -430,36 +451,12 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     // The noise of one edge sample: the pooled scatter of the H's edge samples about their lines
     // (independent of the pose), never below pixel_sigma_floor_px. The ring's edges are the same
     // kind of step (mark against ground) and get the same sigma; the square's sides their own.
-    double ss = 0;
-    int dof = 0;
-    for (const EdgeFit& ef : h_edges)
-      if (ef.ok) {
-        ss += ef.ss_px2;
-        dof += ef.dof;
-      }
-    const double sigma_h = std::max(params.pixel_sigma_floor_px, dof > 0 ? std::sqrt(ss / dof) : 0.0);
-    for (EdgeFit& ef : h_edges)
-      if (ef.ok) {
-        ef.line.sigma_px = sigma_h;
-        obs.lines.push_back(ef.line);
-      }
+    const double sigma_h = pooled_edges_into_obs(h_edges, params.pixel_sigma_floor_px, obs);
     const double side_px = diag_full / std::hypot(g.h_height_frac, g.h_width_frac);
     int n_square = 0;
     if (params.use_square_edges) {
       n_square = measure_square_edges(bgr, Hu, side_px);
-      double ss_sq = 0;
-      int dof_sq = 0;
-      for (const EdgeFit& ef : square_edges)
-        if (ef.ok) {
-          ss_sq += ef.ss_px2;
-          dof_sq += ef.dof;
-        }
-      const double sigma_sq = std::max(params.pixel_sigma_floor_px, dof_sq > 0 ? std::sqrt(ss_sq / dof_sq) : 0.0);
-      for (EdgeFit& ef : square_edges)
-        if (ef.ok) {
-          ef.line.sigma_px = sigma_sq;
-          obs.lines.push_back(ef.line);
-        }
+      pooled_edges_into_obs(square_edges, params.pixel_sigma_floor_px, obs);
     }
     det.square_edges_used = n_square;
     // 5b. Ring edges, predicted by the corner homography.
