@@ -26,10 +26,14 @@
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/testing/truth_check.hpp"
 
 using namespace shipland;
 
 namespace {
+
+using shipland::vision::testing::corner_error_px;
+using shipland::vision::testing::side_px;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -48,15 +52,6 @@ struct Tally {
   }
 };
 
-double corner_error_px(const vision::Detection& d, const render::GroundTruth& t) {
-  double e0 = 0, e1 = 0;
-  for (int k = 0; k < 4; ++k) {
-    e0 = std::max(e0, (d.corners_px[static_cast<std::size_t>(k)] - t.corners_px[static_cast<std::size_t>(k)]).norm());
-    e1 = std::max(e1, (d.corners_px[static_cast<std::size_t>(k)] - t.corners_px[static_cast<std::size_t>((k + 2) % 4)]).norm());
-  }
-  return std::min(e0, e1);
-}
-
 Pose mod_180(const Pose& est, const Pose& truth) {
   const Pose alt = vision::rotated_180_about_deck_z(est);
   return pose_difference(est, truth).rotation_rad <= pose_difference(alt, truth).rotation_rad ? est : alt;
@@ -66,10 +61,8 @@ void score(Tally& t, const vision::Detection& d, const render::GroundTruth& trut
   ++t.frames;
   if (!d.detected) return;
   ++t.detected;
-  double side = 0;
-  for (int k = 0; k < 4; ++k) side += 0.25 * (truth.corners_px[static_cast<std::size_t>(k)] - truth.corners_px[static_cast<std::size_t>((k + 1) % 4)]).norm();
   const double ce = corner_error_px(d, truth);
-  if (!(ce <= 0.05 * side)) {
+  if (!(ce <= 0.05 * side_px(truth))) {
     ++t.wrong;
     return;
   }

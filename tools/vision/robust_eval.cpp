@@ -29,27 +29,16 @@
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/testing/truth_check.hpp"
 
 using namespace shipland;
 
 namespace {
 
+using shipland::vision::testing::corner_error_px;
+using shipland::vision::testing::side_px;
+
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-double corner_error_px(const vision::Detection& d, const render::GroundTruth& t) {
-  double e0 = 0, e1 = 0;
-  for (std::size_t k = 0; k < 4; ++k) {
-    e0 = std::max(e0, (d.corners_px[k] - t.corners_px[k]).norm());
-    e1 = std::max(e1, (d.corners_px[k] - t.corners_px[(k + 2) % 4]).norm());
-  }
-  return std::min(e0, e1);
-}
-
-double side_px(const render::GroundTruth& t) {
-  double s = 0;
-  for (std::size_t k = 0; k < 4; ++k) s += 0.25 * (t.corners_px[k] - t.corners_px[(k + 1) % 4]).norm();
-  return s;
-}
 
 // CPU time of this thread, ms (the shared machine is loaded: wall time is not a measure).
 double cpu_ms() {

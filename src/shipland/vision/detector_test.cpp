@@ -13,9 +13,12 @@
 #include "shipland/render/effects.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/render/rasterizer.hpp"
+#include "shipland/vision/testing/truth_check.hpp"
 
 namespace shipland::vision {
 namespace {
+
+using shipland::vision::testing::corner_error_px;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -29,16 +32,6 @@ struct Fixture {
 Fixture& fixture() {
   static Fixture f;
   return f;
-}
-
-// Largest corner error against the truth, allowing the 180-degree relabelling of the H.
-double corner_error_px(const Detection& d, const render::GroundTruth& t) {
-  double e0 = 0, e1 = 0;
-  for (int k = 0; k < 4; ++k) {
-    e0 = std::max(e0, (d.corners_px[static_cast<std::size_t>(k)] - t.corners_px[static_cast<std::size_t>(k)]).norm());
-    e1 = std::max(e1, (d.corners_px[static_cast<std::size_t>(k)] - t.corners_px[static_cast<std::size_t>((k + 2) % 4)]).norm());
-  }
-  return std::min(e0, e1);
 }
 
 PoseDifference pose_error_mod_180(const Pose& est, const Pose& truth) {
