@@ -10,6 +10,14 @@
 
 #include "shipland/core/error.hpp"
 
+// Wide (AVX2) builds of the row kernels, chosen at run time, on x86-64 with GCC or Clang when the
+// whole build does not target AVX2 already.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+#define SHIPLAND_RENDER_AVX2 1
+#else
+#define SHIPLAND_RENDER_AVX2 0
+#endif
+
 namespace shipland::render {
 
 namespace {
@@ -24,6 +32,15 @@ void require_range(double v, double lo, double hi, const char* name) {
 
 std::uint8_t sat_u8(float v) { return static_cast<std::uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f)); }
 }  // namespace
+
+bool cpu_has_avx2() {
+#if SHIPLAND_RENDER_AVX2
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+#else
+  return false;
+#endif
+}
 
 void EffectParams::check() const {
   require_range(illumination, 0.05, 5.0, "illumination");
@@ -63,14 +80,6 @@ nlohmann::json EffectParams::to_json() const {
   if (rain_streaks > 0)
     j["rain"] = {{"streaks", rain_streaks}, {"opacity", rain_opacity}, {"angle_rad", rain_angle_rad}};
   return j;
-}
-
-Effects::Effects() {
-  // A fixed table: the per-frame randomness is where in it a frame starts reading.
-  Rng rng(0x5D1A2D, 77);
-  normal_table_.resize(kNormalTableSize);
-  for (auto& v : normal_table_) v = static_cast<float>(rng.normal());
-  streak_.create(256, 256, CV_8UC1);
 }
 
 double Effects::occlude(const EffectParams& p, const CameraModel& camera, const Pose& T_C_D, const HelipadGeometry& g,
@@ -229,6 +238,135 @@ void Effects::rain(const EffectParams& p, cv::Mat& img, Rng& rng) {
   }
 }
 
+// ---- Row kernels --------------------------------------------------------------------------------
+// Each per-row loop is written once, as an always-inline body, and compiled twice: for the x86-64
+// baseline (SSE2, 4 floats a vector) and, when the CPU has it, for AVX2 (8 floats). The AVX2 build
+// does not enable FMA, and every element goes through the same IEEE operations in the same order in
+// both, so both give the same image bit for bit (tested: Effects.WideAndPortableKernelsAgreeBitForBit).
+namespace {
+
+/// 8 floats, unaligned, may alias float (as the intrinsics' __m256_u); the baseline build splits
+/// its operations into two SSE2 halves.
+typedef float v8f __attribute__((vector_size(32), aligned(4), may_alias));
+
+/// dst[i] = sum over taps t (in order, from 0) of w[t] src[t][i], for i < n. Four vectors of
+/// accumulators stay in registers while the taps are summed.
+[[gnu::always_inline]] inline void weighted_sum_body(float* dst, const float* const* src, const float* w, int taps,
+                                                     int n) {
+  int i = 0;
+  for (; i + 32 <= n; i += 32) {
+    v8f a0{}, a1{}, a2{}, a3{};
+    for (int t = 0; t < taps; ++t) {
+      const float* s = src[t] + i;
+      const v8f wt = v8f{} + w[t];
+      a0 += wt * *reinterpret_cast<const v8f*>(s);
+      a1 += wt * *reinterpret_cast<const v8f*>(s + 8);
+      a2 += wt * *reinterpret_cast<const v8f*>(s + 16);
+      a3 += wt * *reinterpret_cast<const v8f*>(s + 24);
+    }
+    *reinterpret_cast<v8f*>(dst + i) = a0;
+    *reinterpret_cast<v8f*>(dst + i + 8) = a1;
+    *reinterpret_cast<v8f*>(dst + i + 16) = a2;
+    *reinterpret_cast<v8f*>(dst + i + 24) = a3;
+  }
+  for (; i + 8 <= n; i += 8) {
+    v8f a{};
+    for (int t = 0; t < taps; ++t) a += (v8f{} + w[t]) * *reinterpret_cast<const v8f*>(src[t] + i);
+    *reinterpret_cast<v8f*>(dst + i) = a;
+  }
+  for (; i < n; ++i) {
+    float a = 0.0f;
+    for (int t = 0; t < taps; ++t) a += w[t] * src[t][i];
+    dst[i] = a;
+  }
+}
+
+/// Output value -> exposure (the response's inverse), times the light gain, plus the glare.
+[[gnu::always_inline]] inline void expose_body(const std::uint8_t* in, float* e, int n, const float* g, float cy,
+                                               const float* gx, float gyv, float knee, float inv_c) {
+  for (int i = 0; i < n; ++i) {
+    const float x = CameraResponse::inverse_tone(static_cast<float>(in[i]), knee, inv_c);
+    e[i] = x * std::max(0.0f, g[i] + cy) + gx[i] * gyv;
+  }
+}
+
+/// e += sigma(e) z with sigma^2 = r2 + k2 max(e, 0).
+[[gnu::always_inline]] inline void noise_body(float* e, const float* z, int n, float r2, float k2) {
+  for (int j = 0; j < n; ++j) e[j] += std::sqrt(r2 + k2 * std::max(e[j], 0.0f)) * z[j];
+}
+
+/// Tone curve with saturation, then 8-bit rounding.
+[[gnu::always_inline]] inline void output_body(const float* e, std::uint8_t* out, int n, float knee, float inv_c) {
+  for (int i = 0; i < n; ++i)
+    out[i] = static_cast<std::uint8_t>(static_cast<int>(CameraResponse::tone(e[i], knee, inv_c) + 0.5f));
+}
+
+}  // namespace
+
+struct EffectsKernels {
+  void (*weighted_sum)(float*, const float* const*, const float*, int, int);
+  void (*expose)(const std::uint8_t*, float*, int, const float*, float, const float*, float, float, float);
+  void (*noise)(float*, const float*, int, float, float);
+  void (*output)(const float*, std::uint8_t*, int, float, float);
+};
+
+void weighted_sum_base(float* d, const float* const* s, const float* w, int t, int n) { weighted_sum_body(d, s, w, t, n); }
+void expose_base(const std::uint8_t* in, float* e, int n, const float* g, float cy, const float* gx, float gyv,
+                 float knee, float inv_c) {
+  expose_body(in, e, n, g, cy, gx, gyv, knee, inv_c);
+}
+void noise_base(float* e, const float* z, int n, float r2, float k2) { noise_body(e, z, n, r2, k2); }
+void output_base(const float* e, std::uint8_t* out, int n, float knee, float inv_c) { output_body(e, out, n, knee, inv_c); }
+constexpr EffectsKernels kBaseKernels{weighted_sum_base, expose_base, noise_base, output_base};
+
+#if SHIPLAND_RENDER_AVX2
+__attribute__((target("avx2"))) void weighted_sum_avx2(float* d, const float* const* s, const float* w, int t, int n) {
+  weighted_sum_body(d, s, w, t, n);
+}
+__attribute__((target("avx2"))) void expose_avx2(const std::uint8_t* in, float* e, int n, const float* g, float cy,
+                                                 const float* gx, float gyv, float knee, float inv_c) {
+  expose_body(in, e, n, g, cy, gx, gyv, knee, inv_c);
+}
+__attribute__((target("avx2"))) void noise_avx2(float* e, const float* z, int n, float r2, float k2) {
+  noise_body(e, z, n, r2, k2);
+}
+__attribute__((target("avx2"))) void output_avx2(const float* e, std::uint8_t* out, int n, float knee, float inv_c) {
+  output_body(e, out, n, knee, inv_c);
+}
+constexpr EffectsKernels kAvx2Kernels{weighted_sum_avx2, expose_avx2, noise_avx2, output_avx2};
+#endif
+
+namespace {
+
+const EffectsKernels& row_kernels(bool wide) {
+#if SHIPLAND_RENDER_AVX2
+  if (wide && cpu_has_avx2()) return kAvx2Kernels;
+#else
+  (void)wide;
+#endif
+  return kBaseKernels;
+}
+
+/// Copies the first and last pixel (3 floats) of the `W`-pixel row starting at `row` into the
+/// `margin` pixels on either side (the border replicated, as OpenCV's BORDER_REPLICATE).
+void replicate_border(float* row, int W, int margin) {
+  for (int x = 1; x <= margin; ++x)
+    for (int c = 0; c < 3; ++c) {
+      row[-3 * x + c] = row[c];
+      row[3 * (W - 1 + x) + c] = row[3 * (W - 1) + c];
+    }
+}
+
+}  // namespace
+
+Effects::Effects(bool wide_vectors) : kernels_(&row_kernels(wide_vectors)) {
+  // A fixed table: the per-frame randomness is where in it a frame starts reading.
+  Rng rng(0x5D1A2D, 77);
+  normal_table_.resize(kNormalTableSize);
+  for (auto& v : normal_table_) v = static_cast<float>(rng.normal());
+  streak_.create(256, 256, CV_8UC1);
+}
+
 void Effects::prepare_lighting(const EffectParams& p, int W, int H) {
   // Gain g(u, v) = illumination (1 + gradient ((u - uc) cos a + (v - vc) sin a) / R), R = half
   // diagonal: a per-column part (col_gain_) plus a per-row constant (row_gain_). The glare adds
@@ -260,13 +398,8 @@ void Effects::prepare_lighting(const EffectParams& p, int W, int H) {
 }
 
 void Effects::expose_row(const std::uint8_t* in, float* e, int n, int y) const {
-  // Output value -> exposure (camera_response.hpp, by table), times the light, plus the glare.
-  const float knee = response_.knee_f(), inv_c = response_.inv_c_f();
-  for (int i = 0; i < n; ++i) e[i] = CameraResponse::inverse_tone(static_cast<float>(in[i]), knee, inv_c);
-  const float cy = row_gain_[static_cast<std::size_t>(y)], gyv = glare_row_[static_cast<std::size_t>(y)];
-  const float* g = col_gain_.data();
-  const float* gx = glare_col_.data();
-  for (int i = 0; i < n; ++i) e[i] = e[i] * std::max(0.0f, g[i] + cy) + gx[i] * gyv;
+  kernels_->expose(in, e, n, col_gain_.data(), row_gain_[static_cast<std::size_t>(y)], glare_col_.data(),
+                   glare_row_[static_cast<std::size_t>(y)], response_.knee_f(), response_.inv_c_f());
 }
 
 void Effects::noise_row(float* e, int n, std::size_t k, float r2, float k2) const {
@@ -276,64 +409,20 @@ void Effects::noise_row(float* e, int n, std::size_t k, float r2, float k2) cons
   int i = 0;
   while (i < n) {
     const int run = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(n - i), kNormalTableSize - k));
-    const float* z = normal_table_.data() + k;
-    float* q = e + i;
-    for (int j = 0; j < run; ++j) q[j] += std::sqrt(r2 + k2 * std::max(q[j], 0.0f)) * z[j];
+    kernels_->noise(e + i, normal_table_.data() + k, run, r2, k2);
     i += run;
     k = (k + static_cast<std::size_t>(run)) & (kNormalTableSize - 1);
   }
 }
 
 void Effects::output_row(const float* e, std::uint8_t* out, int n) const {
-  // Sensor saturation and tone curve, then 8-bit quantisation (rounding).
-  const float knee = response_.knee_f(), inv_c = response_.inv_c_f();
-  for (int i = 0; i < n; ++i)
-    out[i] = static_cast<std::uint8_t>(static_cast<int>(CameraResponse::tone(e[i], knee, inv_c) + 0.5f));
+  kernels_->output(e, out, n, response_.knee_f(), response_.inv_c_f());
 }
 
-void Effects::defocus(const EffectParams& p) {
-  if (p.defocus_sigma_px <= 0.05) return;
-  // Gaussian PSF, separable, truncated at +-3 sigma and normalised; borders replicated.
-  const int r = static_cast<int>(std::ceil(3.0 * p.defocus_sigma_px));
-  gauss_.resize(static_cast<std::size_t>(2 * r + 1));
-  double sum = 0.0;
-  for (int k = -r; k <= r; ++k) sum += std::exp(-0.5 * k * k / (p.defocus_sigma_px * p.defocus_sigma_px));
-  for (int k = -r; k <= r; ++k)
-    gauss_[static_cast<std::size_t>(k + r)] =
-        static_cast<float>(std::exp(-0.5 * k * k / (p.defocus_sigma_px * p.defocus_sigma_px)) / sum);
-  const int W = lin_.cols, H = lin_.rows, n = 3 * W;
-  tmp_f_.create(lin_.size(), lin_.type());
-  for (int y = 0; y < H; ++y) {  // vertical pass: lin_ -> tmp_f_
-    float* acc = tmp_f_.ptr<float>(y);
-    std::fill_n(acc, n, 0.0f);
-    for (int k = -r; k <= r; ++k) {
-      const float w = gauss_[static_cast<std::size_t>(k + r)];
-      const float* s = lin_.ptr<float>(std::clamp(y + k, 0, H - 1));
-      for (int i = 0; i < n; ++i) acc[i] += w * s[i];
-    }
-  }
-  for (int y = 0; y < H; ++y) {  // horizontal pass: tmp_f_ -> lin_
-    const float* s = tmp_f_.ptr<float>(y);
-    float* acc = lin_.ptr<float>(y);
-    std::fill_n(acc, n, 0.0f);
-    for (int k = -r; k <= r; ++k) {
-      const float w = gauss_[static_cast<std::size_t>(k + r)];
-      const int x0 = std::clamp(-k, 0, W), x1 = std::clamp(W - k, x0, W);
-      const float* sh = s + 3 * k;
-      for (int i = 3 * x0; i < 3 * x1; ++i) acc[i] += w * sh[i];
-      for (int x = 0; x < x0; ++x)
-        for (int c = 0; c < 3; ++c) acc[3 * x + c] += w * s[c];
-      for (int x = x1; x < W; ++x)
-        for (int c = 0; c < 3; ++c) acc[3 * x + c] += w * s[3 * (W - 1) + c];
-    }
-  }
-}
-
-void Effects::motion_blur(const EffectParams& p) {
-  if (p.motion_blur_px < 0.05) return;
+void Effects::prepare_motion_blur(const EffectParams& p) {
   // The PSF of a uniform motion of length L: a line segment, drawn anti-aliased (bilinear splats of
-  // 8 samples per pixel) into a K x K kernel, then applied as a sparse sum of shifted rows (its
-  // ~2L non-zero taps), with the border replicated by clamping rows and columns.
+  // 8 samples per pixel) into a K x K kernel, kept as its ~2L non-zero taps (dx, dy, weight) in
+  // scan order.
   const double L = p.motion_blur_px;
   const int half = static_cast<int>(std::ceil(0.5 * L)) + 1, K = 2 * half + 1;
   kernel_.create(K, K, CV_32F);
@@ -354,26 +443,100 @@ void Effects::motion_blur(const EffectParams& p) {
   for (int y = 0; y < K; ++y)
     for (int x = 0; x < K; ++x)
       if (kernel_.at<float>(y, x) > 1e-6f * total) taps_.push_back({x - half, y - half, kernel_.at<float>(y, x) / total});
-  const cv::Mat& src = lin_;
-  tmp_f_.create(src.size(), src.type());
-  const int W = src.cols, H = src.rows, n = 3 * W;
-  for (int y = 0; y < H; ++y) {
-    float* acc = tmp_f_.ptr<float>(y);
-    std::fill_n(acc, n, 0.0f);
+  tap_w_.resize(taps_.size());
+  for (std::size_t t = 0; t < taps_.size(); ++t) tap_w_[t] = taps_[t].w;
+}
+
+void Effects::prepare_defocus(const EffectParams& p) {
+  // Gaussian PSF, separable, truncated at +-3 sigma and normalised.
+  const int r = static_cast<int>(std::ceil(3.0 * p.defocus_sigma_px));
+  gauss_.resize(static_cast<std::size_t>(2 * r + 1));
+  double sum = 0.0;
+  for (int k = -r; k <= r; ++k) sum += std::exp(-0.5 * k * k / (p.defocus_sigma_px * p.defocus_sigma_px));
+  for (int k = -r; k <= r; ++k)
+    gauss_[static_cast<std::size_t>(k + r)] =
+        static_cast<float>(std::exp(-0.5 * k * k / (p.defocus_sigma_px * p.defocus_sigma_px)) / sum);
+}
+
+void Effects::optics_pass(const EffectParams& p, cv::Mat& img, Rng& rng, bool noisy) {
+  // Exposure, motion blur, defocus, noise and response, streamed row by row through two small ring
+  // buffers (a few rows of exposure and of blurred exposure; the frame is never held in float).
+  // Output row y is written once every input row it depends on has been read, so the pass works in
+  // place on `img`. Borders are replicated: rows by clamping, columns by a margin on each row.
+  const bool blur = p.motion_blur_px >= 0.05, focus = p.defocus_sigma_px > 0.05;
+  const int W = img.cols, H = img.rows, n = 3 * W;
+  int margin = 0, dy0 = 0, dy1 = 0, r = 0;
+  if (blur) {
+    prepare_motion_blur(p);
     for (const auto& t : taps_) {
-      const float* s = src.ptr<float>(std::clamp(y + t.dy, 0, H - 1));
-      const float w = t.w;
-      // Interior columns: x + dx inside the image; the rest replicate the border column.
-      const int x0 = std::clamp(-t.dx, 0, W), x1 = std::clamp(W - t.dx, x0, W);
-      const float* sh = s + 3 * t.dx;
-      for (int i = 3 * x0; i < 3 * x1; ++i) acc[i] += w * sh[i];
-      for (int x = 0; x < x0; ++x)
-        for (int k = 0; k < 3; ++k) acc[3 * x + k] += w * s[k];
-      for (int x = x1; x < W; ++x)
-        for (int k = 0; k < 3; ++k) acc[3 * x + k] += w * s[3 * (W - 1) + k];
+      margin = std::max(margin, std::abs(t.dx));
+      dy0 = std::min(dy0, t.dy);
+      dy1 = std::max(dy1, t.dy);
     }
   }
-  cv::swap(lin_, tmp_f_);
+  if (focus) {
+    prepare_defocus(p);
+    r = static_cast<int>(gauss_.size() / 2);
+    margin = std::max(margin, r);
+  }
+  const int stride = 3 * (W + 2 * margin);  // padded rows: margin | W pixels | margin
+  const int n_e = blur ? dy1 - dy0 + 1 : 2 * r + 1, n_b = blur && focus ? 2 * r + 1 : 0;
+  ring_e_.resize(static_cast<std::size_t>(n_e) * static_cast<std::size_t>(stride));
+  ring_b_.resize(static_cast<std::size_t>(n_b) * static_cast<std::size_t>(n));
+  vrow_.resize(static_cast<std::size_t>(stride));
+  row_.resize(static_cast<std::size_t>(n));
+  ptrs_.resize(std::max(taps_.size(), gauss_.size()));
+  const float r2 = static_cast<float>(p.read_noise_dn * p.read_noise_dn);
+  const float k2 = static_cast<float>(p.shot_noise_dn * p.shot_noise_dn / 128.0);
+
+  // Row j (clamped to the image) of the exposure ring (pixel 0 of the row) and of the blur ring.
+  const auto e_row = [&](int j) {
+    j = std::clamp(j, 0, H - 1);
+    return ring_e_.data() + static_cast<std::size_t>(j % n_e) * static_cast<std::size_t>(stride) + 3 * margin;
+  };
+  const auto b_row = [&](int j) {
+    j = std::clamp(j, 0, H - 1);
+    return ring_b_.data() + static_cast<std::size_t>(j % n_b) * static_cast<std::size_t>(n);
+  };
+  int e_done = -1, b_done = -1;  // the last row in each ring
+  const auto need_e = [&](int j) {
+    for (j = std::min(j, H - 1); e_done < j;) {
+      ++e_done;
+      float* e = e_row(e_done);
+      expose_row(img.ptr<std::uint8_t>(e_done), e, n, e_done);
+      replicate_border(e, W, margin);
+    }
+  };
+  const auto blur_into = [&](int j, float* dst) {  // motion blur of row j: its sparse taps
+    need_e(j + dy1);
+    for (std::size_t t = 0; t < taps_.size(); ++t) ptrs_[t] = e_row(j + taps_[t].dy) + 3 * taps_[t].dx;
+    kernels_->weighted_sum(dst, ptrs_.data(), tap_w_.data(), static_cast<int>(taps_.size()), n);
+  };
+  const int nk = 2 * r + 1;
+  for (int y = 0; y < H; ++y) {
+    float* out = row_.data();
+    if (focus) {
+      // Defocus, vertical then horizontal, on the blurred rows (or the exposure without blur).
+      if (blur) {
+        for (const int j = std::min(y + r, H - 1); b_done < j;) {
+          ++b_done;
+          blur_into(b_done, b_row(b_done));
+        }
+      } else {
+        need_e(y + r);
+      }
+      for (int k = 0; k < nk; ++k) ptrs_[static_cast<std::size_t>(k)] = blur ? b_row(y + k - r) : e_row(y + k - r);
+      float* v = vrow_.data() + 3 * margin;
+      kernels_->weighted_sum(v, ptrs_.data(), gauss_.data(), nk, n);
+      replicate_border(v, W, margin);
+      for (int k = 0; k < nk; ++k) ptrs_[static_cast<std::size_t>(k)] = v + 3 * (k - r);
+      kernels_->weighted_sum(out, ptrs_.data(), gauss_.data(), nk, n);
+    } else {
+      blur_into(y, out);
+    }
+    if (noisy) noise_row(out, n, rng.below(kNormalTableSize), r2, k2);  // each row from a random place
+    output_row(out, img.ptr<std::uint8_t>(y), n);
+  }
 }
 
 void Effects::jpeg(const EffectParams& p, cv::Mat& img) {
@@ -394,25 +557,20 @@ void Effects::apply(const EffectParams& p, cv::Mat& img, Rng& rng) {
   const bool optics = p.motion_blur_px >= 0.05 || p.defocus_sigma_px > 0.05;
   const bool noisy = p.read_noise_dn > 0.0 || p.shot_noise_dn > 0.0;
   if (lit || optics || noisy) {
-    // In linear light: exposure (lighting), optics, sensor noise, then the response. Without
-    // optics all of it is one pass over each row.
+    // In linear light: exposure (lighting), optics, sensor noise, then the response.
     const int W = img.cols, H = img.rows, n = 3 * W;
     prepare_lighting(p, W, H);
-    const float r2 = static_cast<float>(p.read_noise_dn * p.read_noise_dn);
-    const float k2 = static_cast<float>(p.shot_noise_dn * p.shot_noise_dn / 128.0);
     if (optics) {
-      lin_.create(img.size(), CV_32FC3);
-      for (int y = 0; y < H; ++y) expose_row(img.ptr<std::uint8_t>(y), lin_.ptr<float>(y), n, y);
-      motion_blur(p);
-      defocus(p);
-    } else {
+      optics_pass(p, img, rng, noisy);
+    } else {  // one pass over each row
+      const float r2 = static_cast<float>(p.read_noise_dn * p.read_noise_dn);
+      const float k2 = static_cast<float>(p.shot_noise_dn * p.shot_noise_dn / 128.0);
       row_.resize(static_cast<std::size_t>(n));
-    }
-    for (int y = 0; y < H; ++y) {
-      float* e = optics ? lin_.ptr<float>(y) : row_.data();
-      if (!optics) expose_row(img.ptr<std::uint8_t>(y), e, n, y);
-      if (noisy) noise_row(e, n, rng.below(kNormalTableSize), r2, k2);  // each row from a random place
-      output_row(e, img.ptr<std::uint8_t>(y), n);
+      for (int y = 0; y < H; ++y) {
+        expose_row(img.ptr<std::uint8_t>(y), row_.data(), n, y);
+        if (noisy) noise_row(row_.data(), n, rng.below(kNormalTableSize), r2, k2);  // each row from a random place
+        output_row(row_.data(), img.ptr<std::uint8_t>(y), n);
+      }
     }
   }
   jpeg(p, img);

@@ -12,9 +12,9 @@
 // result back to 8 bits. So 0.2x..2x stays visible (at 2x the grey pad reads 198 DN, the marks 255)
 // while a frame at 1x without effects is unchanged.
 //
-// Cost: all effects on a 640 x 480 frame about 13 ms CPU on the shared VM (bench/render_bench.cpp;
-// the float passes of blur and defocus dominate). No allocation per frame after warm-up except
-// with jpeg_codec (OpenCV's codec).
+// Cost: see docs/render.md "Speed" (bench/render_bench.cpp). The linear-light part streams the
+// frame row by row through a few rows of float exposure. No allocation per frame after warm-up
+// except with jpeg_codec (OpenCV's codec).
 #include <cstdint>
 #include <vector>
 
@@ -56,10 +56,17 @@ struct EffectParams {
   nlohmann::json to_json() const;
 };
 
+/// True when the CPU runs AVX2 and the library has the AVX2 builds of its per-row kernels.
+bool cpu_has_avx2();
+
+struct EffectsKernels;  // the per-row kernels (effects.cpp)
+
 /// Applies EffectParams to frames; holds the reusable buffers and a fixed table of normal deviates.
 class Effects {
  public:
-  Effects();
+  /// `wide_vectors`: run the AVX2 builds of the per-row kernels when the CPU has AVX2 (the same
+  /// image bit for bit, about twice as fast); false: the x86-64 baseline builds (for tests).
+  explicit Effects(bool wide_vectors = true);
 
   /// Step 1: hides `params.occlusion_fraction` of the heliport square (measured on the same 64 x 64
   /// deck grid as GroundTruth) behind one object drawn over `image_bgr`: a straight-edged body, a
@@ -78,25 +85,30 @@ class Effects {
   void expose_row(const std::uint8_t* in, float* e, int n, int y) const;
   void noise_row(float* e, int n, std::size_t k, float r2, float k2) const;
   void output_row(const float* e, std::uint8_t* out, int n) const;
-  void motion_blur(const EffectParams& p);
-  void defocus(const EffectParams& p);
+  void prepare_motion_blur(const EffectParams& p);
+  void prepare_defocus(const EffectParams& p);
+  void optics_pass(const EffectParams& p, cv::Mat& img, Rng& rng, bool noisy);
   void jpeg(const EffectParams& p, cv::Mat& img);
 
+  const EffectsKernels* kernels_;
   CameraResponse response_ = CameraResponse::standard();
-  cv::Mat lin_;    ///< the frame's exposure, linear DN (CV_32FC3)
-  cv::Mat tmp_f_;
   std::vector<float> normal_table_;  ///< 2^18 N(0, 1) deviates from a fixed seed; rows start at random places
   cv::Mat tmp_;
-  cv::Mat kernel_;
+  cv::Mat kernel_;  ///< motion-blur PSF
   cv::Mat streak_;
   std::vector<float> col_gain_, glare_col_, row_gain_, glare_row_;  ///< lighting: per column (x 3 channels), per row
-  std::vector<float> row_;  ///< one row of exposure (the pass without optics)
+  std::vector<float> row_;  ///< one row of exposure, ready for the noise and the response
+  std::vector<float> ring_e_;  ///< the last rows of exposure (linear DN), each with a replicated margin
+  std::vector<float> ring_b_;  ///< the last rows of motion-blurred exposure (when defocus follows)
+  std::vector<float> vrow_;    ///< one row after the vertical defocus pass, with a margin
+  std::vector<const float*> ptrs_;  ///< per tap: its source row, shifted by the tap's column offset
   std::vector<float> gauss_;  ///< defocus kernel
   struct Tap {
     int dx, dy;
     float w;
   };
   std::vector<Tap> taps_;
+  std::vector<float> tap_w_;  ///< the taps' weights
   std::vector<unsigned char> jpeg_buf_;
   JpegModel jpeg_model_;
   std::vector<Vec2> grid_in_;

@@ -91,6 +91,34 @@ TEST(Effects, SameSeedSameImageOtherSeedOtherImage) {
   EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0.0);
 }
 
+TEST(Effects, WideAndPortableKernelsAgreeBitForBit) {
+  // The AVX2 and the x86-64 baseline builds of the per-row kernels do the same IEEE operations in
+  // the same order on every value, so they must give the same image, with every effect on (odd
+  // widths exercise the kernels' tails), with blur alone and with defocus alone.
+  if (!cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU: only the baseline kernels run";
+  const cv::Mat base = base_image();
+  Effects wide(true), portable(false);
+  for (int c = 0; c < 3; ++c)
+    for (const int width : {640, 637}) {
+      EffectParams p;
+      p.illumination = 1.3;
+      p.gradient = 0.4;
+      p.glare_dn = 300;
+      p.motion_blur_px = c != 2 ? 5.5 : 0.0;
+      p.motion_blur_angle_rad = 0.9;
+      p.defocus_sigma_px = c != 1 ? 1.7 : 0.0;
+      p.read_noise_dn = 3;
+      p.shot_noise_dn = 5;
+      p.jpeg_quality = c == 0 ? 50 : 0;
+      cv::Mat a = base(cv::Rect(0, 0, width, base.rows)).clone(), b = a.clone();
+      Rng r1(21, 3), r2(21, 3);
+      wide.apply(p, a, r1);
+      portable.apply(p, b, r2);
+      EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "case " << c << " width " << width;
+      EXPECT_GT(cv::norm(a, base(cv::Rect(0, 0, width, base.rows)), cv::NORM_L1), 0.0);
+    }
+}
+
 /// Mean and sigma of round(T(E + sigma_E z)), z ~ N(0, 1), by quadrature on a fine grid of z.
 std::pair<double, double> expected_output_moments(double level, double read, double shot) {
   const CameraResponse& resp = CameraResponse::standard();
