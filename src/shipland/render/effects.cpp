@@ -9,14 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "shipland/core/error.hpp"
+#include "shipland/render/simd.hpp"
 
-// Wide (AVX2) builds of the row kernels, chosen at run time, on x86-64 with GCC or Clang when the
-// whole build does not target AVX2 already.
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
-#define SHIPLAND_RENDER_AVX2 1
-#else
-#define SHIPLAND_RENDER_AVX2 0
-#endif
 
 namespace shipland::render {
 
@@ -33,14 +27,7 @@ void require_range(double v, double lo, double hi, const char* name) {
 std::uint8_t sat_u8(float v) { return static_cast<std::uint8_t>(std::clamp(v + 0.5f, 0.0f, 255.0f)); }
 }  // namespace
 
-bool cpu_has_avx2() {
-#if SHIPLAND_RENDER_AVX2
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-#else
-  return false;
-#endif
-}
+
 
 void EffectParams::check() const {
   require_range(illumination, 0.05, 5.0, "illumination");
@@ -231,6 +218,7 @@ void Effects::rain(const EffectParams& p, cv::Mat& img, Rng& rng) {
       auto* px = img.ptr<std::uint8_t>(y) + 3 * x0;
       const auto* mv = m.ptr<std::uint8_t>(y - y0);
       for (int x = 0; x < x1 - x0; ++x, px += 3) {
+        if (mv[x] == 0) continue;  // off the streak: unchanged
         const float w = op * mv[x];
         for (int k = 0; k < 3; ++k) px[k] = sat_u8(px[k] + w * (235.0f - px[k]));
       }
@@ -239,15 +227,11 @@ void Effects::rain(const EffectParams& p, cv::Mat& img, Rng& rng) {
 }
 
 // ---- Row kernels --------------------------------------------------------------------------------
-// Each per-row loop is written once, as an always-inline body, and compiled twice: for the x86-64
-// baseline (SSE2, 4 floats a vector) and, when the CPU has it, for AVX2 (8 floats). The AVX2 build
-// does not enable FMA, and every element goes through the same IEEE operations in the same order in
-// both, so both give the same image bit for bit (tested: Effects.WideAndPortableKernelsAgreeBitForBit).
+// Each per-row loop is an always-inline body compiled for the baseline and for AVX2 (simd.hpp):
+// the same image bit for bit (tested: Effects.WideAndPortableKernelsAgreeBitForBit).
 namespace {
 
-/// 8 floats, unaligned, may alias float (as the intrinsics' __m256_u); the baseline build splits
-/// its operations into two SSE2 halves.
-typedef float v8f __attribute__((vector_size(32), aligned(4), may_alias));
+using v8f = V8f;
 
 /// dst[i] = sum over taps t (in order, from 0) of w[t] src[t][i], for i < n. Four vectors of
 /// accumulators stay in registers while the taps are summed.
@@ -281,6 +265,38 @@ typedef float v8f __attribute__((vector_size(32), aligned(4), may_alias));
   }
 }
 
+/// A filter symmetric about its centre tap (the Gaussian), with half the multiplies: dst[i] =
+/// w[0] c[0][i] + sum over k = 1 .. r of w[k] (c[-k][i] + c[k][i]), where c = src + r and src holds
+/// the 2r + 1 taps' rows (already shifted by the taps' offsets).
+[[gnu::always_inline]] inline void symmetric_sum_body(float* dst, const float* const* src, const float* w, int r,
+                                                      int n) {
+  const float* const* c = src + r;
+  int i = 0;
+  for (; i + 32 <= n; i += 32) {
+    const v8f w0 = v8f{} + w[0];
+    v8f a0 = w0 * *reinterpret_cast<const v8f*>(c[0] + i), a1 = w0 * *reinterpret_cast<const v8f*>(c[0] + i + 8),
+        a2 = w0 * *reinterpret_cast<const v8f*>(c[0] + i + 16), a3 = w0 * *reinterpret_cast<const v8f*>(c[0] + i + 24);
+    for (int k = 1; k <= r; ++k) {
+      const float* m = c[-k] + i;
+      const float* p = c[k] + i;
+      const v8f wk = v8f{} + w[k];
+      a0 += wk * (*reinterpret_cast<const v8f*>(m) + *reinterpret_cast<const v8f*>(p));
+      a1 += wk * (*reinterpret_cast<const v8f*>(m + 8) + *reinterpret_cast<const v8f*>(p + 8));
+      a2 += wk * (*reinterpret_cast<const v8f*>(m + 16) + *reinterpret_cast<const v8f*>(p + 16));
+      a3 += wk * (*reinterpret_cast<const v8f*>(m + 24) + *reinterpret_cast<const v8f*>(p + 24));
+    }
+    *reinterpret_cast<v8f*>(dst + i) = a0;
+    *reinterpret_cast<v8f*>(dst + i + 8) = a1;
+    *reinterpret_cast<v8f*>(dst + i + 16) = a2;
+    *reinterpret_cast<v8f*>(dst + i + 24) = a3;
+  }
+  for (; i < n; ++i) {
+    float a = w[0] * c[0][i];
+    for (int k = 1; k <= r; ++k) a += w[k] * (c[-k][i] + c[k][i]);
+    dst[i] = a;
+  }
+}
+
 /// Output value -> exposure (the response's inverse), times the light gain, plus the glare.
 [[gnu::always_inline]] inline void expose_body(const std::uint8_t* in, float* e, int n, const float* g, float cy,
                                                const float* gx, float gyv, float knee, float inv_c) {
@@ -305,23 +321,29 @@ typedef float v8f __attribute__((vector_size(32), aligned(4), may_alias));
 
 struct EffectsKernels {
   void (*weighted_sum)(float*, const float* const*, const float*, int, int);
+  void (*symmetric_sum)(float*, const float* const*, const float*, int, int);
   void (*expose)(const std::uint8_t*, float*, int, const float*, float, const float*, float, float, float);
   void (*noise)(float*, const float*, int, float, float);
   void (*output)(const float*, std::uint8_t*, int, float, float);
 };
 
 void weighted_sum_base(float* d, const float* const* s, const float* w, int t, int n) { weighted_sum_body(d, s, w, t, n); }
+void symmetric_sum_base(float* d, const float* const* s, const float* w, int r, int n) { symmetric_sum_body(d, s, w, r, n); }
 void expose_base(const std::uint8_t* in, float* e, int n, const float* g, float cy, const float* gx, float gyv,
                  float knee, float inv_c) {
   expose_body(in, e, n, g, cy, gx, gyv, knee, inv_c);
 }
 void noise_base(float* e, const float* z, int n, float r2, float k2) { noise_body(e, z, n, r2, k2); }
 void output_base(const float* e, std::uint8_t* out, int n, float knee, float inv_c) { output_body(e, out, n, knee, inv_c); }
-constexpr EffectsKernels kBaseKernels{weighted_sum_base, expose_base, noise_base, output_base};
+constexpr EffectsKernels kBaseKernels{weighted_sum_base, symmetric_sum_base, expose_base, noise_base, output_base};
 
 #if SHIPLAND_RENDER_AVX2
 __attribute__((target("avx2"))) void weighted_sum_avx2(float* d, const float* const* s, const float* w, int t, int n) {
   weighted_sum_body(d, s, w, t, n);
+}
+__attribute__((target("avx2"))) void symmetric_sum_avx2(float* d, const float* const* s, const float* w, int r,
+                                                        int n) {
+  symmetric_sum_body(d, s, w, r, n);
 }
 __attribute__((target("avx2"))) void expose_avx2(const std::uint8_t* in, float* e, int n, const float* g, float cy,
                                                  const float* gx, float gyv, float knee, float inv_c) {
@@ -333,7 +355,7 @@ __attribute__((target("avx2"))) void noise_avx2(float* e, const float* z, int n,
 __attribute__((target("avx2"))) void output_avx2(const float* e, std::uint8_t* out, int n, float knee, float inv_c) {
   output_body(e, out, n, knee, inv_c);
 }
-constexpr EffectsKernels kAvx2Kernels{weighted_sum_avx2, expose_avx2, noise_avx2, output_avx2};
+constexpr EffectsKernels kAvx2Kernels{weighted_sum_avx2, symmetric_sum_avx2, expose_avx2, noise_avx2, output_avx2};
 #endif
 
 namespace {
@@ -527,10 +549,11 @@ void Effects::optics_pass(const EffectParams& p, cv::Mat& img, Rng& rng, bool no
       }
       for (int k = 0; k < nk; ++k) ptrs_[static_cast<std::size_t>(k)] = blur ? b_row(y + k - r) : e_row(y + k - r);
       float* v = vrow_.data() + 3 * margin;
-      kernels_->weighted_sum(v, ptrs_.data(), gauss_.data(), nk, n);
+      const float* w = gauss_.data() + r;  // centre weight, then the weight at distance 1 .. r
+      kernels_->symmetric_sum(v, ptrs_.data(), w, r, n);
       replicate_border(v, W, margin);
       for (int k = 0; k < nk; ++k) ptrs_[static_cast<std::size_t>(k)] = v + 3 * (k - r);
-      kernels_->weighted_sum(out, ptrs_.data(), gauss_.data(), nk, n);
+      kernels_->symmetric_sum(out, ptrs_.data(), w, r, n);
     } else {
       blur_into(y, out);
     }

@@ -27,6 +27,7 @@
 #include "shipland/core/random.hpp"
 #include "shipland/render/camera_response.hpp"
 #include "shipland/render/jpeg_model.hpp"
+#include "shipland/render/simd.hpp"
 
 namespace shipland::render {
 
@@ -55,9 +56,6 @@ struct EffectParams {
   /// The effects that are on, with their parameters (for truth.jsonl).
   nlohmann::json to_json() const;
 };
-
-/// True when the CPU runs AVX2 and the library has the AVX2 builds of its per-row kernels.
-bool cpu_has_avx2();
 
 struct EffectsKernels;  // the per-row kernels (effects.cpp)
 

@@ -9,12 +9,12 @@
 // the other level, so the model and the codec differ by a fraction of a DN RMS (test in
 // effects_test.cpp), much less than the artefacts themselves.
 //
-// About 3 times faster than OpenCV's encode + decode at 640 x 480; no allocation after the first
-// frame of a given size.
+// The 8 x 8 DCTs run on 8-float vectors (even/odd butterflies, transposes in registers), built for
+// the baseline and for AVX2 (simd.hpp). No allocation after the first frame of a given size.
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include <opencv2/core.hpp>
 
@@ -22,7 +22,8 @@ namespace shipland::render {
 
 class JpegModel {
  public:
-  JpegModel();
+  /// `wide_vectors`: use the AVX2 build of the block transform when the CPU has it (same result).
+  explicit JpegModel(bool wide_vectors = true);
   /// Replaces `image_bgr` (CV_8UC3) by its JPEG round trip at `quality` 1..100 (IJG scale).
   void apply(cv::Mat& image_bgr, int quality);
   /// The quantisation table (natural order, row = vertical frequency) at `quality`: luminance if
@@ -31,12 +32,13 @@ class JpegModel {
   static std::array<int, 64> quant_table(int quality, bool chroma);
 
  private:
-  using Block = Eigen::Matrix<float, 8, 8, Eigen::RowMajor>;
   void blocks(cv::Mat& plane, const std::array<int, 64>& table);
-  Block dct_, dct_t_;  ///< orthonormal DCT-II matrix D(u, x) (JPEG's F = D B D^T) and its transpose
+  using BlockFn = void (*)(std::uint8_t*, std::ptrdiff_t, const float*, const float*, const float*);
+  BlockFn block_;                ///< one block's round trip (baseline or AVX2 build)
+  std::array<float, 64> dct_{};  ///< orthonormal DCT-II matrix D(u, x), row-major (JPEG's F = D B D^T)
   cv::Mat padded_, ycc_;
   std::array<cv::Mat, 3> planes_, half_;  ///< Y, Cr, Cb at full size; chroma at half size
-  std::vector<int> vrow_;                  ///< upsampling: one row of vertically mixed chroma
+  std::vector<std::int16_t> vrow_;         ///< upsampling: one row of vertically mixed chroma
 };
 
 }  // namespace shipland::render
