@@ -297,10 +297,34 @@ using v8f = V8f;
   }
 }
 
-/// Output value -> exposure (the response's inverse), times the light gain, plus the glare.
+/// True if any of the 8 lanes of the mask `m` (-1 or 0 per lane) is set.
+[[gnu::always_inline]] inline bool any_lane(V8i m) {
+  m |= __builtin_shufflevector(m, m, 4, 5, 6, 7, 0, 1, 2, 3);
+  m |= __builtin_shufflevector(m, m, 2, 3, 0, 1, 6, 7, 4, 5);
+  m |= __builtin_shufflevector(m, m, 1, 0, 3, 2, 5, 4, 7, 6);
+  return m[0] != 0;
+}
+
+/// Output value -> exposure (the response's inverse), times the light gain, plus the glare. Where
+/// 32 values in a row are all at or below the knee the inverse is the identity, exactly as the
+/// formula gives it (min(v, k) + 0 / 1), so the division is skipped there.
 [[gnu::always_inline]] inline void expose_body(const std::uint8_t* in, float* e, int n, const float* g, float cy,
                                                const float* gx, float gyv, float knee, float inv_c) {
-  for (int i = 0; i < n; ++i) {
+  int i = 0;
+  const int top = static_cast<int>(std::floor(knee));  // an 8-bit v is above the knee iff v > top
+  for (; i + 32 <= n; i += 32) {
+    std::uint8_t m = 0;
+    for (int j = i; j < i + 32; ++j) m = std::max(m, in[j]);
+    if (m <= top) {
+      for (int j = i; j < i + 32; ++j) e[j] = static_cast<float>(in[j]) * std::max(0.0f, g[j] + cy) + gx[j] * gyv;
+      continue;
+    }
+    for (int j = i; j < i + 32; ++j) {
+      const float x = CameraResponse::inverse_tone(static_cast<float>(in[j]), knee, inv_c);
+      e[j] = x * std::max(0.0f, g[j] + cy) + gx[j] * gyv;
+    }
+  }
+  for (; i < n; ++i) {
     const float x = CameraResponse::inverse_tone(static_cast<float>(in[i]), knee, inv_c);
     e[i] = x * std::max(0.0f, g[i] + cy) + gx[i] * gyv;
   }
@@ -311,9 +335,22 @@ using v8f = V8f;
   for (int j = 0; j < n; ++j) e[j] += std::sqrt(r2 + k2 * std::max(e[j], 0.0f)) * z[j];
 }
 
-/// Tone curve with saturation, then 8-bit rounding.
+/// Tone curve with saturation, then 8-bit rounding. Where 32 exposures are all at or below the
+/// knee the curve is the identity, exactly as the formula gives it, so the division is skipped.
 [[gnu::always_inline]] inline void output_body(const float* e, std::uint8_t* out, int n, float knee, float inv_c) {
-  for (int i = 0; i < n; ++i)
+  int i = 0;
+  const v8f k = v8f{} + knee;
+  for (; i + 32 <= n; i += 32) {
+    const v8f* v = reinterpret_cast<const v8f*>(e + i);
+    if (!any_lane((v[0] > k) | (v[1] > k) | (v[2] > k) | (v[3] > k))) {
+      for (int j = i; j < i + 32; ++j)  // std::max(e, 0) of tone(); e <= knee < 255
+        out[j] = static_cast<std::uint8_t>(static_cast<int>(std::max(e[j], 0.0f) + 0.5f));
+      continue;
+    }
+    for (int j = i; j < i + 32; ++j)
+      out[j] = static_cast<std::uint8_t>(static_cast<int>(CameraResponse::tone(e[j], knee, inv_c) + 0.5f));
+  }
+  for (; i < n; ++i)
     out[i] = static_cast<std::uint8_t>(static_cast<int>(CameraResponse::tone(e[i], knee, inv_c) + 0.5f));
 }
 

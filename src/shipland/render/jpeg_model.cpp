@@ -36,12 +36,14 @@ std::array<int, 64> JpegModel::quant_table(int quality, bool chroma) {
 }
 
 // ---- One block's round trip on 8-float vectors -------------------------------------------------
-// A block is 8 rows of 8 floats. D B (the 1-D DCT of every column) is computed with the DCT's
-// even/odd symmetry (D(u, 7 - x) = (-1)^u D(u, x)): sums and differences of mirrored rows, then 4
-// products each. Transposing and applying D again gives D (D B)^T = (D B D^T)^T = F^T; the inverse
-// D^T F D is the same with D^T, from F^T. The result is the exact DCT in float, as before, with
-// another order of the sums (a coefficient that lands within ~1e-6 of a rounding boundary may round
-// the other way).
+// A block is 8 rows of 8 floats; a 1-D transform across the 8 row vectors transforms the 8 columns
+// at once. The 1-D transforms are Arai, Agui and Nakajima's scaled DCT and its inverse (5 and 5
+// multiplies, 29 additions, as libjpeg's float DCT, jfdctflt.c / jidctflt.c): their outputs are the
+// DCT's times a(u) a(v) 8, a(0) = 1, a(k) = sqrt 2 cos(k pi / 16), and those factors are folded into
+// the quantisation and dequantisation tables. Transposing between the two passes gives the
+// coefficients transposed (F^T), and the inverse takes them so. Exact in real arithmetic; in float
+// it differs from the matrix form by ~1e-6 relative (a coefficient that lands that close to a
+// rounding boundary may round the other way).
 namespace {
 
 using v8f = V8f;
@@ -65,54 +67,75 @@ using v8i = V8i;
   }
 }
 
-/// out = D in (D(u, x) = d[8 u + x]): the 1-D DCT of each of the 8 columns of `in`.
-[[gnu::always_inline]] inline void dct_columns(const v8f (&in)[8], v8f (&out)[8], const float* d) {
-  v8f sum[4], dif[4];
-  for (int x = 0; x < 4; ++x) {
-    sum[x] = in[x] + in[7 - x];
-    dif[x] = in[x] - in[7 - x];
-  }
-  for (int u = 0; u < 8; ++u) {
-    const v8f(&h)[4] = u % 2 == 0 ? sum : dif;
-    v8f a = d[8 * u] * h[0];
-    for (int x = 1; x < 4; ++x) a += d[8 * u + x] * h[x];
-    out[u] = a;
-  }
+/// Forward scaled DCT (AAN) of each column of d, in place; after both passes coefficient (u, v)
+/// comes out times 8 a(u) a(v).
+[[gnu::always_inline]] inline void fdct_columns(v8f (&d)[8]) {
+  const v8f t0 = d[0] + d[7], t7 = d[0] - d[7], t1 = d[1] + d[6], t6 = d[1] - d[6];
+  const v8f t2 = d[2] + d[5], t5 = d[2] - d[5], t3 = d[3] + d[4], t4 = d[3] - d[4];
+  // Even part.
+  const v8f e10 = t0 + t3, e13 = t0 - t3, e11 = t1 + t2, e12 = t1 - t2;
+  d[0] = e10 + e11;
+  d[4] = e10 - e11;
+  const v8f z1 = (e12 + e13) * 0.707106781f;  // c4
+  d[2] = e13 + z1;
+  d[6] = e13 - z1;
+  // Odd part.
+  const v8f o10 = t4 + t5, o11 = t5 + t6, o12 = t6 + t7;
+  const v8f z5 = (o10 - o12) * 0.382683433f;  // c6
+  const v8f z2 = 0.541196100f * o10 + z5;      // c2 - c6
+  const v8f z4 = 1.306562965f * o12 + z5;      // c2 + c6
+  const v8f z3 = o11 * 0.707106781f;           // c4
+  const v8f z11 = t7 + z3, z13 = t7 - z3;
+  d[5] = z13 + z2;
+  d[3] = z13 - z2;
+  d[1] = z11 + z4;
+  d[7] = z11 - z4;
 }
 
-/// out = D^T in: the inverse 1-D DCT of each column of `in` (coefficients in rows).
-[[gnu::always_inline]] inline void idct_columns(const v8f (&in)[8], v8f (&out)[8], const float* d) {
-  for (int x = 0; x < 4; ++x) {
-    v8f even = d[x] * in[0], odd = d[8 + x] * in[1];
-    for (int u = 2; u < 8; u += 2) {
-      even += d[8 * u + x] * in[u];
-      odd += d[8 * (u + 1) + x] * in[u + 1];
-    }
-    out[x] = even + odd;
-    out[7 - x] = even - odd;
-  }
+/// Inverse of fdct_columns (up to the factor 8 a(u) a(v), folded into the dequantisation).
+[[gnu::always_inline]] inline void idct_columns(v8f (&d)[8]) {
+  // Even part.
+  const v8f e10 = d[0] + d[4], e11 = d[0] - d[4];
+  const v8f e13 = d[2] + d[6], e12 = (d[2] - d[6]) * 1.414213562f - e13;  // 2 c4
+  const v8f t0 = e10 + e13, t3 = e10 - e13, t1 = e11 + e12, t2 = e11 - e12;
+  // Odd part.
+  const v8f z13 = d[5] + d[3], z10 = d[5] - d[3], z11 = d[1] + d[7], z12 = d[1] - d[7];
+  const v8f t7 = z11 + z13;
+  const v8f o11 = (z11 - z13) * 1.414213562f;  // 2 c4
+  const v8f z5 = (z10 + z12) * 1.847759065f;   // 2 c2
+  const v8f o10 = z5 - z12 * 1.082392200f;     // 2 (c2 - c6)
+  const v8f o12 = z5 - z10 * 2.613125930f;     // 2 (c2 + c6)
+  const v8f t6 = o12 - t7, t5 = o11 - t6, t4 = o10 - t5;
+  d[0] = t0 + t7;
+  d[7] = t0 - t7;
+  d[1] = t1 + t6;
+  d[6] = t1 - t6;
+  d[2] = t2 + t5;
+  d[5] = t2 - t5;
+  d[3] = t3 + t4;
+  d[4] = t3 - t4;
 }
 
 /// The block at `p` (8 x 8 bytes, rows `stride` apart): level shift, DCT, quantisation to the
 /// nearest level (halves away from zero, as libjpeg), dequantisation, inverse DCT, level shift,
-/// rounding to 8 bits. `q_t`, `qinv_t`: the quantisation table and its reciprocals, transposed.
-[[gnu::always_inline]] inline void block_body(std::uint8_t* p, std::ptrdiff_t stride, const float* d, const float* q_t,
-                                              const float* qinv_t) {
-  v8f b[8], t[8];
+/// rounding to 8 bits. Tables transposed (entry 8 v + u for coefficient (u, v)): `fq_t` =
+/// 1 / (q 8 a(u) a(v)), `dq_t` = q a(u) a(v) / 8.
+[[gnu::always_inline]] inline void block_body(std::uint8_t* p, std::ptrdiff_t stride, const float* fq_t, const float* dq_t) {
+  v8f b[8];
   for (int y = 0; y < 8; ++y)
     b[y] = __builtin_convertvector(*reinterpret_cast<const V8u8*>(p + y * stride), v8f) - 128.0f;
-  dct_columns(b, t, d);  // t = D B
-  transpose8(t);         // (D B)^T
-  dct_columns(t, b, d);  // b = D (D B)^T = F^T
+  fdct_columns(b);
+  transpose8(b);
+  fdct_columns(b);  // F^T, scaled
   for (int v = 0; v < 8; ++v) {
-    const v8f f = b[v] * *reinterpret_cast<const v8f*>(qinv_t + 8 * v);
+    const v8f f = b[v] * *reinterpret_cast<const v8f*>(fq_t + 8 * v);  // F / q
     const v8f half = reinterpret_cast<v8f>((reinterpret_cast<v8i>(f) & static_cast<int>(0x80000000u)) |
                                            reinterpret_cast<v8i>(v8f{} + 0.5f));  // copysign(1/2, f)
-    b[v] = __builtin_convertvector(__builtin_convertvector(f + half, v8i), v8f) * *reinterpret_cast<const v8f*>(q_t + 8 * v);
+    b[v] = __builtin_convertvector(__builtin_convertvector(f + half, v8i), v8f) * *reinterpret_cast<const v8f*>(dq_t + 8 * v);
   }
-  idct_columns(b, t, d);  // t = D^T F^T = (F D)^T
-  transpose8(t);          // F D
-  idct_columns(t, b, d);  // b = D^T F D
+  idct_columns(b);
+  transpose8(b);
+  idct_columns(b);
   for (int y = 0; y < 8; ++y) {
     const v8f lo = v8f{}, hi = v8f{} + 255.0f;
     v8f v = b[y] + 128.0f;
@@ -123,13 +146,10 @@ using v8i = V8i;
   }
 }
 
-void block_base(std::uint8_t* p, std::ptrdiff_t s, const float* d, const float* q, const float* qi) {
-  block_body(p, s, d, q, qi);
-}
+void block_base(std::uint8_t* p, std::ptrdiff_t s, const float* fq, const float* dq) { block_body(p, s, fq, dq); }
 #if SHIPLAND_RENDER_AVX2
-__attribute__((target("avx2"))) void block_avx2(std::uint8_t* p, std::ptrdiff_t s, const float* d, const float* q,
-                                                const float* qi) {
-  block_body(p, s, d, q, qi);
+__attribute__((target("avx2"))) void block_avx2(std::uint8_t* p, std::ptrdiff_t s, const float* fq, const float* dq) {
+  block_body(p, s, fq, dq);
 }
 #endif
 
@@ -141,21 +161,23 @@ JpegModel::JpegModel(bool wide_vectors) : block_(block_base) {
 #else
   (void)wide_vectors;
 #endif
-  for (int u = 0; u < 8; ++u)
-    for (int x = 0; x < 8; ++x)
-      dct_[static_cast<std::size_t>(8 * u + x)] =
-          static_cast<float>((u == 0 ? std::sqrt(0.125) : 0.5) * std::cos((2 * x + 1) * u * std::numbers::pi / 16.0));
 }
 
 void JpegModel::blocks(cv::Mat& plane, const std::array<int, 64>& table) {
   // Each 8 x 8 block B of the component: level shift, F = D B D^T (JPEG's DCT), quantise to the
   // nearest level, dequantise, B = D^T F D, level shift back, round to 8 bits (the decoder's output).
-  std::array<float, 64> q_t{}, qinv_t{};  // transposed: entry (v, u) is the table's (u, v)
+  // AAN's scale factors a(0) = 1, a(k) = sqrt 2 cos(k pi / 16), folded into the tables.
+  std::array<double, 8> a{};
+  for (int k = 0; k < 8; ++k) a[static_cast<std::size_t>(k)] = k == 0 ? 1.0 : std::sqrt(2.0) * std::cos(k * std::numbers::pi / 16.0);
+  std::array<float, 64> q_t{}, qinv_t{}, fq_t{}, dq_t{};  // transposed: entry (v, u) is coefficient (u, v)
   for (int u = 0; u < 8; ++u)
     for (int v = 0; v < 8; ++v) {
       const auto i = static_cast<std::size_t>(8 * v + u);
-      q_t[i] = static_cast<float>(table[static_cast<std::size_t>(8 * u + v)]);
+      const double q = table[static_cast<std::size_t>(8 * u + v)], s = a[static_cast<std::size_t>(u)] * a[static_cast<std::size_t>(v)];
+      q_t[i] = static_cast<float>(q);
       qinv_t[i] = 1.0f / q_t[i];
+      fq_t[i] = static_cast<float>(1.0 / (q * 8.0 * s));
+      dq_t[i] = static_cast<float>(q * s / 8.0);
     }
   const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(plane.step[0]);
   for (int by = 0; by < plane.rows; by += 8)
@@ -171,7 +193,7 @@ void JpegModel::blocks(cv::Mat& plane, const std::array<int, 64>& table) {
         for (int y = 0; y < 8; ++y) std::fill_n(p + y * stride, 8, out);
         continue;
       }
-      block_(p, stride, dct_.data(), q_t.data(), qinv_t.data());
+      block_(p, stride, fq_t.data(), dq_t.data());
     }
 }
 

@@ -5,11 +5,12 @@
 // (K.1 luminance, K.2 chrominance) scaled to the quality as libjpeg does, dequantisation, inverse
 // DCT, rounding to 8 bits, the decoder's "fancy" (triangular) chroma upsampling and the colour
 // conversion back (OpenCV's YCrCb conversions are JFIF's). This is what libjpeg (OpenCV's imencode + imdecode) does at its defaults, except
-// that the DCTs are exact (float) rather than libjpeg's fixed-point ones: a few coefficients round to
-// the other level, so the model and the codec differ by a fraction of a DN RMS (test in
-// effects_test.cpp), much less than the artefacts themselves.
+// that the DCTs are libjpeg's float ones (Arai-Agui-Nakajima, its JDCT_FLOAT method) rather than its
+// default fixed-point ones: a few coefficients round to the other level, so the model and the codec
+// differ by a fraction of a DN RMS (test in jpeg_model_test.cpp), much less than the artefacts
+// themselves.
 //
-// The 8 x 8 DCTs run on 8-float vectors (even/odd butterflies, transposes in registers), built for
+// The 8 x 8 DCTs run on 8-float vectors (8 columns at once, transposes in registers), built for
 // the baseline and for AVX2 (simd.hpp). No allocation after the first frame of a given size.
 #include <array>
 #include <cstddef>
@@ -33,9 +34,8 @@ class JpegModel {
 
  private:
   void blocks(cv::Mat& plane, const std::array<int, 64>& table);
-  using BlockFn = void (*)(std::uint8_t*, std::ptrdiff_t, const float*, const float*, const float*);
-  BlockFn block_;                ///< one block's round trip (baseline or AVX2 build)
-  std::array<float, 64> dct_{};  ///< orthonormal DCT-II matrix D(u, x), row-major (JPEG's F = D B D^T)
+  using BlockFn = void (*)(std::uint8_t*, std::ptrdiff_t, const float*, const float*);
+  BlockFn block_;  ///< one block's round trip (baseline or AVX2 build)
   cv::Mat padded_, ycc_;
   std::array<cv::Mat, 3> planes_, half_;  ///< Y, Cr, Cb at full size; chroma at half size
   std::vector<std::int16_t> vrow_;         ///< upsampling: one row of vertically mixed chroma
