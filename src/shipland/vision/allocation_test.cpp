@@ -73,8 +73,7 @@ TEST(DetectorAllocation, FramesWithoutHelipadAllocateNothingAfterWarmUp) {
 }
 
 // Steps 1-3 on helipad frames (real mark blobs, with holes) at every decimation, the level the
-// classifier trainer uses; detect() on them adds steps 4-5, whose pose step (5c, IPPE) still
-// allocates in OpenCV's solvePnPGeneric (see docs/vision.md, Speed).
+// classifier trainer uses.
 TEST(DetectorAllocation, StepsOneToThreeOnHelipadFramesAllocateNothingAfterWarmUp) {
   const CameraModel camera = CameraModel::paper_default();
   const std::vector<cv::Mat> images = frames(camera, false, false);
@@ -93,6 +92,44 @@ TEST(DetectorAllocation, StepsOneToThreeOnHelipadFramesAllocateNothingAfterWarmU
     }
   EXPECT_EQ(allocations() - before, 0);
   EXPECT_GE(n_blobs, 2L * 3 * static_cast<long>(images.size()));  // at least the H and the ring each time
+}
+
+// vspeed: whole detect() calls on helipad frames (steps 1-5: the edges, IPPE, the LM, the model
+// check) over the paper's range, and tracking mode on a moving sequence (the model-based path and,
+// where it fails, the ROI search).
+TEST(DetectorAllocation, DetectedFramesAllocateNothingAfterWarmUp) {
+  const CameraModel camera = CameraModel::paper_default();
+  const std::vector<cv::Mat> images = frames(camera, false, false);
+  Detector det = make_detector(camera);
+  for (int pass = 0; pass < 2; ++pass)
+    for (const cv::Mat& img : images) det.detect(img);
+  int found = 0;
+  const long before = allocations();
+  for (const cv::Mat& img : images) found += det.detect(img).detected;
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_EQ(found, static_cast<int>(images.size()));
+}
+
+TEST(DetectorAllocation, TrackingAllocatesNothingAfterWarmUp) {
+  const CameraModel camera = CameraModel::paper_default();
+  const std::vector<cv::Mat> images = frames(camera, false, true);
+  DetectorParams p;
+  p.bar_marks_fallback = false;
+  p.ring_fallback = false;
+  p.tracking = true;
+  Detector det(p, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  for (int pass = 0; pass < 2; ++pass)
+    for (const cv::Mat& img : images) det.detect(img);
+  int found = 0, by_model = 0;
+  const long before = allocations();
+  for (const cv::Mat& img : images) {
+    const Detection d = det.detect(img);
+    found += d.detected;
+    by_model += d.model_tracked;
+  }
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_EQ(found, static_cast<int>(images.size()));
+  EXPECT_GE(by_model, static_cast<int>(images.size()) - 2);
 }
 
 TEST(DetectorAllocation, TheCounterSeesAllocations) {

@@ -181,6 +181,51 @@ bool Detector::Impl::zone_first_search(const cv::Mat& bgr, Detection& det) {
   return false;
 }
 
+// vspeed: the model-based tracking. The previous pose predicts this frame's helipad (a target
+// that moved little since); its homography (deck metres -> undistorted px, K [r1 r2 t]) starts
+// step 5 in place of the signature's, so 5a's coarse pass searches each H edge within
+// +-edge_search_frac x the stroke of the prediction, then the dense pass, 5b, 5c and the model
+// check 5d as on any detection. Steps 1-4 are skipped. The ring counts as found when half of its
+// edge points were located (else the model check asks for more of the ring, as for an H alone).
+// Returns false (det reset but for its rejection counts) when the pose fails.
+bool Detector::Impl::track_by_model(const cv::Mat& bgr, Detection& det) {
+  if (params.pose_method != PoseMethod::kRefined || !(previous_diag_px > 0)) return false;
+  const Pose& P = previous_T_C_D;
+  const auto deck = params.helipad.h_corners_D();
+  for (int idx : HelipadGeometry::kHOuterCornerIndices) {
+    Vec2 uv;
+    if (!camera.project(P * deck[static_cast<std::size_t>(idx)], uv) || !camera.in_image(uv, 2.0)) return false;
+  }
+  Mat3 M;
+  M.col(0) = P.R.col(0);
+  M.col(1) = P.R.col(1);
+  M.col(2) = P.t;
+  Mat3 Hu = camera.K() * M;
+  if (!(std::abs(Hu(2, 2)) > 1e-12)) return false;
+  Hu /= Hu(2, 2);
+  Pose T;
+  int n_refined = 0;
+  int status = refined_pose(bgr, Hu, previous_diag_px, det, T, n_refined);
+  if (status == kLevelCount) {
+    const bool ring_found = det.ring_edge_points >= params.ring_edge_samples;
+    status = finish_pose(bgr, T, n_refined, previous_diag_px, ring_found, det);
+  }
+  if (status != kLevelCount) {
+    const auto rejections = det.rejections;
+    det = Detection{};
+    det.rejections = rejections;
+    ++det.rejections[static_cast<std::size_t>(status)];
+    return false;
+  }
+  // The H's diagonal as this pose sees it (the mean of the outer corners' two diagonals).
+  const auto& o = HelipadGeometry::kHOuterCornerIndices;
+  const auto& hc = det.h_corners_px;
+  det.h_size_px = 0.5 * ((hc[static_cast<std::size_t>(o[0])] - hc[static_cast<std::size_t>(o[2])]).norm() +
+                         (hc[static_cast<std::size_t>(o[1])] - hc[static_cast<std::size_t>(o[3])]).norm());
+  det.decimation = 0;
+  return true;
+}
+
 Detection Detector::Impl::detect(const cv::Mat& bgr) {
   const auto t_start = Clock::now();
   if (bgr.empty() || bgr.type() != CV_8UC3)
@@ -196,7 +241,13 @@ Detection Detector::Impl::detect(const cv::Mat& bgr) {
   bool found = false;
   // Tracking mode: the previous helipad's neighbourhood first, at the coarsest decimation that
   // keeps the H's stroke at least 4 working pixels.
-  if (params.tracking && has_previous) {
+  if (params.tracking && has_previous && params.track_by_model) {
+    const auto t0 = Clock::now();
+    found = track_by_model(bgr, det);
+    det.times.pose_ms += ms_since(t0);
+    det.tracked = det.model_tracked = found;
+  }
+  if (!found && params.tracking && has_previous) {
     double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
     for (const Vec2& c : previous_corners) {
       x0 = std::min(x0, c.x());
@@ -227,6 +278,7 @@ Detection Detector::Impl::detect(const cv::Mat& bgr) {
     previous_T_C_D = det.T_C_D;
     previous_corners = det.corners_px;
     previous_stroke_px = stroke_from_diag(det.h_size_px);
+    previous_diag_px = det.h_size_px;
   } else {
     det.reason = furthest <= -2 ? kReasonNoZone : furthest == -1 ? kReasonNoMarks : kReasonLevel[furthest];
     has_previous = false;
@@ -250,6 +302,7 @@ Detector::Detector(DetectorParams params, CameraModel camera, MlpClassifier clas
   impl_->h_cands.reserve(64);
   impl_->ring_cands.reserve(64);
   impl_->edge_pts.reserve(64);
+  impl_->ring_probes.reserve(256);
   impl_->obs.points_D.reserve(12);
   impl_->obs.points_px.reserve(12);
   impl_->obs.edge_px.reserve(1024);

@@ -74,7 +74,8 @@ struct Detection {
   double mirror_cost_ratio = 0.0;      ///< cost(chosen) / cost(mirror): near 1 = ambiguous tilt
   double reprojection_rms_px = 0.0;    ///< RMS of the H-corner residuals of the final pose
   double h_size_px = 0.0;              ///< the H's diagonal in the image (range indicator)
-  bool tracked = false;                ///< found by the tracking-mode ROI search
+  bool tracked = false;                ///< found by the tracking mode (model-based path or ROI search)
+  bool model_tracked = false;          ///< vspeed: found by the model-based tracking (no steps 1-4; decimation 0)
   int decimation = 1;                  ///< working-image decimation that found it
   int attempts = 0;                    ///< runs of steps 1-5 (a region at a decimation) this frame
   bool zone_first = false;             ///< found inside a zone box of the zone-first search

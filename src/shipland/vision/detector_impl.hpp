@@ -45,6 +45,11 @@ struct RingCandidate {
 // Bilinear intensity (0..255, marks bright) of a BGR image at a full-resolution pixel; < 0 outside.
 double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks);
 
+// vspeed: out[i] = sample_intensity(bgr, p0 + i dp, dark_marks) for i < n, one bounds test per segment.
+void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark_marks, double* out);
+// vspeed: prefetches the cache lines that sample_profile(bgr, p0, dp, n) will read.
+void prefetch_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n);
+
 // Decimation of an 8-bit BGR image by an integer factor d, each output pixel the mean of a d x d
 // block (what cv::resize(INTER_AREA) computes for integer factors, without its per-call set-up).
 void box_decimate(const cv::Mat& src, int d, cv::Mat& dst);
@@ -165,6 +170,8 @@ struct Detector::Impl {
   Pose previous_T_C_D;
   std::array<Vec2, 4> previous_corners{};
   double previous_stroke_px = 0;
+  double previous_diag_px = 0;  // vspeed: the previous H's diagonal (Detection::h_size_px)
+  std::vector<std::pair<Vec2, Vec2>> ring_probes;  // vspeed: 5b's points and normals of one circle (undistorted px)
 
   // Per-level scratch of the current attempt.
   int furthest = -3;  // -2 no zone, -1 no marks, >= 0 the furthest classification level reached
@@ -231,6 +238,11 @@ struct Detector::Impl {
   int measure_square_edges(const cv::Mat& bgr, const Mat3& Hu, double side_px);
   int collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, double ring_width_px);
   // ---- end of vpose's block ----
+  // ---- vspeed: step 5 split so that the model-based tracking can enter it with its own homography ----
+  int refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, Detection& det, Pose& T, int& n_refined);
+  int finish_pose(const cv::Mat& bgr, const Pose& T, int n_refined, double diag_full, bool ring_found, Detection& det);
+  bool track_by_model(const cv::Mat& bgr, Detection& det);  // detector.cpp
+  // ---- end vspeed ----
   bool model_check(const cv::Mat& bgr, const Pose& T, bool ring_found, double corner_rms_px);
   Pose choose_yaw_branch(const Pose& T) const;
   int reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool ring_found, Detection& det);

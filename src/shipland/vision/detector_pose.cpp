@@ -74,10 +74,19 @@ void tls_line(const Vec2* pts, int n, Vec2& c, Vec2& d, Eigen::Matrix2d& scatter
   c /= n;
   scatter.setZero();
   for (int i = 0; i < n; ++i) scatter += (pts[i] - c) * (pts[i] - c).transpose();
-  // Direction: the major eigenvector of the 2x2 scatter, in closed form.
+  // Direction: the major eigenvector of the 2x2 scatter, in closed form: the angle theta with
+  // (cos 2 theta, sin 2 theta) along (a - e, 2 b), theta in (-pi/2, pi/2], by half-angle formulas
+  // (vspeed: no atan2 / cos / sin), each from the better-conditioned side.
   const double a = scatter(0, 0), b = scatter(0, 1), e = scatter(1, 1);
-  const double theta = 0.5 * std::atan2(2 * b, a - e);
-  d = Vec2(std::cos(theta), std::sin(theta));
+  const double r = std::sqrt((a - e) * (a - e) + 4 * b * b);
+  const double c2 = r > 0 ? (a - e) / r : 1.0, s2 = r > 0 ? 2 * b / r : 0.0;
+  if (c2 >= 0) {
+    const double ct = std::sqrt(0.5 * (1 + c2));
+    d = Vec2(ct, s2 / (2 * ct));
+  } else {
+    const double st = std::sqrt(0.5 * (1 - c2)) * (s2 < 0 ? -1.0 : 1.0);
+    d = Vec2(s2 / (2 * st), st);
+  }
 }
 
 // The noise of one edge sample of a family of edges (the H's, or the square's sides): the pooled
@@ -113,7 +122,8 @@ bool Detector::Impl::measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2&
   if (usable < 0.2) return false;
   const Vec2 t = ab / len;
   const int n_s = std::clamp(static_cast<int>(usable / params.edge_sample_spacing_px) + 1, 3, max_samples);
-  const double step = 0.5;
+  // At least 4 profile samples per half-window (small, far helipads keep the 0.5 px of before).
+  const double step = std::clamp(0.25 * window_px, std::min(0.5, params.edge_profile_step_px), params.edge_profile_step_px);
   const int w = std::max(2, static_cast<int>(std::lround(window_px / step)));
   const int reach = std::max(1, static_cast<int>(std::ceil(half_px / step)));
   const int np = 2 * (reach + w) + 1;
@@ -121,11 +131,19 @@ bool Detector::Impl::measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2&
   const bool dark = params.polarity == Polarity::kDarkMarks;
   const double min_step = params.min_verify_contrast * 255.0;
   edge_pts.clear();
+  const auto base_of = [&](int s) { return Vec2(a + t * (margin_px + (s + 0.5) / n_s * usable)); };
+  constexpr int kAhead = 3;  // profiles prefetched ahead of use
+  if (!camera.has_distortion())
+    for (int s = 0; s < std::min(kAhead, n_s); ++s) prefetch_profile(bgr, base_of(s) - nout * ((np / 2) * step), nout * step, np);
   for (int s = 0; s < n_s; ++s) {
-    const double f = (s + 0.5) / n_s;
-    const Vec2 base = a + t * (margin_px + f * usable);
-    for (int i = 0; i < np; ++i)
-      profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(base + nout * ((i - np / 2) * step)), dark);
+    const Vec2 base = base_of(s);
+    if (!camera.has_distortion() && s + kAhead < n_s)
+      prefetch_profile(bgr, base_of(s + kAhead) - nout * ((np / 2) * step), nout * step, np);
+    if (!camera.has_distortion())  // the profile is a straight segment in the image
+      sample_profile(bgr, base - nout * ((np / 2) * step), nout * step, np, dark, profile.data());
+    else
+      for (int i = 0; i < np; ++i)
+        profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(base + nout * ((i - np / 2) * step)), dark);
     if (!bright_inside) {
       // The heliport's edge: ground against deck, either may be the brighter.
       const double in = profile[0], outside = profile[static_cast<std::size_t>(np - 1)];
@@ -261,7 +279,7 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
   if (m <= 0) return 0;
   const double window = std::clamp(0.4 * ring_width_px, 1.5, 4.0);
   const double half = std::clamp(0.25 * ring_width_px, 1.0, 3.0);
-  const double step = 0.5;
+  const double step = std::clamp(0.25 * window, std::min(0.5, params.edge_profile_step_px), params.edge_profile_step_px);
   const int w = std::max(2, static_cast<int>(std::lround(window / step)));
   const int reach = std::max(1, static_cast<int>(std::ceil(half / step)));
   const int np = 2 * (reach + w) + 1;
@@ -274,6 +292,8 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
     // Marks lie inside the outer circle and outside the inner one: intensity falls outward at
     // the outer edge and inward at the inner edge.
     const double sign = circle == 0 ? 1.0 : -1.0;
+    // The probes' points and normals first, so that their pixels can be fetched ahead of use.
+    ring_probes.clear();
     for (int k = 0; k < m; ++k) {
       const double phi = 2.0 * std::numbers::pi * (k + 0.5 * circle) / m;
       const Vec2 dirD(std::cos(phi), std::sin(phi));
@@ -282,8 +302,24 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
       if ((p2 - p).norm() < 1e-9) continue;
       const Vec2 nrm = sign * (p2 - p).normalized();
       if (!camera.in_image(image_px(p), half + window + 2.0)) continue;
-      for (int i = 0; i < np; ++i)
-        profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(p + nrm * ((i - np / 2) * step)), dark);
+      ring_probes.push_back({p, nrm});
+    }
+    constexpr int kAhead = 3;  // profiles prefetched ahead of use
+    const int n_probes = static_cast<int>(ring_probes.size());
+    const auto prefetch = [&](int j) {
+      const auto& [q, u] = ring_probes[static_cast<std::size_t>(j)];
+      prefetch_profile(bgr, q - u * ((np / 2) * step), u * step, np);
+    };
+    if (!camera.has_distortion())
+      for (int j = 0; j < std::min(kAhead, n_probes); ++j) prefetch(j);
+    for (int j = 0; j < n_probes; ++j) {
+      const auto& [p, nrm] = ring_probes[static_cast<std::size_t>(j)];
+      if (!camera.has_distortion() && j + kAhead < n_probes) prefetch(j + kAhead);
+      if (!camera.has_distortion())
+        sample_profile(bgr, p - nrm * ((np / 2) * step), nrm * step, np, dark, profile.data());
+      else
+        for (int i = 0; i < np; ++i)
+          profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(p + nrm * ((i - np / 2) * step)), dark);
       double off = 0, contrast = 0;
       if (!locate_step(profile.data(), np, step, w, min_step, off, contrast)) continue;
       obs.edge_px.push_back(image_px(p + nrm * off));
@@ -390,7 +426,6 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
   Mat3 Hu;
   if (!homography_dlt(outer_xy.data(), outer_und.data(), 4, Hu)) return kLevelPose;
   const double diag_full = hc.diag_px * decimation;
-  double stroke_px = stroke_from_diag(diag_full);
   Pose T;
   int n_refined = 0;
   if (params.pose_method == PoseMethod::kPaper) {
@@ -410,6 +445,20 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     det.covariance = fit.covariance;
     det.reprojection_rms_px = fit.point_rms_px;  // at the paper's pose (no iteration)
   } else {
+    const int status = refined_pose(bgr, Hu, diag_full, det, T, n_refined);
+    if (status != kLevelCount) return status;
+  }
+  return finish_pose(bgr, T, n_refined, diag_full, ring_found, det);
+}
+
+// 5a-5c from a first homography Hu (deck metres -> undistorted px): the signature's (reconstruct)
+// or the previous pose's (track_by_model); diag_full = the H's diagonal in px. On success T is the
+// refined pose (before the yaw branch), and det holds its covariance and fit diagnostics.
+int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, Detection& det, Pose& T, int& n_refined) {
+  const auto& g = params.helipad;
+  const auto deck = g.h_corners_D();
+  const double stroke_px = stroke_from_diag(diag_full);
+  {
     // 5a. All 12 corners, sub-pixel, in two passes: a coarse one (edge_samples per edge, the
     // search as wide as the signature's corners need), then a dense one from its homography.
     std::array<Vec2, 12> cu;
@@ -528,7 +577,16 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     det.reprojection_rms_px = std::sqrt(css / (2.0 * std::max(1, n_corners)));
     if (det.reprojection_rms_px > params.max_reprojection_rms_px) return kLevelPose;
   }
-  // 5d. The model check, against false positives (beyond the paper: not in its pipeline).
+  return kLevelCount;
+}
+
+// 5d and the outputs: the model check of a pose T (beyond the paper: not in its pipeline), the
+// 180-degree branch, the corners in the chosen frame.
+int Detector::Impl::finish_pose(const cv::Mat& bgr, const Pose& T, int n_refined, double diag_full, bool ring_found,
+                                Detection& det) {
+  const auto& g = params.helipad;
+  const auto deck = g.h_corners_D();
+  // 5d. The model check, against false positives.
   if (params.pose_method == PoseMethod::kRefined && !model_check(bgr, T, ring_found, det.reprojection_rms_px)) return kLevelModelCheck;
   // The 180-degree branch, then the outputs in the chosen frame.
   const Pose chosen = choose_yaw_branch(T);

@@ -391,3 +391,75 @@ TEST(Detector, ZoneFirstSearchFindsWhatTheWholeImageSearchFinds) {
 
 }  // namespace
 }  // namespace shipland::vision
+
+// ---- vspeed: the model-based tracking (params.track_by_model) ----
+namespace shipland::vision {
+namespace {
+
+// A moving approach from the render stage with known truth: the helipad drifts, turns and comes
+// closer (7 -> 3 sizes, tilt 10-35 degrees, 1.5 degrees of yaw per frame). Tracking mode must find
+// every frame, almost all by the model-based path, with the accuracy of a fresh search on the same
+// frame, no tilt-mirror flip and a continuous yaw.
+TEST(DetectorTracking, ModelBasedTrackingFollowsAMovingApproachWithTheAccuracyOfAFullSearch) {
+  Fixture& f = fixture();
+  DetectorParams pt;
+  pt.tracking = true;
+  Detector tracker(pt, f.camera, f.classifier), fresh(DetectorParams{}, f.camera, f.classifier);
+  cv::Mat img;
+  Pose previous;
+  const int n = 80;
+  int found = 0, by_model = 0, flips = 0;
+  double worst_corner_px = 0, worst_fresh_px = 0, worst_yaw_step_deg = 0;
+  for (int k = 0; k < n; ++k) {
+    const double s = static_cast<double>(k) / n;
+    const Pose T = render::look_at_pad((7.0 - 4.0 * s) * f.pad.size_m, (10.0 + 25.0 * s) * kDeg, 0.5 + 0.6 * s,
+                                       1.5 * kDeg * k);
+    const auto truth = f.renderer.render(T, f.pad, render::HelipadLook::paper(), img);
+    const Detection d = tracker.detect(img);
+    ASSERT_TRUE(d.detected) << "frame " << k << ": " << d.reason;
+    ++found;
+    by_model += d.model_tracked;
+    EXPECT_EQ(d.model_tracked, d.decimation == 0);
+    worst_corner_px = std::max(worst_corner_px, corner_error_px(d, truth));
+    const Detection e = fresh.detect(img);
+    ASSERT_TRUE(e.detected);
+    worst_fresh_px = std::max(worst_fresh_px, corner_error_px(e, truth));
+    if (k > 0) {
+      const double step = pose_difference(d.T_C_D, previous).rotation_rad / kDeg;
+      flips += step > 15.0;
+      worst_yaw_step_deg = std::max(worst_yaw_step_deg, step);
+    }
+    previous = d.T_C_D;
+  }
+  EXPECT_EQ(found, n);
+  EXPECT_GE(by_model, n - 2);  // the first frame is a full search
+  EXPECT_EQ(flips, 0);
+  EXPECT_LT(worst_yaw_step_deg, 4.0);
+  EXPECT_LT(worst_corner_px, std::max(0.3, 1.5 * worst_fresh_px));
+}
+
+// The model-based path must not keep a helipad that is gone: after a tracked sequence, frames
+// without it (a plain pad, then the deck scene without a pad) give no detection.
+TEST(DetectorTracking, ModelBasedTrackingLetsGoWhenTheHelipadIsGone) {
+  Fixture& f = fixture();
+  DetectorParams pt;
+  pt.tracking = true;
+  Detector tracker(pt, f.camera, f.classifier);
+  cv::Mat img;
+  render::HelipadLook blank = render::HelipadLook::paper();
+  blank.h = blank.ring = blank.pad;
+  int tracked = 0, false_positives = 0;
+  for (int k = 0; k < 30; ++k) {
+    const Pose T = render::look_at_pad(5.0 * f.pad.size_m, 20.0 * kDeg, 0.3, 0.02 * k);
+    const bool gone = k >= 10 && k % 2 == 0;  // the marks vanish on every second frame after the tenth
+    f.renderer.render(T, f.pad, gone ? blank : render::HelipadLook::paper(), img);
+    const Detection d = tracker.detect(img);
+    if (gone) false_positives += d.detected;
+    else tracked += d.detected;
+  }
+  EXPECT_EQ(false_positives, 0);
+  EXPECT_EQ(tracked, 20);
+}
+
+}  // namespace
+}  // namespace shipland::vision

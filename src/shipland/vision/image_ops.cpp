@@ -26,6 +26,53 @@ double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks) {
   return dark_marks ? 255.0 - v : v;
 }
 
+// vspeed: the intensity profile along a segment, p_i = p0 + i dp for i < n (full-resolution
+// pixels), as sample_intensity at each p_i. The image is convex, so when both ends are inside every
+// sample is, and the per-sample bounds test and function call go.
+void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark_marks, double* out) {
+  if (n <= 0) return;
+  const Vec2 p1 = p0 + static_cast<double>(n - 1) * dp;
+  const double xmax = bgr.cols - 1.001, ymax = bgr.rows - 1.001;
+  const auto inside = [&](const Vec2& p) { return p.x() >= 0.0 && p.y() >= 0.0 && p.x() <= xmax && p.y() <= ymax; };
+  if (!inside(p0) || !inside(p1)) {
+    for (int i = 0; i < n; ++i) out[i] = sample_intensity(bgr, p0 + static_cast<double>(i) * dp, dark_marks);
+    return;
+  }
+  // The luma in 14-bit fixed point (the Rec. 601 weights 0.114, 0.587, 0.299 as 1868, 9617, 4899
+  // / 16384, COLOR_BGR2GRAY's), the bilinear weights in float: exact to ~1e-4 DN of the double form.
+  const uchar* data = bgr.data;
+  const std::size_t row = bgr.step[0];
+  const auto luma = [](const uchar* p) { return static_cast<float>(p[0] * 1868 + p[1] * 9617 + p[2] * 4899); };
+  constexpr float kScale = 1.0f / 16384.0f;
+  for (int i = 0; i < n; ++i) {
+    const double x = p0.x() + i * dp.x(), y = p0.y() + i * dp.y();
+    const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+    const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+    const uchar* a = data + static_cast<std::size_t>(y0) * row + 3 * static_cast<std::size_t>(x0);
+    const uchar* b = a + row;
+    const float l00 = luma(a), l01 = luma(a + 3), l10 = luma(b), l11 = luma(b + 3);
+    const float top = l00 + ax * (l01 - l00), bottom = l10 + ax * (l11 - l10);
+    const double v = static_cast<double>((top + ay * (bottom - top)) * kScale);
+    out[i] = dark_marks ? 255.0 - v : v;
+  }
+}
+
+// vspeed: asks the memory system for the pixels sample_profile(p0, dp, n) will read (the rows of
+// each sample's 2 x 2 neighbourhood). The frame is cold in the caches (a new camera frame), and a
+// profile across a horizontal edge reads a new row, a new cache line, per sample; fetched ahead of
+// use, several profiles' lines are on their way at once instead of one at a time.
+void prefetch_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n) {
+  const double xmax = bgr.cols - 1.001, ymax = bgr.rows - 1.001;
+  const std::size_t row = bgr.step[0];
+  for (int i = 0; i < n; ++i) {
+    const double x = p0.x() + i * dp.x(), y = p0.y() + i * dp.y();
+    if (!(x >= 0.0 && y >= 0.0 && x <= xmax && y <= ymax)) continue;
+    const uchar* a = bgr.data + static_cast<std::size_t>(y) * row + 3 * static_cast<std::size_t>(x);
+    __builtin_prefetch(a);
+    __builtin_prefetch(a + row);
+  }
+}
+
 // Decimation of an 8-bit BGR image by an integer factor d, each output pixel the mean of a d x d
 // block (what cv::resize(INTER_AREA) computes for integer factors, without its per-call set-up).
 // Two passes per output row, both over contiguous memory so the compiler vectorises them: the d

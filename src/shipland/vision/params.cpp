@@ -75,6 +75,8 @@ void DetectorParams::check() const {
   fraction(verify_ring_fraction_h_only, "verify_ring_fraction_h_only");
   require(std::isfinite(max_reprojection_rms_px) && max_reprojection_rms_px > 0, "max_reprojection_rms_px",
           max_reprojection_rms_px, "> 0 pixels");
+  require(std::isfinite(edge_profile_step_px) && edge_profile_step_px > 0 && edge_profile_step_px <= 1.0,
+          "edge_profile_step_px", edge_profile_step_px, "in (0, 1] pixels");
   require(std::isfinite(edge_sample_spacing_px) && edge_sample_spacing_px >= 0.5 && edge_sample_spacing_px <= 50,
           "edge_sample_spacing_px", edge_sample_spacing_px, "in [0.5, 50] pixels");
   require(max_edge_samples >= 3 && max_edge_samples <= 256, "max_edge_samples", max_edge_samples, "3..256");

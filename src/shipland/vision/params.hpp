@@ -164,6 +164,18 @@ struct DetectorParams {
   bool tracking = false;                ///< search around the previous detection first
   double track_margin_frac = 0.3;       ///< ROI = previous square's box grown by this x its size
 
+  // --- vspeed: speed of the tracking mode ---
+  /// Tracking mode, first: the model-based path. The previous pose predicts the helipad's edges in
+  /// this frame and step 5 runs from that prediction (5a's coarse pass searches each H edge within
+  /// +-edge_search_frac x the stroke of it), without steps 1-4. The ROI search and then the whole
+  /// frame run only when that pose fails (too few edges, the corner RMS, the model check).
+  bool track_by_model = true;
+  /// Spacing of the samples of each edge profile across an edge (5a, 5b, the square's sides), px;
+  /// never above a quarter of the area method's half-window. In (0, 1]. 1 px halves the bilinear
+  /// samples (tracking 0.26 -> 0.20 ms) and was as accurate on clean frames, but lost a shadowed and
+  /// a contaminated frame of detect_eval's 100 each (docs/vision.md "Speed"), so 0.5 stays.
+  double edge_profile_step_px = 0.5;
+
   void check() const;
 };
 

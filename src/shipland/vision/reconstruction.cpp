@@ -341,13 +341,16 @@ bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, c
     const double den = e3_D.dot(d);
     if (std::abs(den) < 1e-12) return false;
     const Vec3 p_D = T.R.transpose() * ((plane_offset / den) * d - T.t);
-    const double phi = std::atan2(p_D.y(), p_D.x());
+    // The circle's point at the azimuth phi of p_D: (cos phi, sin phi) = p_D.xy / |p_D.xy| (vspeed:
+    // no atan2 / sin / cos per residual and iteration; phi is undefined only at the centre).
+    const double r_D = std::sqrt(p_D.x() * p_D.x() + p_D.y() * p_D.y());
+    const double cphi = r_D > 1e-300 ? p_D.x() / r_D : 1.0, sphi = r_D > 1e-300 ? p_D.y() / r_D : 0.0;
     const double rho = obs.edge_radius_m[i];
-    const Vec3 Rq = T.R * Vec3(rho * std::cos(phi), rho * std::sin(phi), 0.0);
+    const Vec3 Rq = T.R * Vec3(rho * cphi, rho * sphi, 0.0);
     if (!camera.project(Rq + T.t, uv, &Jp)) return false;
     // The normal of the projected circle at phi (perspective does not keep the radial direction
     // normal to the image of a circle): the image of the circle's tangent, turned a quarter.
-    const Vec2 tangent = Jp * (T.R * Vec3(-std::sin(phi), std::cos(phi), 0.0));
+    const Vec2 tangent = Jp * (T.R * Vec3(-sphi, cphi, 0.0));
     if (tangent.squaredNorm() < 1e-300) return false;
     Vec2 nrm = Vec2(tangent.y(), -tangent.x()).normalized();
     if (nrm.dot(obs.edge_normal[i]) < 0) nrm = -nrm;
@@ -426,7 +429,7 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
                       Normal& ne) {
   ne = Normal{};
   const bool ok = for_each_residual(camera, obs, T, dil, [&](int group, double r, const Row8& J) {
-    ne.H.selfadjointView<Eigen::Upper>().rankUpdate(J.transpose());
+    ne.H.noalias() += J.transpose() * J;  // the full 9 x 9 outer product: fixed size, vectorised (vspeed)
     ne.g += J.transpose() * r;
     ne.cost += r * r;
     ne.ss[static_cast<std::size_t>(group)] += r * r;
@@ -464,13 +467,19 @@ bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, cons
 }
 
 bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T, PoseFit& fit,
-                 double sigma_floor_px, int max_iterations) {
+                 double sigma_floor_px, int max_iterations, double step_tol_px) {
   fit = PoseFit{};
   const int m = obs.measurement_count();
   if (m < 6 || !(obs.point_sigma_px > 0) || !(obs.edge_sigma_px > 0)) return false;
-  for (const LineObservation& L : obs.lines)
+  double extent_m = 0;  // the largest distance of a model point from the deck origin
+  for (const LineObservation& L : obs.lines) {
     if (L.count < 2 || !(L.sigma_px > 0)) return false;
+    extent_m = std::max({extent_m, L.a_D.norm(), L.b_D.norm()});
+  }
+  for (const Vec3& p : obs.points_D) extent_m = std::max(extent_m, p.norm());
+  for (double r : obs.edge_radius_m) extent_m = std::max(extent_m, r);
   if (!(obs.dilation_prior_px > 0)) return false;
+  const double f_px = std::max(camera.fx_px, camera.fy_px);
   Vec3 dil = Vec3::Zero();
   Normal ne;
   if (!normal_equations(camera, obs, T, dil, ne)) return false;
@@ -479,7 +488,10 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
     return Hf;
   };
   Mat8 H = full(ne.H);
-  double lambda = 1e-4 * std::max(1e-12, H.diagonal().mean());
+  // Marquardt's damping relative to each parameter's own curvature, from nearly Gauss-Newton
+  // (vspeed: before, 1e-4 x the mean diagonal, which in these units, metres and radians against
+  // pixels, damped the first steps ~1e4-fold and took ~15 iterations to reach the minimum).
+  double lambda = 1e-3;
   int it = 0;
   for (; it < max_iterations; ++it) {
     Mat8 A = H;
@@ -493,8 +505,13 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
     if (ok && nt.cost <= ne.cost) {
       T = trial;
       dil = dil_trial;
-      const bool small = d.head<3>().norm() < 1e-10 * std::max(1.0, T.t.norm()) && d.segment<3>(3).norm() < 1e-10 &&
-                         d.tail<3>().norm() < 1e-8;
+      // The step's image motion, bounded: a model point p (|p| <= extent) moves by at most
+      // |dt| + |dtheta| extent in C, i.e. by at most 2 f / z_near times that in the image (field of
+      // view <= 90 degrees); the dilation moves edges by at most the largest change of a, b, c (x 2).
+      const double z_near = std::max(T.t.z() - extent_m, 0.1 * T.t.z());
+      const double motion_px = 2.0 * f_px / std::max(z_near, 1e-9) * (d.head<3>().norm() + d.segment<3>(3).norm() * extent_m) +
+                               2.0 * d.tail<3>().cwiseAbs().maxCoeff();
+      const bool small = motion_px < step_tol_px && lambda < 0.1;  // a small undamped step: converged
       const bool flat = ne.cost - nt.cost <= 1e-12 * std::max(ne.cost, 1e-30);
       ne = nt;
       H = full(ne.H);

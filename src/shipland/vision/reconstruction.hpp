@@ -121,10 +121,12 @@ struct PoseFit {
   Vec3 dilation_px = Vec3::Zero();  ///< the marks' fitted dilation tensor (a, b, c), px; zero unless estimated
 };
 
-/// Levenberg-Marquardt refinement of T_C_D in place (at most max_iterations). Returns false if the
-/// pose leaves the camera's front (a point behind it) or the normal equations are singular.
+/// Levenberg-Marquardt refinement of T_C_D in place (at most max_iterations). It stops when an
+/// accepted step moves the model's image by less than step_tol_px (an upper bound over the model's
+/// points, dilation included) or no longer lowers the cost. Returns false if the pose leaves the
+/// camera's front (a point behind it) or the normal equations are singular.
 bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T_C_D, PoseFit& fit,
-                 double pixel_sigma_floor_px = 0.05, int max_iterations = 15);
+                 double pixel_sigma_floor_px = 0.05, int max_iterations = 15, double step_tol_px = 1e-3);
 
 /// Drops the measurements the fitted pose T explains badly (a shadow's or a deck line's edge taken
 /// for the pad's, dirt on a mark): a line whose samples' RMS distance to its image exceeds
