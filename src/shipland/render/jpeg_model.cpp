@@ -121,9 +121,13 @@ using v8i = V8i;
 /// rounding to 8 bits. Tables transposed (entry 8 v + u for coefficient (u, v)): `fq_t` =
 /// 1 / (q 8 a(u) a(v)), `dq_t` = q a(u) a(v) / 8.
 [[gnu::always_inline]] inline void block_body(std::uint8_t* p, std::ptrdiff_t stride, const float* fq_t, const float* dq_t) {
-  v8f b[8];
+  // Bytes <-> floats through plain loops, which the compiler widens well (8-byte vector
+  // conversions it does lane by lane).
+  alignas(32) float io[64];
   for (int y = 0; y < 8; ++y)
-    b[y] = __builtin_convertvector(*reinterpret_cast<const V8u8*>(p + y * stride), v8f) - 128.0f;
+    for (int x = 0; x < 8; ++x) io[8 * y + x] = static_cast<float>(p[y * stride + x]) - 128.0f;
+  v8f b[8];
+  for (int y = 0; y < 8; ++y) b[y] = *reinterpret_cast<const v8f*>(io + 8 * y);
   fdct_columns(b);
   transpose8(b);
   fdct_columns(b);  // F^T, scaled
@@ -136,14 +140,9 @@ using v8i = V8i;
   idct_columns(b);
   transpose8(b);
   idct_columns(b);
-  for (int y = 0; y < 8; ++y) {
-    const v8f lo = v8f{}, hi = v8f{} + 255.0f;
-    v8f v = b[y] + 128.0f;
-    v = v > lo ? v : lo;  // to_u8(): clamp to 0 .. 255, round
-    v = v < hi ? v : hi;
-    *reinterpret_cast<V8u8*>(p + y * stride) =
-        __builtin_convertvector(__builtin_convertvector(v + 0.5f, v8i), V8u8);
-  }
+  for (int y = 0; y < 8; ++y) *reinterpret_cast<v8f*>(io + 8 * y) = b[y];
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) p[y * stride + x] = to_u8(io[8 * y + x] + 128.0f);
 }
 
 void block_base(std::uint8_t* p, std::ptrdiff_t s, const float* fq, const float* dq) { block_body(p, s, fq, dq); }
