@@ -78,21 +78,30 @@ int main(int argc, char** argv) {
   int per_case = 100, negatives = 5000, paper_frames = 300;
   std::uint64_t seed = 1;
   std::string out = "out/vision_eval.json";
+  // --robust-k / --verify-max-rms: the detector's pose_robust_k_sigma / verify_max_rms_px, so that
+  // before/after of those settings run in one binary on the same frames.
+  vision::DetectorParams params;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) return std::fprintf(stderr, "detect_eval: %s needs a value\n", a.c_str()), 2;
-    if (a == "--per-case") per_case = std::stoi(argv[++i]);
-    else if (a == "--negatives") negatives = std::stoi(argv[++i]);
-    else if (a == "--paper-frames") paper_frames = std::stoi(argv[++i]);
-    else if (a == "--seed") seed = std::stoull(argv[++i]);
-    else if (a == "--out") out = argv[++i];
-    else return std::fprintf(stderr, "detect_eval: unknown option %s\n", a.c_str()), 2;
+    try {
+      if (a == "--per-case") per_case = std::stoi(argv[++i]);
+      else if (a == "--negatives") negatives = std::stoi(argv[++i]);
+      else if (a == "--paper-frames") paper_frames = std::stoi(argv[++i]);
+      else if (a == "--seed") seed = std::stoull(argv[++i]);
+      else if (a == "--out") out = argv[++i];
+      else if (a == "--robust-k") params.pose_robust_k_sigma = std::stod(argv[++i]);
+      else if (a == "--verify-max-rms") params.verify_max_rms_px = std::stod(argv[++i]);
+      else return std::fprintf(stderr, "detect_eval: unknown option %s\n", a.c_str()), 2;
+    } catch (const std::exception&) {
+      return std::fprintf(stderr, "detect_eval: bad value for %s\n", a.c_str()), 2;
+    }
   }
   cv::setNumThreads(1);
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
   const vision::MlpClassifier clf = vision::MlpClassifier::load(vision::MlpClassifier::default_path());
-  vision::Detector detector(vision::DetectorParams{}, camera, clf);
+  vision::Detector detector(params, camera, clf);
   Rng rng(seed, 0);
   cv::Mat img;
   nlohmann::json result;

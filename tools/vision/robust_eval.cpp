@@ -29,6 +29,7 @@
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/reconstruction.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 using namespace shipland;
@@ -55,6 +56,7 @@ double median(std::vector<double> v) {
 
 struct CaseTally {
   int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0;
+  double sum_pos_rel2 = 0, sum_rot2 = 0;  // over the correct detections: (error / distance)^2, rad^2
   std::array<long, vision::kLevelCount> rejections{};
   std::map<std::string, int> reasons;
   std::vector<double> t_paper, t_fallback, t_missed, fallback_part;
@@ -66,6 +68,8 @@ struct CaseTally {
             {"rate", frames ? static_cast<double>(correct) / frames : 0.0},
             {"correct", correct},
             {"wrong_poses", wrong},
+            {"position_rms_percent_of_distance", 100 * std::sqrt(sum_pos_rel2 / std::max(1, correct))},
+            {"angle_rms_deg", std::sqrt(sum_rot2 / std::max(1, correct)) / kDeg},
             {"found_by_bar_marks", by_fallback},
             {"found_by_ring_fallback", by_ring},
             {"rejections", rej},
@@ -91,7 +95,7 @@ int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
   bool baseline = false, verbose = false;
-  double max_rms = 0, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
+  double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -115,6 +119,10 @@ int main(int argc, char** argv) {
       else if (a == "--cases") cases_arg = argv[++i];
       else if (a == "--dump") dump = argv[++i];
       else if (a == "--max-rms") max_rms = std::stod(argv[++i]);
+      else if (a == "--line-max") line_max = std::stod(argv[++i]);
+      else if (a == "--bad-lines") bad_lines = std::stod(argv[++i]);
+      else if (a == "--robust-k") robust_k = std::stod(argv[++i]);
+      else if (a == "--verify-max-rms") verify_rms = std::stod(argv[++i]);
       else if (a == "--bar-ratio") bar_ratio = std::stod(argv[++i]);
       else if (a == "--sizes") {
         const auto v = split(argv[++i]);
@@ -138,6 +146,10 @@ int main(int argc, char** argv) {
     params.local_model_check = false;
   }
   if (max_rms > 0) params.max_reprojection_rms_px = max_rms;
+  if (verify_rms > 0) params.verify_max_rms_px = verify_rms;
+  if (robust_k >= 0) params.pose_robust_k_sigma = robust_k;
+  if (line_max > 0) params.verify_line_max_px = line_max;
+  if (bad_lines >= 0) params.verify_max_bad_line_fraction = bad_lines;
   if (bar_ratio >= 0) params.bar_mark_ratio = bar_ratio;
   vision::Detector detector(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const std::vector<std::pair<std::string, std::function<void(render::FrameSpec&)>>> all_cases{
@@ -176,7 +188,15 @@ int main(int argc, char** argv) {
       for (int l = 0; l < vision::kLevelCount; ++l) t.rejections[static_cast<std::size_t>(l)] += d.rejections[static_cast<std::size_t>(l)];
       const bool ok = d.detected && corner_error_px(d, r.truth) <= 0.05 * side_px(r.truth);
       if (d.detected && !ok) ++t.wrong;
-      if (ok) ++t.correct;
+      if (ok) {
+        ++t.correct;
+        // The pose error modulo the H's 180-degree symmetry.
+        const Pose alt = vision::rotated_180_about_deck_z(d.T_C_D);
+        const Pose& est = pose_difference(d.T_C_D, r.truth.T_C_D).rotation_rad <= pose_difference(alt, r.truth.T_C_D).rotation_rad ? d.T_C_D : alt;
+        const PoseDifference e = pose_difference(est, r.truth.T_C_D);
+        t.sum_pos_rel2 += std::pow(e.translation_m / r.truth.T_C_D.t.norm(), 2);
+        t.sum_rot2 += e.rotation_rad * e.rotation_rad;
+      }
       if (ok && d.bar_marks) ++t.by_fallback;
       if (ok && d.ring_fallback) ++t.by_ring;
       if (d.detected) (d.bar_marks ? t.t_fallback : t.t_paper).push_back(cpu);
@@ -186,8 +206,10 @@ int main(int argc, char** argv) {
       if (verbose) {
         std::string rej;
         for (int l = 0; l < vision::kLevelCount; ++l) rej += fmt::format(" {}", d.rejections[static_cast<std::size_t>(l)]);
-        std::fprintf(stderr, "%s %03d: %s%s (dec %d, bar %d, ring %d) rejections%s\n", name.c_str(), n,
-                     ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, d.decimation, d.bar_marks, d.ring_fallback, rej.c_str());
+        std::fprintf(stderr, "%s %03d: %s%s (dec %d, bar %d, ring %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d) rejections%s\n",
+                     name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, d.decimation, d.bar_marks,
+                     d.ring_fallback, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
+                     d.h_lines_measured, d.h_lines_inconsistent, rej.c_str());
       }
       if (d.detected && !ok) {
         ++t.reasons["WRONG POSE"];
@@ -240,6 +262,10 @@ int main(int argc, char** argv) {
       const vision::Detection d = detector.detect(img);
       times.push_back(cpu_ms() - c0);
       fp += d.detected;
+      if (d.detected && verbose)
+        std::fprintf(stderr, "negative %05d: FALSE POSITIVE (dec %d, bar %d, ring %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d)\n", n,
+                     d.decimation, d.bar_marks, d.ring_fallback, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined,
+                     d.pose_outliers_dropped, d.h_lines_measured, d.h_lines_inconsistent);
       if (d.detected && !dump.empty()) {
         io::ensure_directory(dump);
         cv::imwrite(fmt::format("{}/negative_{:05d}.png", dump, n), img);

@@ -223,6 +223,8 @@ Detection Detector::Impl::detect(const cv::Mat& bgr) {
   det.detected = found;
   if (found) {
     det.reason = "";
+    det.h_lines_measured = last_h_lines;  // vrobust2: of the accepted pose (its check was the last)
+    det.h_lines_inconsistent = last_h_lines_bad;
     has_previous = true;
     previous_T_C_D = det.T_C_D;
     previous_corners = det.corners_px;

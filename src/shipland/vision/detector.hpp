@@ -80,6 +80,9 @@ struct Detection {
   bool zone_first = false;             ///< found inside a zone box of the zone-first search
   bool ring_fallback = false;          ///< its pose started from the ring's ellipse (robust pass), not the H's signature
   bool bar_marks = false;              ///< found by the robust bar-test marks pass (not the paper's threshold)
+  // vrobust2: the H-edge consistency of the accepted pose (robust.cpp edge_consistency_ok).
+  int h_lines_measured = 0;            ///< H outline edges measured as lines (of 12)
+  int h_lines_inconsistent = 0;        ///< ... whose samples lie off the pose's projected edge (> consistency limit)
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };

@@ -255,6 +255,10 @@ struct Detector::Impl {
   void threshold_marks_bar();
   bool robust_attempt(const cv::Mat& bgr, int n_zones, Detection& det);
   bool model_check_local(const cv::Mat& bgr, const Pose& T, bool ring_found);
+  // vrobust2: the pose against the H's measured edges (each line's samples' RMS distance to its
+  // projected deck line): the counts of the last call, copied to the Detection that is accepted.
+  bool edge_consistency_ok(const Pose& T, double corner_rms_px);
+  int last_h_lines = 0, last_h_lines_bad = 0;
   bool local_check_applies(const Pose& T) const;
 };
 

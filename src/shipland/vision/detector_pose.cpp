@@ -300,7 +300,7 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
 bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_found, double corner_rms_px) {
   // robust.cpp: with the robust settings, a corner RMS limit for every pose, and the local form of
   // the check for the poses of the robust pass (the paper's path keeps the global form).
-  if (params.local_model_check && corner_rms_px > params.verify_max_rms_px) return false;
+  if (params.local_model_check && !edge_consistency_ok(T, corner_rms_px)) return false;
   if (params.local_model_check && bar_pass && local_check_applies(T)) return model_check_local(bgr, T, ring_found);
   const auto& g = params.helipad;
   const double S = g.size_m;
@@ -465,6 +465,7 @@ int Detector::Impl::reconstruct(const cv::Mat& bgr, const HCandidate& hc, bool r
     obs.edge_sigma_px = sigma_h;
     obs.sigmas_known = true;
     obs.estimate_dilation = params.estimate_dilation;
+    obs.robust_k_sigma = params.pose_robust_k_sigma;  // vrobust2: Huber loss of the fit
     // 5c. LM on both, with all measurements; the lower cost wins (continuity when ambiguous).
     std::array<PoseFit, 2> fits;
     std::array<bool, 2> ok{};

@@ -145,9 +145,10 @@ struct DetectorParams {
   double verify_local_h_fraction = 0.75;     ///< fraction of the H's samples that must support it
   double verify_local_ring_fraction = 0.6;   ///< of the ring's visible samples (ring blob found)
   double verify_local_ring_fraction_h_only = 0.6;  ///< ... when no ring blob was found
-  /// With the local check, a pose whose H-corner RMS is above this is rejected too: shadow and dirt
-  /// edges near the H corrupt a few corner fits; measured (tools/vision/robust_eval, 900 frames of
-  /// shadows, dirt, occlusion) the wrong poses had 0.9-1.3 px, the correct ones mostly < 0.8 px.
+  /// With the local check, a pose whose H-corner RMS is above this must also pass the H-edge
+  /// consistency test below (edge_consistency_ok in robust.cpp); up to max_reprojection_rms_px. Shadow
+  /// and dirt edges near the H corrupt a few corner fits: with the edge-based LM 10-17% of the
+  /// robust pass's correct poses are above 0.8 px, and so are decoys of other H proportions.
   double verify_max_rms_px = 0.8;
   /// The local form is used when the H's stroke is at least this long in the image (px); a
   /// farther helipad gets the global form (measured at 8-30 sizes: the local one let one more
@@ -159,6 +160,15 @@ struct DetectorParams {
   /// and the ring was found as a mark (a ring blob or the ring fallback's ellipse).
   bool verify_allow_covered = true;
   double verify_covered_min_fraction = 0.5;
+  /// vrobust2: Huber threshold of the pose fit (5c), in sigmas of each measurement (a line: its
+  /// samples' RMS distance to the projected line); 0 = least squares. Lines bent by dirt, an
+  /// occluder's or a shadow's edge taken for a mark's then pull the pose with a bounded force.
+  double pose_robust_k_sigma = 3.0;
+  /// vrobust2, 5d: an H edge whose samples' RMS distance to the pose's projected edge is above
+  /// verify_line_max_px (px) is inconsistent; a pose with a corner RMS above verify_max_rms_px is
+  /// rejected when more than verify_max_bad_line_fraction of its measured H edges are (both paths).
+  double verify_line_max_px = 1.0;
+  double verify_max_bad_line_fraction = 0.1;
 
   // --- Tracking mode ---
   bool tracking = false;                ///< search around the previous detection first

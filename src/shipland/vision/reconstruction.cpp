@@ -278,6 +278,7 @@ void PoseObservations::clear() {
   point_sigma_px = 1.0;
   edge_sigma_px = 2.0;
   sigmas_known = false;
+  robust_k_sigma = 0.0;
 }
 
 int PoseObservations::line_sample_count() const {
@@ -425,11 +426,38 @@ struct Normal {
 bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Vec3& dil,
                       Normal& ne) {
   ne = Normal{};
+  const double kr = obs.robust_k_sigma;
+  // Adds rows with the IRLS weight of their measure u (Huber: 1 within k, k / u beyond) and the
+  // measure's robust cost n rho(u), rho(u) = u^2 within k, 2 k u - k^2 beyond (n = samples).
+  const auto add = [&](int group, const double* r, const Row8* J, int rows, double u, double n) {
+    const double w = (kr > 0 && u > kr) ? kr / u : 1.0;
+    double ss = 0;
+    for (int i = 0; i < rows; ++i) {
+      ne.H.selfadjointView<Eigen::Upper>().rankUpdate(J[i].transpose(), w);
+      ne.g += w * J[i].transpose() * r[i];
+      ss += r[i] * r[i];
+    }
+    const double c = (kr > 0 && u > kr) ? n * (2.0 * kr * u - kr * kr) : ss;
+    ne.cost += c;
+    ne.ss[static_cast<std::size_t>(group)] += ss;
+  };
+  // A line's three rows come one after the other (offset, then the scatter's two): buffered, so
+  // that the line is weighted as one measure (its samples' RMS distance in sigmas).
+  std::array<double, 3> lr{};
+  std::array<Row8, 3> lJ;
+  int nl = 0;
+  std::size_t line = 0;
   const bool ok = for_each_residual(camera, obs, T, dil, [&](int group, double r, const Row8& J) {
-    ne.H.selfadjointView<Eigen::Upper>().rankUpdate(J.transpose());
-    ne.g += J.transpose() * r;
-    ne.cost += r * r;
-    ne.ss[static_cast<std::size_t>(group)] += r * r;
+    if (group != kLineRow) {
+      add(group, &r, &J, 1, std::abs(r), 1.0);
+      return;
+    }
+    lr[static_cast<std::size_t>(nl)] = r;
+    lJ[static_cast<std::size_t>(nl)] = J;
+    if (++nl < 3) return;
+    const double n = static_cast<double>(obs.lines[line++].count);
+    add(group, lr.data(), lJ.data(), 3, std::sqrt((lr[0] * lr[0] + lr[1] * lr[1] + lr[2] * lr[2]) / n), n);
+    nl = 0;
   });
   // The dilations' prior (zero, dilation_prior_px), which also keeps an unused one determined.
   const double wd = 1.0 / obs.dilation_prior_px;

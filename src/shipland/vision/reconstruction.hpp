@@ -90,6 +90,12 @@ struct PoseObservations {
   /// have zero-mean priors of dilation_prior_px; the pose covariance includes their uncertainty.
   bool estimate_dilation = false;
   double dilation_prior_px = 0.2;
+  /// vrobust2: robust loss (Huber) of the fit, in units of each measurement's sigma; 0 = least
+  /// squares. A line's measure is its samples' RMS distance to the projected line / sigma_px, an
+  /// edge point's and a point coordinate's its residual / sigma; beyond robust_k_sigma the cost grows
+  /// linearly (2 k u - k^2 instead of u^2), so a line bent by dirt or an occluder's edge taken for a
+  /// mark's pulls the pose with a bounded force (Huber 1964; IRLS weights k / u inside the LM).
+  double robust_k_sigma = 0.0;
 
   void clear();
   int line_sample_count() const;

@@ -263,6 +263,38 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
          e.r_ok >= params.verify_covered_min_fraction * e.r_n;
 }
 
+// The pose against the H's own measured edges (5a's lines, kept in h_edges): for each, its
+// samples' RMS distance (undistorted px) to the image of its deck line under T. A pose whose
+// H-corner RMS is within verify_max_rms_px passes; one above it (up to max_reprojection_rms_px)
+// passes only if at most verify_max_bad_line_fraction of its measured H edges lie farther than
+// verify_line_max_px from the pose's edges, and only where the H's stroke is >= 6 px. An H of other proportions (a decoy with a thin
+// stroke or another height) fits some of its edges with the Huber loss and leaves others a few
+// pixels off; a real H under dirt, a shadow or an occluder has one bad line at most (its covered
+// edges are mostly not measured at all). Measured: docs/vision.md "Robustness".
+bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
+  last_h_lines = last_h_lines_bad = 0;
+  if (params.pose_method != PoseMethod::kRefined) return corner_rms_px <= params.verify_max_rms_px;
+  const Mat3 K = camera.K();
+  for (const EdgeFit& ef : h_edges) {
+    if (!ef.ok) continue;
+    const LineObservation& L = ef.line;
+    const Vec3 a = K * (T.R * L.a_D + T.t), b = K * (T.R * L.b_D + T.t);
+    const Vec3 l = a.cross(b);
+    const double s = l.head<2>().norm();
+    if (!(s > 1e-300)) return false;
+    const Vec3 lh = l / s;
+    const double d = lh.head<2>().dot(L.centroid_px) + lh.z();
+    const double rms = std::sqrt((L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>())) / std::max(1, L.count));
+    ++last_h_lines;
+    last_h_lines_bad += rms > params.verify_line_max_px;
+  }
+  if (corner_rms_px <= params.verify_max_rms_px) return true;
+  // Only where the H's stroke is >= verify_local_min_stroke_px: a smaller decoy's thinner stroke
+  // moves its edges by less than the limit (measured: a thin-stroked H at 50 px of square).
+  return local_check_applies(T) && last_h_lines > 0 &&
+         last_h_lines_bad <= params.verify_max_bad_line_fraction * last_h_lines;
+}
+
 // The ring fallback, on the blobs of the current marks pass: the ring's image (an ellipse, whole
 // or in arcs cut by shadows, dirt or an occluder) is found by fitting ellipses to the largest
 // blobs alone and in pairs and keeping the one most blob area lies on; it gives the deck ->

@@ -10,6 +10,7 @@
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/reconstruction.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 namespace shipland::vision {
@@ -103,6 +104,107 @@ TEST(Robust, NoFalsePositivesOnShadowedAndDirtyNegativesWithDecoys) {
   EXPECT_EQ(fp, 0);
 }
 
+// The Huber loss of the pose fit (PoseObservations::robust_k_sigma): the 12 H edges and the 4
+// square sides as line measurements of an exact pose, one H edge and one side displaced by 3 px
+// (dirt along a mark, an occluder's edge taken for the pad's): least squares moves the pose,
+// the robust fit much less; without outliers both give the same pose.
+TEST(Robust, HuberLossBoundsThePullOfDisplacedEdgesOnThePose) {
+  CameraModel cam = CameraModel::paper_default();
+  cam.distortion = {0, 0, 0, 0, 0};
+  const HelipadGeometry g;
+  const Pose truth = Pose::from_xyz_rpy(Vec3(0.05, -0.03, 5.0 * g.size_m), Vec3(0.3, -0.2, 0.7));
+  const auto h = g.h_corners_D();
+  const auto sq = g.square_corners_D();
+  Rng rng(41, 0);
+  const auto make = [&](double shift_px) {
+    PoseObservations obs;
+    obs.sigmas_known = true;
+    const auto add = [&](const Vec3& a, const Vec3& b, double shift) {
+      Vec2 pa, pb;
+      cam.project(truth * a, pa);
+      cam.project(truth * b, pb);
+      const Vec2 n = Vec2(pb.y() - pa.y(), pa.x() - pb.x()).normalized();
+      LineObservation L;
+      L.a_D = a;
+      L.b_D = b;
+      L.sigma_px = 0.1;
+      const int m = 20;
+      std::vector<Vec2> pts;
+      for (int i = 0; i < m; ++i) pts.push_back(pa + (pb - pa) * ((i + 0.5) / m) + n * (shift + 0.1 * rng.normal()));
+      for (const Vec2& p : pts) L.centroid_px += p / m;
+      for (const Vec2& p : pts) L.scatter += (p - L.centroid_px) * (p - L.centroid_px).transpose();
+      L.count = m;
+      obs.lines.push_back(L);
+    };
+    for (std::size_t e = 0; e < 12; ++e) add(h[e], h[(e + 1) % 12], e == 3 ? shift_px : 0.0);
+    for (std::size_t e = 0; e < 4; ++e) add(sq[e], sq[(e + 1) % 4], e == 1 ? shift_px : 0.0);
+    return obs;
+  };
+  const auto error_m = [&](PoseObservations obs, double k) {
+    obs.robust_k_sigma = k;
+    Pose T = truth;
+    T.t += Vec3(0.0005, -0.0003, 0.001);
+    PoseFit fit;
+    EXPECT_TRUE(refine_pose(cam, obs, T, fit));
+    return (T.t - truth.t).norm();
+  };
+  const PoseObservations clean = make(0.0), dirty = make(3.0);
+  const double ls_clean = error_m(clean, 0.0), hub_clean = error_m(clean, 3.0);
+  const double ls_dirty = error_m(dirty, 0.0), hub_dirty = error_m(dirty, 3.0);
+  EXPECT_NEAR(hub_clean, ls_clean, 0.05 * ls_clean);  // no line beyond 3 sigma at the end: the same fit
+  EXPECT_GT(ls_dirty, 5.0 * ls_clean);              // the displaced edges pull least squares away
+  EXPECT_LT(hub_dirty, 0.5 * ls_dirty) << "least squares " << ls_dirty << " m, Huber " << hub_dirty << " m";
+}
+
+// The H-edge consistency test of 5d (edge_consistency_ok): a pose whose corner RMS is above
+// verify_max_rms_px is kept when at most one in ten of its measured H edges is off the pose's
+// edges. A shadow's or an occluder's edge along one H edge moves two corners (the RMS) but not
+// the Huber-fitted pose: those frames are found now, and were not with the RMS limit alone.
+TEST(Robust, ShadowedAndOccludedPadsWithOneDisplacedHEdgeAreFound) {
+  DetectorParams rms_only;  // the former rule: no pose above 0.8 px of corner RMS
+  rms_only.verify_line_max_px = 1e-9;
+  rms_only.verify_max_bad_line_fraction = 0.0;
+  const auto hard = [](render::FrameSpec& s) {
+    s.scene.shadows = 2;
+    s.effects.occlusion_fraction = 0.15;
+  };
+  const Counts before = run_scenes(rms_only, 31, 80, hard);
+  const Counts after = run_scenes(DetectorParams{}, 31, 80, hard);
+  // Measured 58 -> 61 of 80 (the rest: a broken H or ring, fewer than 6 corners).
+  EXPECT_GE(after.correct, before.correct + 2) << "before " << before.correct << ", after " << after.correct;
+  EXPECT_EQ(after.wrong, 0);
+}
+
+// Decoys of other H proportions (render's odd-H decoys, frames 219 and 220 of robust_eval's
+// negatives at seed 7): a corner RMS of 0.9 and 1.3 px, 2 and 12 of 12 H edges off the pose.
+// Found without the edge test (corner RMS limit at max_reprojection_rms_px), not with it.
+TEST(Robust, DecoysOfOtherHProportionsFailTheEdgeConsistencyTest) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams loose;
+  loose.verify_max_rms_px = loose.max_reprojection_rms_px;
+  loose.verify_max_bad_line_fraction = 1.0;
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Detector det_loose(loose, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(7, 99);  // robust_eval's negatives stream
+  cv::Mat img;
+  int found = 0, found_loose = 0;
+  for (int n = 0; n <= 220; ++n) {
+    render::FrameSpec spec;
+    spec.T_C_D = render::look_at_pad(rng.uniform(2.0, 10.0) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
+                                     rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
+    spec.seed = rng.next_u64();
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+    if (n < 219) continue;
+    renderer.render(spec, img);
+    found += det.detect(img).detected;
+    found_loose += det_loose.detect(img).detected;
+  }
+  EXPECT_EQ(found_loose, 2);  // the frames are the decoys meant (the test would see a change of the stream)
+  EXPECT_EQ(found, 0);
+}
+
 TEST(Robust, BadRobustnessParametersAreInputErrorsNamingTheField) {
   DetectorParams p;
   p.bar_mark_ratio = -0.1;
@@ -117,6 +219,12 @@ TEST(Robust, BadRobustnessParametersAreInputErrorsNamingTheField) {
   EXPECT_THROW(p.check(), InputError);
   p = DetectorParams{};
   p.bar_mark_min_contrast = 1.5;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.pose_robust_k_sigma = -1.0;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.verify_max_bad_line_fraction = 1.5;
   EXPECT_THROW(p.check(), InputError);
 }
 
