@@ -1,6 +1,8 @@
 #include "shipland/render/coverage.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -86,6 +88,43 @@ TEST(Coverage, DiskAreaOfRandomQuadsMatchesFineGridIntegration) {
     // Grid error: perimeter (~ 4 + 2 pi R) x half a cell.
     EXPECT_NEAR(area, ref, (4.0 + 2 * kPi * R) * step * 0.5) << "case " << k;
   }
+}
+
+TEST(Coverage, UnitDiskParallelogramMatchesTheGeneralDiskClipper) {
+  // The fast form (parallelograms, unit disk) against disk_intersection_area on the same polygon:
+  // large ones and pixel-sized ones (sides 1e-3..0.1 of the radius) lying across the circle, inside
+  // it and beyond it. Both are exact, so they agree to rounding.
+  Rng rng(23);
+  double worst = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const double scale = k < 400 ? rng.uniform(0.2, 2.0) : std::pow(10.0, rng.uniform(-3.0, -1.0));
+    const double a = rng.uniform(-kPi, kPi), shear = rng.uniform(-0.8, 0.8), aspect = rng.uniform(0.3, 3.0);
+    const Vec2 ex = scale * Vec2(std::cos(a), std::sin(a));
+    const Vec2 ey = scale * aspect * Vec2(std::cos(a + kPi / 2 + shear), std::sin(a + kPi / 2 + shear));
+    const double rho = k % 3 == 0 ? rng.uniform(0.0, 2.5) : 1.0 + rng.uniform(-2.0, 2.0) * scale;
+    const double phi = rng.uniform(-kPi, kPi);
+    const Vec2 centre = rho * Vec2(std::cos(phi), std::sin(phi));
+    const Vec2 w0 = centre - 0.5 * (ex + ey);
+    ClipPolygon p;
+    p.n = 4;
+    p.v[0] = w0, p.v[1] = w0 + ex, p.v[2] = w0 + ex + ey, p.v[3] = w0 + ey;
+    const double ref = disk_intersection_area(p, Vec2::Zero(), 1.0);
+    const double fast = unit_disk_parallelogram_area(w0, ex, ey);
+    const double full = signed_area(p);
+    ASSERT_GT(full, 0.0);
+    // Rounding only, mostly the general clipper's (its fan from the disk centre cancels where the
+    // fast form gives exactly 0 or the full area); 1e-10 of a pixel is 4e-8 DN of the output.
+    const double tol = 1e-10 * full;
+    EXPECT_NEAR(fast, ref, tol) << "case " << k;
+    EXPECT_GE(fast, -tol);
+    EXPECT_LE(fast, full + tol);
+    worst = std::max(worst, std::abs(fast - ref) / full);
+  }
+  std::printf("unit disk parallelogram vs general clipper: worst relative difference %.1e\n", worst);
+  // Closed forms: the parallelogram wholly inside; the half disk; a square around the disk.
+  EXPECT_NEAR(unit_disk_parallelogram_area(Vec2(-0.1, -0.1), Vec2(0.2, 0), Vec2(0, 0.2)), 0.04, 1e-15);
+  EXPECT_NEAR(unit_disk_parallelogram_area(Vec2(0, -2), Vec2(2, 0), Vec2(0, 4)), kPi / 2, 1e-12);
+  EXPECT_NEAR(unit_disk_parallelogram_area(Vec2(-3, -3), Vec2(6, 0), Vec2(0, 6)), kPi, 1e-12);
 }
 
 }  // namespace

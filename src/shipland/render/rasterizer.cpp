@@ -465,6 +465,20 @@ bool Rasterizer::setup_spans(const Pose& T_C_D) {
     if (!roots(det, 4 * e.C * e.D - 2 * e.B * e.E, 4 * e.C * e.F - e.E * e.E, u0, u1)) return false;
     e.leftmost = Vec2(u0, -(e.B * u0 + e.E) / (2 * e.C));
     e.rightmost = Vec2(u1, -(e.B * u1 + e.E) / (2 * e.C));
+    // Centre (the conic's gradient vanishes) and the map to the unit disk: inside <=>
+    // (p - c)^T S (p - c) <= k, S = [[A, B/2], [B/2, C]], k = -conic(c) > 0; S / k = L^T L.
+    e.centre = Vec2((e.B * e.E - 2 * e.C * e.D) / det, (e.B * e.D - 2 * e.A * e.E) / det);
+    const double cu = e.centre.x(), cv = e.centre.y();
+    const double k = -((e.A * cu + e.B * cv + e.D) * cu + (e.C * cv + e.E) * cv + e.F);
+    if (!(k > 0.0)) return false;
+    e.l11 = std::sqrt(e.A / k);
+    e.l12 = 0.5 * e.B / k / e.l11;
+    const double l22_sq = e.C / k - e.l12 * e.l12;
+    if (!(l22_sq > 0.0)) return false;
+    e.l22 = std::sqrt(l22_sq);
+    e.inv_ex2 = 1.0 / (e.l11 * e.l11);
+    e.inv_ey2 = 1.0 / (e.l12 * e.l12 + e.l22 * e.l22);
+    e.half_diag = 0.5 * std::max(std::hypot(e.l11 + e.l12, e.l22), std::hypot(e.l11 - e.l12, e.l22));
     return true;
   };
   pieces_.clear();
@@ -561,6 +575,18 @@ double Rasterizer::polygon_pixel_coverage(const ImagePiece& p, int x, int y) con
   return std::clamp(signed_area(q), 0.0, 1.0);
 }
 
+double Rasterizer::ellipse_pixel_coverage(const Ellipse& e, int x, int y) {
+  // The pixel's centre in the disk's coordinates; wholly in or out when its circumscribed circle is.
+  const double du = x - e.centre.x(), dv = y - e.centre.y();
+  const Vec2 wc(e.l11 * du + e.l12 * dv, e.l22 * dv);
+  const double r2 = wc.squaredNorm(), h = e.half_diag;
+  if (h < 1.0 && r2 <= (1.0 - h) * (1.0 - h)) return 1.0;
+  if (r2 >= (1.0 + h) * (1.0 + h)) return 0.0;
+  const Vec2 ex(e.l11, 0.0), ey(e.l12, e.l22);
+  const double area = unit_disk_parallelogram_area(wc - 0.5 * (ex + ey), ex, ey, e.inv_ex2, e.inv_ey2);
+  return std::clamp(area / (e.l11 * e.l22), 0.0, 1.0);
+}
+
 void Rasterizer::span_fill(int y, int xa, int xb, const std::uint8_t* st) {
   const std::size_t L = scene_->layers.size();
   const bool pad_in = scene_->pad_layer >= 0 && st[scene_->pad_layer] == kIn;
@@ -597,10 +623,6 @@ void Rasterizer::span_fill(int y, int xa, int xb, const std::uint8_t* st) {
 void Rasterizer::span_pixel_exact(int x, int y, const std::uint8_t* st) {
   const auto& layers = scene_->layers;
   double b = scene_->background.b, g = scene_->background.g, r = scene_->background.r, pad = 0.0;
-  bool have_quad = false;
-  ClipPolygon quad;
-  double area = 0.0;
-  Footprint f;
   std::size_t k = 0;
   for (std::size_t l = 0; l < layers.size(); ++l) {
     double cov = 0.0;
@@ -614,18 +636,10 @@ void Rasterizer::span_pixel_exact(int x, int y, const std::uint8_t* st) {
         const ImagePiece& p = pieces_[static_cast<std::size_t>(active_[j])];
         if (!p.annulus) {
           cov += polygon_pixel_coverage(p, x, y);
-          continue;
+        } else {  // the outer ellipse's image-area coverage minus the hole's
+          const double outer = ellipse_pixel_coverage(p.outer, x, y);
+          cov += outer > 0.0 && p.has_inner ? std::max(0.0, outer - ellipse_pixel_coverage(p.inner, x, y)) : outer;
         }
-        if (!have_quad) {  // the pixel's deck footprint, as in the reference path
-          have_quad = true;
-          const Corners c{corner(x, y), corner(x + 1, y), corner(x + 1, y + 1), corner(x, y + 1)};
-          if (!footprint(c, f)) return pixel_point_sample(x, y);
-          quad.n = 4;
-          for (int q = 0; q < 4; ++q) quad.v[q] = f.q[q];
-          area = signed_area(quad);
-          if (!(std::abs(area) > 0.0)) return pixel_point_sample(x, y);
-        }
-        cov += piece_coverage(*p.shape, quad, area, f.c, f.r);
       }
       cov = std::clamp(cov, 0.0, 1.0);
     }

@@ -75,6 +75,12 @@ class Rasterizer {
     double A = 0, B = 0, C = 0, D = 0, E = 0, F = 0;
     double y_min = 0, y_max = 0;
     Vec2 leftmost = Vec2::Zero(), rightmost = Vec2::Zero();
+    /// The affine map w = L (p - centre), L = [[l11, l12], [0, l22]], takes the ellipse to the unit
+    /// disk |w| <= 1 and a pixel square to a parallelogram of sides (l11, 0), (l12, l22); image
+    /// areas are w areas / (l11 l22). half_diag: the parallelogram's circumradius about its centre.
+    Vec2 centre = Vec2::Zero();
+    double l11 = 0, l12 = 0, l22 = 0, half_diag = 0;
+    double inv_ex2 = 0, inv_ey2 = 0;  ///< 1 / |(l11, 0)|^2, 1 / |(l12, l22)|^2
   };
   struct ImagePiece {
     int layer = 0;
@@ -97,6 +103,7 @@ class Rasterizer {
   Spans polygon_spans(const ImagePiece& p, double y0, double y1) const;
   Spans ellipse_spans(const Ellipse& e, double y0, double y1) const;
   double polygon_pixel_coverage(const ImagePiece& p, int x, int y) const;
+  static double ellipse_pixel_coverage(const Ellipse& e, int x, int y);
   void span_fill(int y, int xa, int xb, const std::uint8_t* states);
   void span_pixel_exact(int x, int y, const std::uint8_t* states);
 
