@@ -487,9 +487,6 @@ bool Rasterizer::setup_spans(const Pose& T_C_D) {
   for (const auto& layer : layers) total += layer.pieces.size();
   pieces_.reserve(total);
   active_.reserve(total);
-  outer_spans_.reserve(total);
-  inner_spans_.reserve(total);
-  piece_state_.reserve(total);
   breaks_.reserve(8 * total + 2);
   for (std::size_t l = 0; l < layers.size(); ++l) {
     for (const auto& shape : layers[l].pieces) {
@@ -587,23 +584,24 @@ double Rasterizer::ellipse_pixel_coverage(const Ellipse& e, int x, int y) {
   return std::clamp(area / (e.l11 * e.l22), 0.0, 1.0);
 }
 
-void Rasterizer::span_fill(int y, int xa, int xb, const std::uint8_t* st) {
-  const std::size_t L = scene_->layers.size();
-  const bool pad_in = scene_->pad_layer >= 0 && st[scene_->pad_layer] == kIn;
-  std::array<std::uint8_t, 3> c;
-  if (has_multiply_) {
-    Rgb col = scene_->background;
-    for (std::size_t l = 0; l < L; ++l) {
-      if (st[l] != kIn) continue;
-      const auto& layer = scene_->layers[l];
-      col = layer.multiply >= 0.0 ? shade(col, layer.multiply) : layer.colour;
+// A run of pixels in one row where every active piece keeps one state. `top` is the highest colour
+// layer that wholly covers the run (-1: none, the background shows), `first_above` the first active
+// piece of a higher layer: only those (shadows wholly in, pieces partly in) change the colour.
+
+void Rasterizer::span_fill(int y, int xa, int xb, int top, std::size_t first_above, bool pad_in) {
+  std::array<std::uint8_t, 3> c = layer_bgr_[top >= 0 ? static_cast<std::size_t>(top) : scene_->layers.size()];
+  if (has_multiply_) {  // shadows wholly over the run, each layer once
+    Rgb col = top >= 0 ? scene_->layers[static_cast<std::size_t>(top)].colour : scene_->background;
+    bool shaded = false;
+    int last = -1;
+    for (std::size_t j = first_above; j < active_.size(); ++j) {
+      const Active& a = active_[j];
+      if (a.state != kIn || a.layer == last) continue;  // (a colour layer above top is never in)
+      last = a.layer;
+      col = shade(col, scene_->layers[static_cast<std::size_t>(a.layer)].multiply);
+      shaded = true;
     }
-    c = {to_u8(col.b), to_u8(col.g), to_u8(col.r)};
-  } else {
-    std::size_t top = L;
-    for (std::size_t l = 0; l < L; ++l)
-      if (st[l] == kIn) top = l;
-    c = layer_bgr_[top];
+    if (shaded) c = {to_u8(col.b), to_u8(col.g), to_u8(col.r)};
   }
   std::uint8_t* row = image_->ptr<std::uint8_t>(y) + 3 * xa;
   const int n = xb - xa;
@@ -620,31 +618,43 @@ void Rasterizer::span_fill(int y, int xa, int xb, const std::uint8_t* st) {
   ++stats_.uniform_tiles;
 }
 
-void Rasterizer::span_pixel_exact(int x, int y, const std::uint8_t* st) {
+namespace {
+inline double clamp01(double v) { return v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v); }
+}  // namespace
+
+void Rasterizer::span_pixel_exact(int x, int y, int top, std::size_t first_above, std::uint8_t pad_state) {
   const auto& layers = scene_->layers;
-  double b = scene_->background.b, g = scene_->background.g, r = scene_->background.r, pad = 0.0;
-  std::size_t k = 0;
-  for (std::size_t l = 0; l < layers.size(); ++l) {
+  const Rgb& base = top >= 0 ? layers[static_cast<std::size_t>(top)].colour : scene_->background;
+  double b = base.b, g = base.g, r = base.r;
+  const auto coverage = [&](const Active& a) {
+    const ImagePiece& p = pieces_[static_cast<std::size_t>(a.piece)];
+    if (!a.annulus) return polygon_pixel_coverage(p, x, y);
+    // The outer ellipse's image-area coverage minus the hole's.
+    const double outer = ellipse_pixel_coverage(p.outer, x, y);
+    return outer > 0.0 && p.has_inner ? std::max(0.0, outer - ellipse_pixel_coverage(p.inner, x, y)) : outer;
+  };
+  // The pad layer's own coverage (the visible-area statistic), even where a higher layer hides it.
+  double pad = pad_state == kIn ? 1.0 : 0.0;
+  const int pad_layer = scene_->pad_layer;
+  if (pad_state == kMixed && pad_layer <= top) {
+    for (std::size_t j = 0; j < first_above; ++j)
+      if (active_[j].layer == pad_layer && active_[j].state == kMixed) pad += coverage(active_[j]);
+    pad = clamp01(pad);
+  }
+  // The layers above `top`, in order: shadows wholly in, and pieces partly in (by their coverage).
+  std::size_t j = first_above;
+  while (j < active_.size()) {
+    const int l = active_[j].layer;
     double cov = 0.0;
-    const std::size_t k0 = k;
-    while (k < active_.size() && pieces_[static_cast<std::size_t>(active_[k])].layer == static_cast<int>(l)) ++k;
-    if (st[l] == kIn) {
-      cov = 1.0;
-    } else if (st[l] == kMixed) {
-      for (std::size_t j = k0; j < k; ++j) {
-        if (piece_state_[j] != kMixed) continue;
-        const ImagePiece& p = pieces_[static_cast<std::size_t>(active_[j])];
-        if (!p.annulus) {
-          cov += polygon_pixel_coverage(p, x, y);
-        } else {  // the outer ellipse's image-area coverage minus the hole's
-          const double outer = ellipse_pixel_coverage(p.outer, x, y);
-          cov += outer > 0.0 && p.has_inner ? std::max(0.0, outer - ellipse_pixel_coverage(p.inner, x, y)) : outer;
-        }
-      }
-      cov = std::clamp(cov, 0.0, 1.0);
+    bool in = false;
+    for (; j < active_.size() && active_[j].layer == l; ++j) {
+      const Active& a = active_[j];
+      if (a.state == kIn) in = true;
+      else if (a.state == kMixed && !in) cov += coverage(a);
     }
+    cov = in ? 1.0 : clamp01(cov);
     if (cov <= 0.0) continue;
-    if (composite_layer(layers[l], cov, b, g, r) && static_cast<int>(l) == scene_->pad_layer) pad = cov;
+    if (composite_layer(layers[static_cast<std::size_t>(l)], cov, b, g, r) && l == pad_layer) pad = cov;
   }
   stats_.pad_area_px += pad;
   ++stats_.exact_pixels;
@@ -653,61 +663,91 @@ void Rasterizer::span_pixel_exact(int x, int y, const std::uint8_t* st) {
 
 void Rasterizer::render_spans() {
   const int W = camera_.width_px, H = camera_.height_px;
-  const std::size_t L = scene_->layers.size();
   run_row_.resize(3 * static_cast<std::size_t>(W));
   std::memset(run_row_.data(), 0, run_row_.size());
-  std::uint8_t* st = states_.data();
+  const int pad_layer = scene_->pad_layer;
+  constexpr int kShift = 20;  // breaks_: column << kShift | active index (columns are in [0, W])
+  const auto state_at = [](const Active& a, int x) {
+    const int o[4] = {a.outer.mix_lo, a.outer.in_lo, a.outer.in_hi, a.outer.mix_hi};
+    std::uint8_t s = span_state(o, x);
+    if (s != kOut && a.annulus) {
+      const int in[4] = {a.inner.mix_lo, a.inner.in_lo, a.inner.in_hi, a.inner.mix_hi};
+      const std::uint8_t h = span_state(in, x);  // the hole
+      if (h == kIn) s = kOut;
+      else if (h == kMixed) s = kMixed;
+    }
+    return s;
+  };
   for (int y = 0; y < H; ++y) {
     const double y0 = y - 0.5, y1 = y + 0.5;
     active_.clear();
-    outer_spans_.clear();
-    inner_spans_.clear();
     breaks_.clear();
-    breaks_.push_back(0);
-    breaks_.push_back(W);
     for (std::size_t i = 0; i < pieces_.size(); ++i) {
       const ImagePiece& p = pieces_[i];
       if (p.y_max <= y0 || p.y_min >= y1) continue;
-      const Spans so = p.annulus ? ellipse_spans(p.outer, y0, y1) : polygon_spans(p, y0, y1);
-      if (so.mix_lo >= so.mix_hi) continue;
-      Spans si;
-      if (p.annulus && p.has_inner) si = ellipse_spans(p.inner, y0, y1);
-      active_.push_back(static_cast<int>(i));
-      outer_spans_.push_back(so);
-      inner_spans_.push_back(si);
-      for (int v : {so.mix_lo, so.in_lo, so.in_hi, so.mix_hi}) breaks_.push_back(v);
-      if (si.mix_lo < si.mix_hi)
-        for (int v : {si.mix_lo, si.in_lo, si.in_hi, si.mix_hi}) breaks_.push_back(v);
+      Active a;
+      a.outer = p.annulus ? ellipse_spans(p.outer, y0, y1) : polygon_spans(p, y0, y1);
+      if (a.outer.mix_lo >= a.outer.mix_hi) continue;
+      if (p.annulus && p.has_inner) a.inner = ellipse_spans(p.inner, y0, y1);
+      a.piece = static_cast<int>(i);
+      a.layer = p.layer;
+      a.annulus = p.annulus;
+      a.multiply = scene_->layers[static_cast<std::size_t>(p.layer)].multiply >= 0.0;
+      const std::int64_t id = static_cast<std::int64_t>(active_.size());
+      for (int v : {a.outer.mix_lo, a.outer.in_lo, a.outer.in_hi, a.outer.mix_hi})
+        breaks_.push_back((static_cast<std::int64_t>(v) << kShift) | id);
+      if (a.inner.mix_lo < a.inner.mix_hi)
+        for (int v : {a.inner.mix_lo, a.inner.in_lo, a.inner.in_hi, a.inner.mix_hi})
+          breaks_.push_back((static_cast<std::int64_t>(v) << kShift) | id);
+      a.state = kOut;  // left of every break
+      active_.push_back(a);
     }
-    std::sort(breaks_.begin(), breaks_.end());
-    piece_state_.resize(active_.size());
-    for (std::size_t bi = 0; bi + 1 < breaks_.size(); ++bi) {
-      const int xa = breaks_[bi], xb = breaks_[bi + 1];
-      if (xa >= xb) continue;
-      std::fill_n(st, L, kOut);
-      bool mixed = false;
-      for (std::size_t j = 0; j < active_.size(); ++j) {
-        const Spans& so = outer_spans_[j];
-        const int o[4] = {so.mix_lo, so.in_lo, so.in_hi, so.mix_hi};
-        std::uint8_t s = span_state(o, xa);
-        if (s != kOut && pieces_[static_cast<std::size_t>(active_[j])].annulus) {
-          const Spans& si = inner_spans_[j];
-          const int in[4] = {si.mix_lo, si.in_lo, si.in_hi, si.mix_hi};
-          const std::uint8_t h = span_state(in, xa);  // the hole
-          if (h == kIn) s = kOut;
-          else if (h == kMixed) s = kMixed;
+    // Insertion sort: a few dozen values, in order within each piece.
+    for (std::size_t i = 1; i < breaks_.size(); ++i) {
+      const std::int64_t v = breaks_[i];
+      std::size_t k = i;
+      for (; k > 0 && breaks_[k - 1] > v; --k) breaks_[k] = breaks_[k - 1];
+      breaks_[k] = v;
+    }
+    // Sweep the row: at each break only the pieces breaking there change state; between breaks the
+    // run's colour is set by the highest colour layer wholly covering it and what lies above.
+    int pad_in = 0, pad_mixed = 0;  // pad-layer pieces wholly in / partly in on the current run
+    std::size_t bi = 0;
+    int xa = 0;
+    const std::size_t nb = breaks_.size();
+    while (xa < W) {
+      for (; bi < nb && static_cast<int>(breaks_[bi] >> kShift) <= xa; ++bi) {
+        Active& a = active_[static_cast<std::size_t>(breaks_[bi] & ((1 << kShift) - 1))];
+        const std::uint8_t s = state_at(a, xa);
+        if (s == a.state) continue;
+        if (a.layer == pad_layer) {
+          pad_in += (s == kIn) - (a.state == kIn);
+          pad_mixed += (s == kMixed) - (a.state == kMixed);
         }
-        piece_state_[j] = s;
-        std::uint8_t& ls = st[pieces_[static_cast<std::size_t>(active_[j])].layer];
-        if (s == kIn) ls = kIn;
-        else if (s == kMixed && ls != kIn) ls = kMixed;
+        a.state = s;
       }
-      for (std::size_t l = 0; l < L; ++l) mixed = mixed || st[l] == kMixed;
-      if (!mixed) {
-        span_fill(y, xa, xb, st);
+      const int xb = bi < nb ? std::min(W, static_cast<int>(breaks_[bi] >> kShift)) : W;
+      // From the highest piece down to the first colour piece wholly in (`top`).
+      int top = -1, mixed_max = -1;
+      std::size_t first_above = 0;
+      for (std::size_t j = active_.size(); j-- > 0;) {
+        const Active& a = active_[j];
+        if (a.state == kIn && !a.multiply) {
+          top = a.layer;
+          first_above = j + 1;
+          while (first_above < active_.size() && active_[first_above].layer == top) ++first_above;
+          break;
+        }
+        if (a.state == kMixed) mixed_max = std::max(mixed_max, a.layer);
+      }
+      const std::uint8_t pad_state = pad_in > 0 ? kIn : (pad_mixed > 0 ? kMixed : kOut);
+      // The pad's coverage is wanted even where it is hidden (the visible-area statistic).
+      if (mixed_max <= top && pad_state != kMixed) {
+        span_fill(y, xa, xb, top, first_above, pad_state == kIn);
       } else {
-        for (int x = xa; x < xb; ++x) span_pixel_exact(x, y, st);
+        for (int x = xa; x < xb; ++x) span_pixel_exact(x, y, top, first_above, pad_state);
       }
+      xa = xb;
     }
   }
 }

@@ -98,14 +98,22 @@ class Rasterizer {
   struct Spans {  ///< pixel index ranges in one row: touched [mix_lo, mix_hi), wholly inside [in_lo, in_hi)
     int mix_lo = 0, in_lo = 0, in_hi = 0, mix_hi = 0;
   };
+  struct Active {  ///< a piece meeting the current row (compact: the per-run loops read only this)
+    int piece = 0;                ///< index into pieces_
+    int layer = 0;
+    bool annulus = false;
+    bool multiply = false;        ///< its layer is a shadow
+    std::uint8_t state = 0;       ///< on the current run: 0 out, 1 in, 2 mixed
+    Spans outer, inner;           ///< inner: the annulus' hole
+  };
   bool setup_spans(const Pose& T_C_D);
   void render_spans();
   Spans polygon_spans(const ImagePiece& p, double y0, double y1) const;
   Spans ellipse_spans(const Ellipse& e, double y0, double y1) const;
   double polygon_pixel_coverage(const ImagePiece& p, int x, int y) const;
   static double ellipse_pixel_coverage(const Ellipse& e, int x, int y);
-  void span_fill(int y, int xa, int xb, const std::uint8_t* states);
-  void span_pixel_exact(int x, int y, const std::uint8_t* states);
+  void span_fill(int y, int xa, int xb, int top, std::size_t first_above, bool pad_in);
+  void span_pixel_exact(int x, int y, int top, std::size_t first_above, std::uint8_t pad_state);
 
   struct Footprint;
   struct Corner {
@@ -142,10 +150,8 @@ class Rasterizer {
   bool used_spans_ = false;
   // Span path, per frame (reused: no allocation after warm-up).
   std::vector<ImagePiece> pieces_;
-  std::vector<int> active_;                 ///< pieces meeting the current row, in layer order
-  std::vector<Spans> outer_spans_, inner_spans_;  ///< per active piece
-  std::vector<std::uint8_t> piece_state_;   ///< per active piece, on the current run
-  std::vector<int> breaks_;
+  std::vector<Active> active_;              ///< pieces meeting the current row, in layer order
+  std::vector<std::int64_t> breaks_;        ///< (column << 20) | active index: where a piece's state may change
   std::vector<std::uint8_t> run_row_;       ///< one row of a uniform colour, BGR
 };
 
