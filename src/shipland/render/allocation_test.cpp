@@ -65,18 +65,17 @@ TEST(Allocation, PerPixelEffectsAllocateNothingAfterTheFirst) {
   EXPECT_EQ(shipland::testing::heap_allocations(), before);
 }
 
-TEST(Allocation, CompleteFramesAllocateNothingAfterWarmUpExceptOpenCvFillPoly) {
+TEST(Allocation, CompleteFramesAllocateNothingAfterWarmUp) {
   // The full-frame path: scene rebuilt from a new seed each frame (deck, grey regions, lines,
-  // decoys, dirt, scratches, shadows), span rasteriser, ground truth, all image effects with the
-  // JPEG model. The hangar and the occluder are drawn with OpenCV's fillPoly, which allocates its
-  // edge list inside OpenCV on every call, so they are off here (and checked apart below).
+  // decoys, dirt, scratches, shadows), the hangar drawn over it (exact-area polygon filler), span
+  // rasteriser, ground truth, all image effects with the JPEG model.
   FrameRenderer fr(CameraModel::paper_default());
   FrameSpec spec;
   spec.scene.decoys = 3;
   spec.scene.dirt_blobs = 2;
   spec.scene.scratches = 2;
   spec.scene.shadows = 2;
-  spec.scene.hangar = false;
+  spec.scene.hangar = true;
   spec.effects.illumination = 1.4;
   spec.effects.gradient = 0.3;
   spec.effects.glare_dn = 80;
@@ -99,21 +98,23 @@ TEST(Allocation, CompleteFramesAllocateNothingAfterWarmUpExceptOpenCvFillPoly) {
     fr.render(spec, img, res);
   }
   const auto* data = img.data;
+  int hangar_frames = 0;
   const long before = shipland::testing::heap_allocations();
   for (int i = 0; i < 30; ++i) {
     spec.T_C_D = pose();
     spec.seed = 2000 + static_cast<std::uint64_t>(i);
     fr.render(spec, img, res);
+    hangar_frames += cv::countNonZero(fr.occluder_mask()) > 0;
   }
   EXPECT_EQ(shipland::testing::heap_allocations(), before);
   EXPECT_EQ(img.data, data);
-  // With the hangar and an occluder: what is left is OpenCV's fillPoly (a few per frame).
-  spec.scene.hangar = true;
+  EXPECT_GT(hangar_frames, 0) << "the hangar was never in view: the test would not cover its drawing";
+  // With an occluder (Effects::occlude, still OpenCV's fillPoly): what it allocates per frame.
   spec.effects.occlusion_fraction = 0.2;
   for (int i = 0; i < 10; ++i) fr.render(spec, img, res);
   const long b2 = shipland::testing::heap_allocations();
   fr.render(spec, img, res);
-  std::printf("complete frame with hangar and occluder: %ld heap allocations (inside cv::fillPoly)\n",
+  std::printf("complete frame with an occluder: %ld heap allocations (inside cv::fillPoly, effects.cpp)\n",
               shipland::testing::heap_allocations() - b2);
 }
 

@@ -6,6 +6,8 @@
 // The stored PNGs are data/render/reference/*.png. To write them again (only from a renderer known to
 // be right): SHIPLAND_WRITE_RENDER_REFERENCE=1 ./build/src/shipland/render/render_test
 //   --gtest_filter='Reference.*'
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
@@ -43,6 +45,10 @@ void check_against_reference(const std::string& name, const cv::Mat& img) {
   // Differences of 1 DN may only come from rounding at exact half-levels of edge pixels: few.
   const double changed = cv::countNonZero(diff.reshape(1)) / static_cast<double>(diff.total() * 3);
   EXPECT_LT(changed, 0.002) << name << ": share of channels that changed";
+  cv::Mat d64;
+  diff.reshape(1).convertTo(d64, CV_64F);
+  std::printf("%s vs stored: max %.0f DN, RMS %.4f DN, %.3f %% of channels changed\n", name.c_str(), max_diff,
+              std::sqrt(d64.dot(d64) / static_cast<double>(d64.total())), 100.0 * changed);
 }
 
 TEST(Reference, CleanHelipadsAtOneXAreUnchanged) {

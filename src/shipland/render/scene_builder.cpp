@@ -6,10 +6,10 @@
 #include <numbers>
 
 #include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
 
 #include "shipland/core/error.hpp"
 #include "shipland/render/coverage.hpp"
+#include "shipland/render/polygon_fill.hpp"
 
 namespace shipland::render {
 
@@ -415,7 +415,8 @@ void fill_polygon_C(const CameraModel& camera, const std::vector<Vec3>& poly, co
   constexpr double kNear = 0.01;
   // Clip at z = kNear (Sutherland-Hodgman on one plane).
   thread_local std::vector<Vec3> clipped;  // scratch, reused (no allocation after the first frames)
-  thread_local std::vector<cv::Point> pts;
+  thread_local std::vector<Vec2> pts;
+  thread_local PolygonFiller filler;       // its buffer grows once to the image's size
   clipped.clear();
   pts.clear();
   for (std::size_t i = 0; i < poly.size(); ++i) {
@@ -426,7 +427,7 @@ void fill_polygon_C(const CameraModel& camera, const std::vector<Vec3>& poly, co
     if (ina != inb) clipped.push_back(a + (kNear - a.z()) / (b.z() - a.z()) * (b - a));
   }
   if (clipped.size() < 3) return;
-  constexpr int kShift = 4, kSub = 8;
+  constexpr int kSub = 8;  // points per edge, so that distortion bends the edges
   const double lim = 1e5;
   for (std::size_t i = 0; i < clipped.size(); ++i) {
     const Vec3& a = clipped[i];
@@ -434,15 +435,12 @@ void fill_polygon_C(const CameraModel& camera, const std::vector<Vec3>& poly, co
     for (int k = 0; k < kSub; ++k) {
       Vec2 uv;
       if (!camera.project(a + (b - a) * (static_cast<double>(k) / kSub), uv)) continue;
-      pts.emplace_back(static_cast<int>(std::lround(std::clamp(uv.x(), -lim, lim) * (1 << kShift))),
-                       static_cast<int>(std::lround(std::clamp(uv.y(), -lim, lim) * (1 << kShift))));
+      pts.emplace_back(std::clamp(uv.x(), -lim, lim), std::clamp(uv.y(), -lim, lim));
     }
   }
   if (pts.size() < 3) return;
-  const cv::Point* ptr = pts.data();
-  const int n = static_cast<int>(pts.size());
-  if (image) cv::fillPoly(*image, &ptr, &n, 1, cv::Scalar(colour.b, colour.g, colour.r), cv::LINE_AA, kShift);
-  if (mask) cv::fillPoly(*mask, &ptr, &n, 1, cv::Scalar(255), cv::LINE_8, kShift);
+  // Exact area coverage (polygon_fill.hpp); the mask where at least half of a pixel is covered.
+  filler.fill(pts.data(), static_cast<int>(pts.size()), colour, image, mask, 255);
 }
 
 void draw_boxes(const CameraModel& camera, const Pose& T_C_D, const std::vector<Box3>& boxes, cv::Mat& image,

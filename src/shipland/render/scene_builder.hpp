@@ -99,7 +99,8 @@ void draw_boxes(const CameraModel& camera, const Pose& T_C_D, const std::vector<
                 cv::Mat* occluder_mask);
 
 /// Projects a closed 3-D polygon in C (clipped at z = 0.01 m, edges subdivided so that distortion
-/// bends them) and fills it anti-aliased with `colour` in image and 255 in mask (each may be null).
+/// bends them) and fills it anti-aliased with `colour` in image (exact area coverage per pixel,
+/// polygon_fill.hpp) and 255 in mask where at least half of a pixel is covered (each may be null).
 void fill_polygon_C(const CameraModel& camera, const std::vector<Vec3>& polygon_C, const Rgb& colour,
                     cv::Mat* image_bgr, cv::Mat* mask);
 
