@@ -114,6 +114,8 @@ double unit_disk_parallelogram_area(const Vec2& w0, const Vec2& ex, const Vec2& 
   const std::array<Vec2, 4> w{w0, w0 + ex, w0 + ex + ey, w0 + ey};
   const std::array<Vec2, 4> d{ex, ey, -ex, -ey};
   const std::array<double, 4> inv_len2{inv_ex2, inv_ey2, inv_ex2, inv_ey2};
+  const double ex2 = ex.squaredNorm(), ey2 = ey.squaredNorm();
+  const std::array<double, 4> len2{ex2, ey2, ex2, ey2};
   std::array<double, 4> c;  // |w|^2 - 1: < 0 inside
   int n_in = 0;
   for (int k = 0; k < 4; ++k) {
@@ -134,7 +136,7 @@ double unit_disk_parallelogram_area(const Vec2& w0, const Vec2& ex, const Vec2& 
     }
     // |w_k + t d|^2 = 1: t^2 |d|^2 + 2 t (w_k . d) + c_k = 0.
     const double B = w[k].dot(d[k]);
-    const double disc = B * B - c[k] / inv_len2[k];
+    const double disc = B * B - c[k] * len2[k];
     if (in0) {  // leaves the disk on this edge
       const double t = std::min((-B + std::sqrt(std::max(disc, 0.0))) * inv_len2[k], 1.0);
       v[n] = w[k] + t * d[k];
