@@ -16,11 +16,13 @@
 // then a homography, so the scene's convex polygons are convex polygons in the image (clipped first
 // to the part of the deck in front of the camera) and its circles are ellipses (conics). Each row
 // is cut into runs at the columns where a piece starts or stops touching, or wholly covering, the
-// row's pixels (from the polygons' edge lines and the ellipses' row chords); a run where every
-// layer is wholly in or out is one colour, written at once (memset). In the other runs each pixel
-// gets the exact area of its square inside each polygon, in the image (closed form when one edge
-// crosses it, clipping of the square at corners), and for circles the deck-area coverage of the
-// reference path. The two paths agree within 1 DN (mean 0.0002 DN; test
+// row's pixels (from the polygons' edge lines and the ellipses' row chords); a run takes the colour
+// of the highest colour layer wholly covering it (shadows above applied), written at once (memset),
+// unless a piece above that layer (or the pad's own edge) is partly in. There each pixel gets the
+// exact area of its square inside each polygon, in the image (closed form when one edge crosses it,
+// clipping of the square at corners), and inside each ellipse, in the image too (an affine map
+// takes the ellipse to the unit disk and the square to a parallelogram:
+// unit_disk_parallelogram_area). The two paths agree within 1 DN (mean 0.00025 DN; test
 // Rasterizer.ImageSpaceSpansAgreeWithTheReferencePathWithin1Dn).
 //
 // Exactness. The footprint's corners are exact; its edges are straight on the deck without
