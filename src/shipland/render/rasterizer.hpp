@@ -16,11 +16,13 @@
 // then a homography, so the scene's convex polygons are convex polygons in the image (clipped first
 // to the part of the deck in front of the camera) and its circles are ellipses (conics). Each row
 // is cut into runs at the columns where a piece starts or stops touching, or wholly covering, the
-// row's pixels (from the polygons' edge lines and the ellipses' row chords); a run where every
-// layer is wholly in or out is one colour, written at once (memset). In the other runs each pixel
-// gets the exact area of its square inside each polygon, in the image (closed form when one edge
-// crosses it, clipping of the square at corners), and for circles the deck-area coverage of the
-// reference path. The two paths agree within 1 DN (mean 0.0002 DN; test
+// row's pixels (from the polygons' edge lines and the ellipses' row chords); a run takes the colour
+// of the highest colour layer wholly covering it (shadows above applied), written at once (memset),
+// unless a piece above that layer (or the pad's own edge) is partly in. There each pixel gets the
+// exact area of its square inside each polygon, in the image (closed form when one edge crosses it,
+// clipping of the square at corners), and inside each ellipse, in the image too (an affine map
+// takes the ellipse to the unit disk and the square to a parallelogram:
+// unit_disk_parallelogram_area). The two paths agree within 1 DN (mean 0.00025 DN; test
 // Rasterizer.ImageSpaceSpansAgreeWithTheReferencePathWithin1Dn).
 //
 // Exactness. The footprint's corners are exact; its edges are straight on the deck without
@@ -75,6 +77,12 @@ class Rasterizer {
     double A = 0, B = 0, C = 0, D = 0, E = 0, F = 0;
     double y_min = 0, y_max = 0;
     Vec2 leftmost = Vec2::Zero(), rightmost = Vec2::Zero();
+    /// The affine map w = L (p - centre), L = [[l11, l12], [0, l22]], takes the ellipse to the unit
+    /// disk |w| <= 1 and a pixel square to a parallelogram of sides (l11, 0), (l12, l22); image
+    /// areas are w areas / (l11 l22). half_diag: the parallelogram's circumradius about its centre.
+    Vec2 centre = Vec2::Zero();
+    double l11 = 0, l12 = 0, l22 = 0, half_diag = 0;
+    double inv_ex2 = 0, inv_ey2 = 0;  ///< 1 / |(l11, 0)|^2, 1 / |(l12, l22)|^2
   };
   struct ImagePiece {
     int layer = 0;
@@ -92,13 +100,22 @@ class Rasterizer {
   struct Spans {  ///< pixel index ranges in one row: touched [mix_lo, mix_hi), wholly inside [in_lo, in_hi)
     int mix_lo = 0, in_lo = 0, in_hi = 0, mix_hi = 0;
   };
+  struct Active {  ///< a piece meeting the current row (compact: the per-run loops read only this)
+    int piece = 0;                ///< index into pieces_
+    int layer = 0;
+    bool annulus = false;
+    bool multiply = false;        ///< its layer is a shadow
+    std::uint8_t state = 0;       ///< on the current run: 0 out, 1 in, 2 mixed
+    Spans outer, inner;           ///< inner: the annulus' hole
+  };
   bool setup_spans(const Pose& T_C_D);
   void render_spans();
   Spans polygon_spans(const ImagePiece& p, double y0, double y1) const;
   Spans ellipse_spans(const Ellipse& e, double y0, double y1) const;
   double polygon_pixel_coverage(const ImagePiece& p, int x, int y) const;
-  void span_fill(int y, int xa, int xb, const std::uint8_t* states);
-  void span_pixel_exact(int x, int y, const std::uint8_t* states);
+  static double ellipse_pixel_coverage(const Ellipse& e, int x, int y);
+  void span_fill(int y, int xa, int xb, int top, std::size_t first_above, bool pad_in);
+  void span_pixel_exact(int x, int y, int top, std::size_t first_above, std::uint8_t pad_state);
 
   struct Footprint;
   struct Corner {
@@ -135,10 +152,8 @@ class Rasterizer {
   bool used_spans_ = false;
   // Span path, per frame (reused: no allocation after warm-up).
   std::vector<ImagePiece> pieces_;
-  std::vector<int> active_;                 ///< pieces meeting the current row, in layer order
-  std::vector<Spans> outer_spans_, inner_spans_;  ///< per active piece
-  std::vector<std::uint8_t> piece_state_;   ///< per active piece, on the current run
-  std::vector<int> breaks_;
+  std::vector<Active> active_;              ///< pieces meeting the current row, in layer order
+  std::vector<std::int64_t> breaks_;        ///< (column << 20) | active index: where a piece's state may change
   std::vector<std::uint8_t> run_row_;       ///< one row of a uniform colour, BGR
 };
 
