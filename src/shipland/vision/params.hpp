@@ -160,6 +160,10 @@ struct DetectorParams {
   /// and the ring was found as a mark (a ring blob or the ring fallback's ellipse).
   bool verify_allow_covered = true;
   double verify_covered_min_fraction = 0.5;
+  /// Lead (this session): a flat sample counts as covered only if its intensity is not within the
+  /// contrast of the pad's ground level (the median of the supporting samples' partners): a flat
+  /// sample at that level shows bare pad where a mark should be, so it counts against the pose.
+  bool verify_covered_not_bare = true;
   /// vrobust2: Huber threshold of the pose fit (5c), in sigmas of each measurement (a line: its
   /// samples' RMS distance to the projected line); 0 = least squares. Lines bent by dirt, an
   /// occluder's or a shadow's edge taken for a mark's then pull the pose with a bounded force.

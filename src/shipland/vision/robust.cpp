@@ -143,6 +143,32 @@ struct LocalEvidence {
   int h_n = 0, h_ok = 0, h_covered = 0, r_n = 0, r_ok = 0, r_covered = 0;
 };
 
+// What a sample saw, kept for the bare-ground test after all samples are judged (fixed size: no
+// allocation; 18 bar + 3 crossbar + 32 ring samples, two partners each).
+struct EvidenceScratch {
+  std::array<double, 64> flat_value{};    // intensity of each flat (verdict 0) sample
+  std::array<bool, 64> flat_is_h{};       // which mark it belongs to
+  int n_flat = 0;
+  std::array<double, 128> ground{};       // partners of the supporting samples: the pad's ground
+  int n_ground = 0;
+};
+
+// A flat sample is "covered" (dirt, an occluder) only if it does not look like the bare pad: one
+// at the ground level of the supporting samples' partners shows the pad where a mark should be,
+// which is evidence against the pose (measured: a decoy ring around an F passed the covered rule
+// with the H's missing half counted as covered). The ground level is the median of those partners.
+void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min, double ratio) {
+  if (sc.n_flat == 0 || sc.n_ground == 0) return;
+  double* g = sc.ground.data();
+  std::nth_element(g, g + sc.n_ground / 2, g + sc.n_ground);
+  const double level = g[sc.n_ground / 2];
+  const double tol = std::max(c_min, ratio * level);
+  for (int i = 0; i < sc.n_flat; ++i) {
+    if (std::abs(sc.flat_value[i] - level) >= tol) continue;
+    (sc.flat_is_h[i] ? e.h_covered : e.r_covered) -= 1;
+  }
+}
+
 // One sample against its partners: +1 support (brighter than each by the contrast), 0 covered
 // (the sample and its partners alike: something flat such as dirt or an occluder lies over the
 // place), -1 contradiction (anything else: a partner as bright as the mark, a dark mark).
@@ -160,8 +186,20 @@ int judge(double m, const double* g, int n, double c_min, double ratio, Beats&& 
 }
 
 template <class Sample>
-LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double ratio, bool with_ring, Sample&& sample) {
+LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double ratio, bool with_ring, bool bare_contradicts,
+                             Sample&& sample) {
   LocalEvidence e;
+  EvidenceScratch sc;
+  // Records a judged sample for the bare-ground test; returns its verdict.
+  const auto note = [&](int verdict, double m, const double* gs, int np, bool is_h) {
+    if (verdict == 0 && sc.n_flat < static_cast<int>(sc.flat_value.size())) {
+      sc.flat_value[sc.n_flat] = m;
+      sc.flat_is_h[sc.n_flat++] = is_h;
+    }
+    if (verdict > 0)
+      for (int i = 0; i < np && sc.n_ground < static_cast<int>(sc.ground.size()); ++i) sc.ground[sc.n_ground++] = gs[i];
+    return verdict;
+  };
   const double S = g.size_m;
   const auto beats = [&](double mark, double ground) { return mark - ground >= std::max(c_min, ratio * ground); };
   const double st = g.h_stroke_frac * S;
@@ -187,7 +225,7 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
         if (gs[1] < 0) continue;
         np = 2;
       }
-      count_h(judge(m, gs, np, c_min, ratio, beats));
+      count_h(note(judge(m, gs, np, c_min, ratio, beats), m, gs, np, true));
     }
   }
   // The crossbar: 3 samples, partners fore and aft in the notch.
@@ -196,9 +234,12 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     const double m = sample(0.0, y);
     const double gs[2] = {sample(xc + 0.5 * st, y), sample(-xc - 0.5 * st, y)};
     if (m < 0 || gs[0] < 0 || gs[1] < 0) continue;
-    count_h(judge(m, gs, 2, c_min, ratio, beats));
+    count_h(note(judge(m, gs, 2, c_min, ratio, beats), m, gs, 2, true));
   }
-  if (!with_ring) return e;
+  if (!with_ring) {
+    if (bare_contradicts) reclassify_bare_samples(sc, e, c_min, ratio);
+    return e;
+  }
   // The ring: 32 samples on its centre circle, partners inside and outside it.
   const double r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * S;
   const double half_w = 0.5 * (g.ring_outer_frac - g.ring_inner_frac) * S;
@@ -209,11 +250,12 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     const double m = sample(r_mid * c, r_mid * s);
     const double gs[2] = {sample((r_mid - off) * c, (r_mid - off) * s), sample((r_mid + off) * c, (r_mid + off) * s)};
     if (m < 0 || gs[0] < 0 || gs[1] < 0) continue;
-    const int v = judge(m, gs, 2, c_min, ratio, beats);
+    const int v = note(judge(m, gs, 2, c_min, ratio, beats), m, gs, 2, false);
     ++e.r_n;
     e.r_ok += v > 0;
     e.r_covered += v == 0;
   }
+  if (bare_contradicts) reclassify_bare_samples(sc, e, c_min, ratio);
   return e;
 }
 
@@ -245,6 +287,7 @@ bool Detector::Impl::local_check_applies(const Pose& T) const {
 bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool ring_found) {
   const bool dark = params.polarity == Polarity::kDarkMarks;
   const LocalEvidence e = local_evidence(params.helipad, params.min_verify_contrast * 255.0, params.verify_local_ratio, true,
+                                         params.verify_covered_not_bare,
                                          [&](double x, double y) {
                                            Vec2 uv;
                                            if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
@@ -395,6 +438,7 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
     Rphi << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
     const Eigen::Matrix2d A = Rth * D * Rphi;
     const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
+                                            params.verify_covered_not_bare,
                                             [&](double x, double y) {
                                               const Vec2 q = c + A * Vec2(x, y);
                                               return sample_gray(gray_open, q.x(), q.y());

@@ -205,6 +205,42 @@ TEST(Robust, DecoysOfOtherHProportionsFailTheEdgeConsistencyTest) {
   EXPECT_EQ(found, 0);
 }
 
+// A ring around another letter (render's letter_in_ring decoy: detect_eval's negative 794 at seed 1,
+// an F): the ring fallback finds the ring and a yaw at which the F's strokes support half the H;
+// the H's missing half is flat bare pad. Counted as covered (dirt) it passed the local check; as
+// bare pad it counts against the pose. The stream below repeats detect_eval's draws exactly.
+TEST(Robust, BarePadWhereTheHShouldBeIsNotCountedAsCovered) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams old_rule;
+  old_rule.verify_covered_not_bare = false;
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Detector det_old(old_rule, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(1, 0);  // detect_eval --seed 1
+  const auto random_spec = [&](double dist_sizes) {
+    render::FrameSpec spec;
+    spec.T_C_D = render::look_at_pad(dist_sizes * spec.geometry.size_m, rng.uniform(0, 45) * kDeg, rng.uniform(0, 2 * std::numbers::pi),
+                                     rng.uniform(0, 2 * std::numbers::pi));
+    spec.seed = rng.next_u64();
+    return spec;
+  };
+  for (int n = 0; n < 12 * 100; ++n) random_spec(5.0);                   // detect_eval's distances, --per-case 100
+  for (int n = 0; n < 8 * 100; ++n) random_spec(rng.uniform(3.0, 8.0));  // its effects
+  cv::Mat img;
+  int found = 0, found_old = 0;
+  for (int n = 0; n < 800; ++n) {
+    auto spec = random_spec(rng.uniform(2.0, 10.0));
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+    if (n < 790) continue;
+    renderer.render(spec, img);
+    found += det.detect(img).detected;
+    found_old += det_old.detect(img).detected;
+  }
+  EXPECT_EQ(found_old, 1);  // the decoy meant is in the stream (a change of the stream shows here)
+  EXPECT_EQ(found, 0);
+}
+
 TEST(Robust, BadRobustnessParametersAreInputErrorsNamingTheField) {
   DetectorParams p;
   p.bar_mark_ratio = -0.1;
