@@ -11,6 +11,8 @@
 #include <new>
 #include <numbers>
 
+#include <opencv2/core.hpp>
+
 #include "shipland/core/random.hpp"
 #include "shipland/render/effects.hpp"
 #include "shipland/render/frame.hpp"
@@ -19,6 +21,17 @@
 
 namespace shipland::render {
 namespace {
+
+// The counter sees every operator new of the process. The JPEG model's colour conversion
+// (cv::cvtColor) runs on OpenCV's thread pool, whose workers allocate their own state when they
+// first get work; on a loaded machine that can fall after the warm-up (a clean-clone CI run once
+// counted 3 such allocations in the complete-frame test, not reproduced in 15 reruns). The renderer
+// is specified and benchmarked on one core, so the tests run OpenCV on one thread, as bench/ does.
+class OneThread : public ::testing::Environment {
+ public:
+  void SetUp() override { cv::setNumThreads(1); }
+};
+const auto* const kOneThread = ::testing::AddGlobalTestEnvironment(new OneThread);
 
 TEST(Allocation, CleanFramesAllocateNothingAfterTheFirst) {
   for (bool distorted : {false, true}) {
