@@ -26,6 +26,7 @@
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/testing/campaign_stream.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 using namespace shipland;
@@ -105,13 +106,7 @@ int main(int argc, char** argv) {
   Rng rng(seed, 0);
   cv::Mat img;
   nlohmann::json result;
-  const auto random_spec = [&](double dist_sizes) {
-    render::FrameSpec spec;
-    spec.T_C_D = render::look_at_pad(dist_sizes * spec.geometry.size_m, rng.uniform(0, 45) * kDeg, rng.uniform(0, 2 * std::numbers::pi),
-                                     rng.uniform(0, 2 * std::numbers::pi));
-    spec.seed = rng.next_u64();
-    return spec;
-  };
+  const auto random_spec = [&](double dist_sizes) { return vision::testing::random_view(rng, dist_sizes); };
   // 1. Rate against distance.
   {
     const std::vector<double> dists{2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30};

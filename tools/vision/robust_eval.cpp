@@ -30,6 +30,7 @@
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/reconstruction.hpp"
+#include "shipland/vision/testing/campaign_stream.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 using namespace shipland;
@@ -251,10 +252,7 @@ int main(int argc, char** argv) {
     std::vector<double> times;
     io::Progress progress("robust_eval: negatives", static_cast<std::size_t>(negatives));
     for (int n = 0; n < negatives; ++n) {
-      render::FrameSpec spec;
-      spec.T_C_D = render::look_at_pad(rng.uniform(2.0, 10.0) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
-                                       rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
-      spec.seed = rng.next_u64();
+      render::FrameSpec spec = vision::testing::random_view_in(rng, 2.0, 10.0);
       spec.scene.helipad = false;
       spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
       renderer.render(spec, img);

@@ -11,12 +11,15 @@
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/reconstruction.hpp"
+#include "shipland/vision/testing/campaign_stream.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 namespace shipland::vision {
 namespace {
 
 using shipland::vision::testing::corner_error_px;
+using shipland::vision::testing::random_view;
+using shipland::vision::testing::random_view_in;
 using shipland::vision::testing::side_px;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -90,10 +93,7 @@ TEST(Robust, NoFalsePositivesOnShadowedAndDirtyNegativesWithDecoys) {
   cv::Mat img;
   int fp = 0;
   for (int i = 0; i < 120; ++i) {
-    render::FrameSpec spec;
-    spec.T_C_D = render::look_at_pad(rng.uniform(2.0, 8.0) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
-                                     rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
-    spec.seed = rng.next_u64();
+    render::FrameSpec spec = random_view_in(rng, 2.0, 8.0);
     spec.scene.helipad = false;
     spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
     spec.scene.shadows = static_cast<int>(rng.below(3));
@@ -190,10 +190,7 @@ TEST(Robust, DecoysOfOtherHProportionsFailTheEdgeConsistencyTest) {
   cv::Mat img;
   int found = 0, found_loose = 0;
   for (int n = 0; n <= 220; ++n) {
-    render::FrameSpec spec;
-    spec.T_C_D = render::look_at_pad(rng.uniform(2.0, 10.0) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
-                                     rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
-    spec.seed = rng.next_u64();
+    render::FrameSpec spec = random_view_in(rng, 2.0, 10.0);
     spec.scene.helipad = false;
     spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
     if (n < 219) continue;
@@ -217,13 +214,7 @@ TEST(Robust, BarePadWhereTheHShouldBeIsNotCountedAsCovered) {
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_old(old_rule, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Rng rng(1, 0);  // detect_eval --seed 1
-  const auto random_spec = [&](double dist_sizes) {
-    render::FrameSpec spec;
-    spec.T_C_D = render::look_at_pad(dist_sizes * spec.geometry.size_m, rng.uniform(0, 45) * kDeg, rng.uniform(0, 2 * std::numbers::pi),
-                                     rng.uniform(0, 2 * std::numbers::pi));
-    spec.seed = rng.next_u64();
-    return spec;
-  };
+  const auto random_spec = [&](double dist_sizes) { return random_view(rng, dist_sizes); };
   for (int n = 0; n < 12 * 100; ++n) random_spec(5.0);                   // detect_eval's distances, --per-case 100
   for (int n = 0; n < 8 * 100; ++n) random_spec(rng.uniform(3.0, 8.0));  // its effects
   cv::Mat img;

@@ -1,0 +1,35 @@
+// The random views of the vision campaigns (tools/vision/detect_eval, robust_eval), shared with the
+// tests that replay a campaign's stream to reach one of its frames: the same draws, in the same
+// order, from the same Rng. Header-only, like truth_check.hpp.
+#pragma once
+
+#include <numbers>
+
+#include "shipland/core/random.hpp"
+#include "shipland/render/frame.hpp"
+
+namespace shipland::vision::testing {
+
+/// A view of the pad at `dist_sizes` helipad sizes, tilt 0-45 deg, any azimuth and roll about the
+/// optical axis, and the frame's seed (detect_eval's views).
+inline render::FrameSpec random_view(Rng& rng, double dist_sizes) {
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  render::FrameSpec spec;
+  spec.T_C_D = render::look_at_pad(dist_sizes * spec.geometry.size_m, rng.uniform(0, 45) * kDeg, rng.uniform(0, 2 * std::numbers::pi),
+                                   rng.uniform(0, 2 * std::numbers::pi));
+  spec.seed = rng.next_u64();
+  return spec;
+}
+
+/// The same with the distance drawn in [lo_sizes, hi_sizes] within the same expression as the
+/// angles (robust_eval's negatives): a stream of its own, not random_view(rng, uniform(lo, hi)).
+inline render::FrameSpec random_view_in(Rng& rng, double lo_sizes, double hi_sizes) {
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  render::FrameSpec spec;
+  spec.T_C_D = render::look_at_pad(rng.uniform(lo_sizes, hi_sizes) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
+                                   rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
+  spec.seed = rng.next_u64();
+  return spec;
+}
+
+}  // namespace shipland::vision::testing
