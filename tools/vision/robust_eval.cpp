@@ -56,7 +56,7 @@ double median(std::vector<double> v) {
 }
 
 struct CaseTally {
-  int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0;
+  int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0, by_partial = 0;
   double sum_pos_rel2 = 0, sum_rot2 = 0;  // over the correct detections: (error / distance)^2, rad^2
   std::array<long, vision::kLevelCount> rejections{};
   std::map<std::string, int> reasons;
@@ -73,6 +73,7 @@ struct CaseTally {
             {"angle_rms_deg", std::sqrt(sum_rot2 / std::max(1, correct)) / kDeg},
             {"found_by_bar_marks", by_fallback},
             {"found_by_ring_fallback", by_ring},
+            {"found_by_partial_pose", by_partial},
             {"rejections", rej},
             {"missed_reasons", why},
             {"median_cpu_ms_paper_path", median(t_paper)},
@@ -95,7 +96,7 @@ std::vector<std::string> split(const std::string& s) {
 int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
-  bool baseline = false, verbose = false;
+  bool baseline = false, verbose = false, no_partial = false;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
@@ -108,8 +109,12 @@ int main(int argc, char** argv) {
       verbose = true;
       continue;
     }
+    if (a == "--no-partial") {  // vquad: without the partial-helipad pose and the dark-covered rule (the detector before vquad)
+      no_partial = true;
+      continue;
+    }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -145,6 +150,10 @@ int main(int argc, char** argv) {
   if (baseline) {
     params.bar_marks_fallback = false;
     params.local_model_check = false;
+  }
+  if (no_partial) {
+    params.partial_pose = false;
+    params.verify_dark_is_covered = false;
   }
   if (max_rms > 0) params.max_reprojection_rms_px = max_rms;
   if (verify_rms > 0) params.verify_max_rms_px = verify_rms;
@@ -200,6 +209,7 @@ int main(int argc, char** argv) {
       }
       if (ok && d.bar_marks) ++t.by_fallback;
       if (ok && d.ring_fallback) ++t.by_ring;
+      if (ok && d.partial_pose) ++t.by_partial;
       if (d.detected) (d.bar_marks ? t.t_fallback : t.t_paper).push_back(cpu);
       else t.t_missed.push_back(cpu);
       t.fallback_part.push_back(d.times.fallback_ms);
@@ -207,9 +217,9 @@ int main(int argc, char** argv) {
       if (verbose) {
         std::string rej;
         for (int l = 0; l < vision::kLevelCount; ++l) rej += fmt::format(" {}", d.rejections[static_cast<std::size_t>(l)]);
-        std::fprintf(stderr, "%s %03d: %s%s (dec %d, bar %d, ring %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d) rejections%s\n",
+        std::fprintf(stderr, "%s %03d: %s%s (dec %d, bar %d, ring %d, partial %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d) rejections%s\n",
                      name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, d.decimation, d.bar_marks,
-                     d.ring_fallback, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
+                     d.ring_fallback, d.partial_pose, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
                      d.h_lines_measured, d.h_lines_inconsistent, rej.c_str());
       }
       if (d.detected && !ok) {
@@ -261,8 +271,8 @@ int main(int argc, char** argv) {
       times.push_back(cpu_ms() - c0);
       fp += d.detected;
       if (d.detected && verbose)
-        std::fprintf(stderr, "negative %05d: FALSE POSITIVE (dec %d, bar %d, ring %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d)\n", n,
-                     d.decimation, d.bar_marks, d.ring_fallback, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined,
+        std::fprintf(stderr, "negative %05d: FALSE POSITIVE (dec %d, bar %d, ring %d, partial %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d)\n", n,
+                     d.decimation, d.bar_marks, d.ring_fallback, d.partial_pose, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined,
                      d.pose_outliers_dropped, d.h_lines_measured, d.h_lines_inconsistent);
       if (d.detected && !dump.empty()) {
         io::ensure_directory(dump);

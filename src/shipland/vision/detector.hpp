@@ -84,6 +84,9 @@ struct Detection {
   // vrobust2: the H-edge consistency of the accepted pose (robust.cpp edge_consistency_ok).
   int h_lines_measured = 0;            ///< H outline edges measured as lines (of 12)
   int h_lines_inconsistent = 0;        ///< ... whose samples lie off the pose's projected edge (> consistency limit)
+  // vquad: the pose came from the partly measured helipad (partial_pose.cpp: H edges, square sides,
+  // ring points, fewer than 6 refined H corners allowed).
+  bool partial_pose = false;
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };

@@ -272,6 +272,11 @@ struct Detector::Impl {
   bool edge_consistency_ok(const Pose& T, double corner_rms_px);
   int last_h_lines = 0, last_h_lines_bad = 0;
   bool local_check_applies(const Pose& T) const;
+  // --- vquad (partial_pose.cpp): a pose from the partly measured helipad ---
+  int partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, bool ring_found, Detection& det);
+  Mat3 homography_of_pose(const Pose& T) const;
+  bool partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_pairs, int& n_ok, int& n_covered) const;
+  bool partial_check = false;  // the model check runs on a partial pose (its stricter local evidence)
 };
 
 }  // namespace shipland::vision

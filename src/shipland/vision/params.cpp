@@ -86,6 +86,15 @@ void DetectorParams::check() const {
           edge_outlier_px, "in (0, 10] pixels");
   require(std::isfinite(pixel_sigma_floor_px) && pixel_sigma_floor_px > 0 && pixel_sigma_floor_px < 10,
           "pixel_sigma_floor_px", pixel_sigma_floor_px, "in (0, 10) pixels");
+  // vquad block.
+  require(partial_min_h_lines >= 2 && partial_min_h_lines <= 12, "partial_min_h_lines", partial_min_h_lines, "2..12");
+  require(partial_min_ring_points >= 0 && partial_min_ring_points <= 1024, "partial_min_ring_points", partial_min_ring_points,
+          "0..1024");
+  require(partial_ring_points_per_side >= 0 && partial_ring_points_per_side <= 256, "partial_ring_points_per_side",
+          partial_ring_points_per_side, "0..256");
+  require(std::isfinite(partial_edge_offset_frac) && partial_edge_offset_frac > 0 && partial_edge_offset_frac <= 1,
+          "partial_edge_offset_frac", partial_edge_offset_frac, "in (0, 1] (fraction of the H's stroke)");
+  fraction(partial_edge_min_fraction, "partial_edge_min_fraction");
   // Robustness block (vrobust).
   require(std::isfinite(bar_mark_ratio) && bar_mark_ratio >= 0 && bar_mark_ratio <= 4, "bar_mark_ratio",
           bar_mark_ratio, "0..4");

@@ -174,6 +174,32 @@ struct DetectorParams {
   double verify_line_max_px = 1.0;
   double verify_max_bad_line_fraction = 0.1;
 
+  // --- vquad: poses from a partly measured helipad (partial_pose.cpp) ---
+  /// When the robust pass's start (the ring fallback's ellipse and yaw) gives fewer than 6 refined
+  /// H corners, fit the pose to whatever is measured: the H's edges, the square's sides and the
+  /// ring's edge points (then 5d as usual, and every measured H edge checked against the pose).
+  bool partial_pose = true;
+  /// At least this many H edges measured as lines (the yaw: the ring is round, the square has a
+  /// 90-degree symmetry).
+  int partial_min_h_lines = 3;
+  /// Ring edge points + partial_ring_points_per_side x square sides measured must reach
+  /// partial_min_ring_points (the scale, the tilt and the centre).
+  int partial_min_ring_points = 24;
+  int partial_ring_points_per_side = 8;
+  /// Local check 5d, partly covered marks: a mark sample darker than the pad's ground level (the
+  /// median of the supporting samples' partners) by the contrast counts as covered (dirt or an
+  /// occluder over it), not against the pose; bare pad where a mark should be still counts against.
+  bool verify_dark_is_covered = true;
+  /// The partial pose's 5d: a flat sample within min_verify_contrast of the marks' level (paint
+  /// where the pose puts ground beside a mark: an H of other proportions) counts against it.
+  bool partial_marklike_contradicts = true;
+  /// The partial pose's edge test (partial_edges_ok): pairs of samples this fraction of the stroke
+  /// inside and outside each H edge; the supporting pairs must be partial_edge_min_fraction of
+  /// those not covered (and verify_covered_min_fraction of all).
+  bool partial_edge_test = true;
+  double partial_edge_offset_frac = 0.25;
+  double partial_edge_min_fraction = 0.8;
+
   // --- Tracking mode ---
   bool tracking = false;                ///< search around the previous detection first
   double track_margin_frac = 0.3;       ///< ROI = previous square's box grown by this x its size

@@ -8,6 +8,16 @@
 #include <cmath>
 
 #include "shipland/vision/detector_impl.hpp"
+#include "shipland/vision/reconstruction.hpp"
+
+#include <cstdio>
+
+// Development trace of the robust pass's decisions (off unless SHIPLAND_VQ_DEBUG is defined).
+#ifdef SHIPLAND_VQ_DEBUG
+#define VQ_LOG(...) std::fprintf(stderr, __VA_ARGS__)
+#else
+#define VQ_LOG(...) static_cast<void>(0)
+#endif
 
 namespace shipland::vision {
 
@@ -151,22 +161,46 @@ struct EvidenceScratch {
   int n_flat = 0;
   std::array<double, 128> ground{};       // partners of the supporting samples: the pad's ground
   int n_ground = 0;
+  std::array<double, 64> contra_value{};  // vquad: intensity of each contradicting (verdict -1) sample
+  std::array<bool, 64> contra_is_h{};
+  int n_contra = 0;
+  std::array<double, 64> mark_value{};    // vquad: intensity of each supporting sample: the marks' level
+  int n_mark = 0;
 };
 
 // A flat sample is "covered" (dirt, an occluder) only if it does not look like the bare pad: one
 // at the ground level of the supporting samples' partners shows the pad where a mark should be,
 // which is evidence against the pose (measured: a decoy ring around an F passed the covered rule
 // with the H's missing half counted as covered). The ground level is the median of those partners.
-void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min, double ratio) {
-  if (sc.n_flat == 0 || sc.n_ground == 0) return;
+//
+// vquad (dark_covered): a contradicting sample darker than that ground level by the contrast is
+// covered too: something darker than the pad (dirt, an occluder) lies over the mark there; bare
+// pad (a decoy's missing stroke) is at the ground level and still contradicts.
+//
+// vquad (marklike_contradicts, the partial pose's check): a flat sample within c_min of the marks'
+// level (the median of the supporting samples) shows mark paint where the pose puts ground beside
+// a mark (an H of other proportions: a fat stroke), and counts against the pose too.
+void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min, double ratio, bool bare_contradicts,
+                             bool dark_covered, bool marklike_contradicts) {
+  if (sc.n_ground == 0) return;
   double* g = sc.ground.data();
   std::nth_element(g, g + sc.n_ground / 2, g + sc.n_ground);
   const double level = g[sc.n_ground / 2];
   const double tol = std::max(c_min, ratio * level);
-  for (int i = 0; i < sc.n_flat; ++i) {
-    if (std::abs(sc.flat_value[i] - level) >= tol) continue;
-    (sc.flat_is_h[i] ? e.h_covered : e.r_covered) -= 1;
+  double mark_level = -1e9;
+  if (marklike_contradicts && sc.n_mark > 0) {
+    double* mv = sc.mark_value.data();
+    std::nth_element(mv, mv + sc.n_mark / 2, mv + sc.n_mark);
+    mark_level = mv[sc.n_mark / 2];
   }
+  for (int i = 0; i < sc.n_flat; ++i) {
+    const bool bare = bare_contradicts && std::abs(sc.flat_value[i] - level) < tol;
+    const bool marklike = marklike_contradicts && std::abs(sc.flat_value[i] - mark_level) < c_min;
+    if (bare || marklike) (sc.flat_is_h[i] ? e.h_covered : e.r_covered) -= 1;
+  }
+  if (dark_covered)
+    for (int i = 0; i < sc.n_contra; ++i)
+      if (sc.contra_value[i] <= level - tol) (sc.contra_is_h[i] ? e.h_covered : e.r_covered) += 1;
 }
 
 // One sample against its partners: +1 support (brighter than each by the contrast), 0 covered
@@ -187,7 +221,7 @@ int judge(double m, const double* g, int n, double c_min, double ratio, Beats&& 
 
 template <class Sample>
 LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double ratio, bool with_ring, bool bare_contradicts,
-                             Sample&& sample) {
+                             bool dark_covered, bool marklike_contradicts, Sample&& sample) {
   LocalEvidence e;
   EvidenceScratch sc;
   // Records a judged sample for the bare-ground test; returns its verdict.
@@ -196,6 +230,11 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
       sc.flat_value[sc.n_flat] = m;
       sc.flat_is_h[sc.n_flat++] = is_h;
     }
+    if (verdict < 0 && sc.n_contra < static_cast<int>(sc.contra_value.size())) {
+      sc.contra_value[sc.n_contra] = m;
+      sc.contra_is_h[sc.n_contra++] = is_h;
+    }
+    if (verdict > 0 && sc.n_mark < static_cast<int>(sc.mark_value.size())) sc.mark_value[sc.n_mark++] = m;
     if (verdict > 0)
       for (int i = 0; i < np && sc.n_ground < static_cast<int>(sc.ground.size()); ++i) sc.ground[sc.n_ground++] = gs[i];
     return verdict;
@@ -237,7 +276,7 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     count_h(note(judge(m, gs, 2, c_min, ratio, beats), m, gs, 2, true));
   }
   if (!with_ring) {
-    if (bare_contradicts) reclassify_bare_samples(sc, e, c_min, ratio);
+    reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts);
     return e;
   }
   // The ring: 32 samples on its centre circle, partners inside and outside it.
@@ -255,7 +294,7 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     e.r_ok += v > 0;
     e.r_covered += v == 0;
   }
-  if (bare_contradicts) reclassify_bare_samples(sc, e, c_min, ratio);
+  reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts);
   return e;
 }
 
@@ -287,12 +326,14 @@ bool Detector::Impl::local_check_applies(const Pose& T) const {
 bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool ring_found) {
   const bool dark = params.polarity == Polarity::kDarkMarks;
   const LocalEvidence e = local_evidence(params.helipad, params.min_verify_contrast * 255.0, params.verify_local_ratio, true,
-                                         params.verify_covered_not_bare,
+                                         params.verify_covered_not_bare, params.verify_dark_is_covered,
+                                         partial_check && params.partial_marklike_contradicts,
                                          [&](double x, double y) {
                                            Vec2 uv;
                                            if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
                                            return sample_intensity(bgr, uv, dark);
                                          });
+  VQ_LOG("  LC: h %d/%d cov %d  r %d/%d cov %d\n", e.h_ok, e.h_n, e.h_covered, e.r_ok, e.r_n, e.r_covered);
   if (e.h_n < 10 || e.r_n < (ring_found ? 8 : 12)) return false;
   const double need_ring = ring_found ? params.verify_local_ring_fraction : params.verify_local_ring_fraction_h_only;
   if (e.h_ok >= params.verify_local_h_fraction * e.h_n && e.r_ok >= need_ring * e.r_n) return true;
@@ -331,6 +372,7 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
     ++last_h_lines;
     last_h_lines_bad += rms > params.verify_line_max_px;
   }
+  VQ_LOG("  EC: rms %.2f lines %d bad %d\n", corner_rms_px, last_h_lines, last_h_lines_bad);
   if (corner_rms_px <= params.verify_max_rms_px) return true;
   // Only where the H's stroke is >= verify_local_min_stroke_px: a smaller decoy's thinner stroke
   // moves its edges by less than the limit (measured: a thin-stroked H at 50 px of square).
@@ -410,19 +452,19 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
         best_e = e;
       }
     }
-  if (best_area <= 0) return false;
+  if (best_area <= 0) { VQ_LOG("  RF: no ellipse (n=%d)\n", n); return false; }
   // Refit on every blob that lies on it, and check the area against the annulus' image.
   members.clear();
   support(best_e, &members);
   cv::RotatedRect e;
-  if (!fit(members, e)) return false;
+  if (!fit(members, e)) { VQ_LOG("  RF: refit failed\n"); return false; }
   members.clear();
   const double on_ring = support(e, &members);
   const double r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac);
   const double ea = 0.5 * static_cast<double>(e.size.width), eb = 0.5 * static_cast<double>(e.size.height);
   const double annulus = std::numbers::pi * ea * eb *
                          (g.ring_outer_frac * g.ring_outer_frac - g.ring_inner_frac * g.ring_inner_frac) / (r_mid * r_mid);
-  if (on_ring < 0.35 * annulus || on_ring > 1.3 * annulus) return false;
+  if (on_ring < 0.35 * annulus || on_ring > 1.3 * annulus) { VQ_LOG("  RF: area %.2f of annulus, axes %.1f %.1f\n", on_ring / annulus, ea, eb); return false; }
   // The yaw: deck (metres) -> working px, x = c + R(theta) diag(a, b) R(phi) p / r_mid_m.
   const double th = static_cast<double>(e.angle) * std::numbers::pi / 180.0;
   const double r_mid_m = r_mid * g.size_m;
@@ -438,7 +480,7 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
     Rphi << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
     const Eigen::Matrix2d A = Rth * D * Rphi;
     const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
-                                            params.verify_covered_not_bare,
+                                            params.verify_covered_not_bare, params.verify_dark_is_covered, false,
                                             [&](double x, double y) {
                                               const Vec2 q = c + A * Vec2(x, y);
                                               return sample_gray(gray_open, q.x(), q.y());
@@ -452,7 +494,7 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
   }
   // Half the H's samples that are not covered (by dirt, an occluder) must support that yaw, and
   // at least a third of all; the model check after step 5 is stricter.
-  if (best_ok < 0 || best_ok < 0.5 * best_seen || best_ok < 0.34 * best_n) return false;
+  if (best_ok < 0 || best_ok < 0.5 * best_seen || best_ok < 0.34 * best_n) { VQ_LOG("  RF: yaw ok %d seen %d n %d\n", best_ok, best_seen, best_n); return false; }
   // The four outer H corners it predicts start step 5.
   HCandidate hc;
   hc.blob = members.empty() ? ring_order[0] : members[0];
@@ -467,8 +509,26 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
   }
   hc.diag_px = 0.5 * (cv::norm(hc.maxima[0] - hc.maxima[2]) + cv::norm(hc.maxima[1] - hc.maxima[3]));
   reach(kLevelPose);
-  const int status = reconstruct(bgr, hc, true, det);
+  int status = reconstruct(bgr, hc, true, det);
+  if (status == kLevelPose) {
+    // vquad: fewer than 6 H corners (or a bad corner fit): the pose from whatever is measured
+    // (partial_pose.cpp), started from the same map, the ellipse and the yaw (deck metres ->
+    // undistorted full-resolution px through the H's outer corners and the square's corners).
+    std::array<Vec2, 8> xy, uv;
+    const auto sq = g.square_corners_D();
+    for (int k = 0; k < 4; ++k) {
+      xy[static_cast<std::size_t>(k)] = deck[static_cast<std::size_t>(HelipadGeometry::kHOuterCornerIndices[static_cast<std::size_t>(k)])].head<2>();
+      xy[static_cast<std::size_t>(4 + k)] = sq[static_cast<std::size_t>(k)].head<2>();
+    }
+    for (int k = 0; k < 8; ++k) {
+      const Vec2 q = c + best_A * xy[static_cast<std::size_t>(k)];
+      uv[static_cast<std::size_t>(k)] = undistorted_px(full_from_working(cv::Point2f(static_cast<float>(q.x()), static_cast<float>(q.y()))));
+    }
+    Mat3 Hu;
+    if (homography_dlt(xy.data(), uv.data(), 8, Hu)) status = partial_pose(bgr, Hu, hc.diag_px * decimation, true, det);
+  }
   if (status != kLevelCount) {
+    VQ_LOG("  RF: pose status %d\n", status);
     reach(status);
     ++det.rejections[static_cast<std::size_t>(status)];
     return false;

@@ -1,0 +1,262 @@
+// vquad (issue 5, robustness): a pose from whatever part of the helipad is measured, for the
+// robust pass when the H is too damaged (dirt, an occluder) for the 6 refined corners step 5
+// needs. The helipad is redundant: the heliport square's four long sides against the deck, the
+// ring's two circles and the H's twelve edges each constrain the pose; an occluder or dirt hides
+// some of them, rarely all. Starting from a first homography (the ring fallback's ellipse and yaw),
+// the edges are measured where it predicts them, the pose is fitted by the LM of 5c on all of them
+// (H lines, square sides, ring edge points), and the measurement is repeated from the fitted pose.
+// The pose then goes through the same 5d model check as every robust pose (local form: the H's and
+// the ring's samples against their ground partners), and its measured H edges must all agree with it.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "shipland/vision/detector_impl.hpp"
+#include "shipland/vision/reconstruction.hpp"
+
+#include <cstdio>
+
+// Development trace of the robust pass's decisions (off unless SHIPLAND_VQ_DEBUG is defined).
+#ifdef SHIPLAND_VQ_DEBUG
+#define VQ_LOG(...) std::fprintf(stderr, __VA_ARGS__)
+#else
+#define VQ_LOG(...) static_cast<void>(0)
+#endif
+
+namespace shipland::vision {
+
+using namespace detail;
+
+namespace {
+
+// The noise of one edge sample of a family of edges: their pooled scatter about their lines
+// (floor_px at least); the valid edges go into obs.lines with that sigma. Returns the sigma (px)
+// and the number of edges added. (The same pooling as 5c's in detector_pose.cpp.)
+template <std::size_t N, typename Edge>
+double pool_edges(std::array<Edge, N>& edges, double floor_px, PoseObservations& obs, int& n_added) {
+  double ss = 0;
+  int dof = 0;
+  n_added = 0;
+  for (const Edge& ef : edges)
+    if (ef.ok) {
+      ss += ef.ss_px2;
+      dof += ef.dof;
+    }
+  const double sigma = std::max(floor_px, dof > 0 ? std::sqrt(ss / dof) : 0.0);
+  for (Edge& ef : edges)
+    if (ef.ok) {
+      ef.line.sigma_px = sigma;
+      obs.lines.push_back(ef.line);
+      ++n_added;
+    }
+  return sigma;
+}
+
+}  // namespace
+
+// The H's edges where the pose puts them: at 4 points along each of the 12 outline edges, the
+// intensity partial_edge_offset_frac x the stroke inside the mark against as far outside it. A pair
+// supports the pose if the inside beats the outside by max(c_min, ratio x outside); it is covered
+// (dirt, an occluder: no evidence) if the inside is darker than the pad's ground level (the median
+// outside of the supporting pairs) by the contrast, or the pair is flat at neither the ground's nor
+// the marks' level; anything else (bare pad or mark paint on both sides, a dark inside against a
+// bright outside) contradicts. An H of other proportions matches some of the H's edges but puts
+// paint or bare pad across others (measured: a fat-crossbar H and a thin-stroked H passed the
+// bar-centre samples of 5d's local form with 6 of 12 edges measured).
+bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_pairs, int& n_ok, int& n_covered) const {
+  const auto& g = params.helipad;
+  const auto deck = g.h_corners_D();
+  const bool dark = params.polarity == Polarity::kDarkMarks;
+  const double off = params.partial_edge_offset_frac * g.h_stroke_frac * g.size_m;
+  const double c_min = params.min_verify_contrast * 255.0, ratio = params.verify_local_ratio;
+  std::array<double, 48> in{}, out{};
+  std::array<int, 48> verdict{};
+  int n = 0;
+  // The outline runs counter-clockwise in the deck (positive shoelace area): the outward normal
+  // of edge a -> b is (dy, -dx) / |ab|.
+  for (int e = 0; e < 12; ++e) {
+    const Vec3& a = deck[static_cast<std::size_t>(e)];
+    const Vec3& b = deck[static_cast<std::size_t>((e + 1) % 12)];
+    const Vec3 d = b - a;
+    const double len = d.norm();
+    if (!(len > 0)) continue;
+    const Vec3 nout(d.y() / len, -d.x() / len, 0.0);
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 p = a + d * ((k + 0.5) / 4.0);
+      Vec2 ui, uo;
+      if (!camera.project(T * (p - off * nout), ui) || !camera.project(T * (p + off * nout), uo)) continue;
+      const double vi = sample_intensity(bgr, ui, dark), vo = sample_intensity(bgr, uo, dark);
+      if (vi < 0 || vo < 0) continue;
+      in[static_cast<std::size_t>(n)] = vi;
+      out[static_cast<std::size_t>(n)] = vo;
+      verdict[static_cast<std::size_t>(n)] = vi - vo >= std::max(c_min, ratio * vo) ? 1 : 0;
+      ++n;
+    }
+  }
+  n_pairs = n;
+  n_ok = 0;
+  n_covered = 0;
+  std::array<double, 48> gl{}, ml{};
+  for (int i = 0; i < n; ++i)
+    if (verdict[static_cast<std::size_t>(i)] > 0) {
+      gl[static_cast<std::size_t>(n_ok)] = out[static_cast<std::size_t>(i)];
+      ml[static_cast<std::size_t>(n_ok++)] = in[static_cast<std::size_t>(i)];
+    }
+  if (n_ok == 0) return false;
+  std::nth_element(gl.begin(), gl.begin() + n_ok / 2, gl.begin() + n_ok);
+  std::nth_element(ml.begin(), ml.begin() + n_ok / 2, ml.begin() + n_ok);
+  const double ground = gl[static_cast<std::size_t>(n_ok / 2)], mark = ml[static_cast<std::size_t>(n_ok / 2)];
+  const double tol = std::max(c_min, ratio * ground);
+  for (int i = 0; i < n; ++i) {
+    if (verdict[static_cast<std::size_t>(i)] > 0) continue;
+    const double vi = in[static_cast<std::size_t>(i)], vo = out[static_cast<std::size_t>(i)];
+    const bool dark_inside = vi <= ground - tol;
+    const bool flat = std::abs(vi - vo) < std::max(c_min, ratio * std::max(vi, vo));
+    const bool at_level = std::abs(vi - ground) < tol || std::abs(vi - mark) < c_min;
+    n_covered += dark_inside || (flat && !at_level);
+  }
+  const int seen = n - n_covered;
+  return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && n_ok >= params.verify_covered_min_fraction * n;
+}
+
+// The homography deck (metres) -> undistorted px of a pose: K [r1 r2 t].
+Mat3 Detector::Impl::homography_of_pose(const Pose& T) const {
+  Mat3 M;
+  M.col(0) = T.R.col(0);
+  M.col(1) = T.R.col(1);
+  M.col(2) = T.t;
+  return camera.K() * M;
+}
+
+// Returns kLevelCount on success (det filled as by reconstruct), else kLevelPose or
+// kLevelModelCheck. Hu: deck metres -> undistorted px, the first guess; diag_full: the H's
+// diagonal in full-resolution px (its scale).
+int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, bool ring_found, Detection& det) {
+  if (!params.partial_pose || params.pose_method != PoseMethod::kRefined) return kLevelPose;
+  const auto& g = params.helipad;
+  const auto deck = g.h_corners_D();
+  const auto sq_D = g.square_corners_D();
+  const double stroke_px = stroke_from_diag(diag_full);
+  const double side_px = diag_full / std::hypot(g.h_height_frac, g.h_width_frac);
+  const double ring_w_px = stroke_px * (g.ring_outer_frac - g.ring_inner_frac) / g.h_stroke_frac;
+  Pose T;
+  bool have_T = false;
+  PoseFit fit;
+  int n_corners = 0, n_h = 0, n_sq = 0, n_ring = 0;
+  std::array<Vec2, 12> cu;
+  std::array<bool, 12> valid{};
+  double sigma_h = 0;
+  // Three rounds: measure where the current guess predicts the edges, fit, predict again. The
+  // first two search as widely as 5a's coarse pass (the ring's affine map is a few px off under
+  // perspective), the last as narrowly as its dense pass.
+  for (int round = 0; round < 3; ++round) {
+    const bool last = round == 2;
+    const double half = last ? std::clamp(0.1 * stroke_px, 1.0, 2.0) : std::max(1.5, params.edge_search_frac * stroke_px);
+    n_corners = refine_h_corners(bgr, Hu, stroke_px, half, last ? params.max_edge_samples : params.edge_samples, cu, valid);
+    obs.clear();
+    sigma_h = pool_edges(h_edges, params.pixel_sigma_floor_px, obs, n_h);
+    n_sq = 0;
+    if (params.use_square_edges) {
+      measure_square_edges(bgr, Hu, side_px);
+      pool_edges(square_edges, params.pixel_sigma_floor_px, obs, n_sq);
+    }
+    n_ring = collect_ring_edges(bgr, Hu, ring_w_px);
+    // Enough to fix the pose: H edges for the yaw (the ring is round, the square 90-degree
+    // symmetric) and the ring's points or the square's sides for the rest.
+    if (n_h < params.partial_min_h_lines || n_ring + params.partial_ring_points_per_side * n_sq < params.partial_min_ring_points)
+      { VQ_LOG("  PP: round %d h %d sq %d ring %d corners %d\n", round, n_h, n_sq, n_ring, n_corners); return kLevelPose; }
+    VQ_LOG("  PP: round %d h %d sq %d ring %d corners %d\n", round, n_h, n_sq, n_ring, n_corners);
+    obs.edge_sigma_px = std::max(sigma_h, params.pixel_sigma_floor_px);
+    obs.sigmas_known = true;
+    obs.estimate_dilation = params.estimate_dilation;
+    obs.robust_k_sigma = params.pose_robust_k_sigma;
+    // Candidates: the first round's from IPPE on the guess's image of the H's and the square's
+    // corners, later rounds' the previous pose and its mirror.
+    std::array<Pose, 2> cand;
+    int nc = 0;
+    if (!have_T) {
+      std::array<Vec3, 8> pd;
+      std::array<Vec2, 8> pp;
+      for (int k = 0; k < 4; ++k) {
+        pd[static_cast<std::size_t>(k)] = deck[static_cast<std::size_t>(HelipadGeometry::kHOuterCornerIndices[static_cast<std::size_t>(k)])];
+        pd[static_cast<std::size_t>(4 + k)] = sq_D[static_cast<std::size_t>(k)];
+      }
+      for (int k = 0; k < 8; ++k) pp[static_cast<std::size_t>(k)] = image_px(apply_homography(Hu, pd[static_cast<std::size_t>(k)].head<2>()));
+      std::array<double, 2> rms{};
+      nc = planar_pose_candidates(camera, pd.data(), pp.data(), 8, cand, rms);
+    } else {
+      cand[0] = T;
+      cand[1] = det.T_C_D_mirror;
+      nc = 2;
+    }
+    if (nc == 0) return kLevelPose;
+    std::array<PoseFit, 2> fits;
+    std::array<bool, 2> ok{};
+    for (int s = 0; s < nc; ++s)
+      ok[static_cast<std::size_t>(s)] = refine_pose(camera, obs, cand[static_cast<std::size_t>(s)], fits[static_cast<std::size_t>(s)], params.pixel_sigma_floor_px);
+    int best = ok[0] ? 0 : (nc > 1 && ok[1] ? 1 : -1);
+    if (best < 0) return kLevelPose;
+    if (nc > 1 && ok[0] && ok[1] && fits[1].cost < fits[0].cost) best = 1;
+    // Outliers against the chosen pose dropped (a dirt blob's or an occluder's edge), refitted once.
+    const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0,
+                                      params.edge_outlier_px, obs);
+    det.pose_outliers_dropped += dropped;
+    if (dropped > 0)
+      for (int s = 0; s < nc; ++s)
+        if (ok[static_cast<std::size_t>(s)])
+          ok[static_cast<std::size_t>(s)] = refine_pose(camera, obs, cand[static_cast<std::size_t>(s)], fits[static_cast<std::size_t>(s)], params.pixel_sigma_floor_px);
+    if (!ok[static_cast<std::size_t>(best)]) return kLevelPose;
+    if (nc > 1 && ok[0] && ok[1]) best = fits[1].cost < fits[0].cost ? 1 : 0;
+    const int other = 1 - best;
+    T = cand[static_cast<std::size_t>(best)];
+    fit = fits[static_cast<std::size_t>(best)];
+    if (nc > 1 && ok[static_cast<std::size_t>(other)]) {
+      det.T_C_D_mirror = cand[static_cast<std::size_t>(other)];
+      det.mirror_cost_ratio = fit.cost / std::max(1e-30, fits[static_cast<std::size_t>(other)].cost);
+    } else {
+      det.T_C_D_mirror = T;
+      det.mirror_cost_ratio = 0;
+    }
+    have_T = true;
+    Hu = homography_of_pose(T);
+  }
+  // The H's refined corners (of the last round, fewer than 6 allowed) against the pose.
+  double css = 0;
+  int nk = 0;
+  for (int k = 0; k < 12; ++k) {
+    if (!valid[static_cast<std::size_t>(k)]) continue;
+    Vec2 uv;
+    if (!camera.project(T * deck[static_cast<std::size_t>(k)], uv)) return kLevelPose;
+    css += (uv - image_px(cu[static_cast<std::size_t>(k)])).squaredNorm();
+    ++nk;
+  }
+  det.reprojection_rms_px = nk > 0 ? std::sqrt(css / (2.0 * nk)) : 0.0;
+  if (det.reprojection_rms_px > params.max_reprojection_rms_px) return kLevelPose;
+  // Every measured H edge must agree with the pose (the test 5d applies above 0.8 px of corner
+  // RMS, here whatever the corners: with few corners their RMS says little), and so must the
+  // square's sides.
+  if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity())) return kLevelModelCheck;
+  det.covariance = fit.covariance;
+  det.pose_chi2_per_dof = fit.chi2_per_dof;
+  det.edge_sigma_px = sigma_h;
+  det.square_edges_used = n_sq;
+  det.ring_edge_points = n_ring;
+  {
+    const Vec3 D = fit.dilation_px;
+    det.mark_dilation_px = 0.5 * (D.x() + D.z());
+    det.mark_dilation_anisotropy_px = std::hypot(0.5 * (D.x() - D.z()), D.y());
+  }
+  {
+    int np = 0, nok = 0, ncov = 0;
+    const bool edges_ok = !params.partial_edge_test || partial_edges_ok(bgr, T, np, nok, ncov);
+    VQ_LOG("  PE: pairs %d ok %d covered %d -> %d\n", np, nok, ncov, edges_ok);
+    if (!edges_ok) return kLevelModelCheck;
+  }
+  partial_check = true;
+  const int status = finish_pose(bgr, T, n_corners, diag_full, ring_found, det);
+  partial_check = false;
+  if (status == kLevelCount) det.partial_pose = true;
+  return status;
+}
+
+}  // namespace shipland::vision
