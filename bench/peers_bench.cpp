@@ -5,6 +5,7 @@
 // frames in one loop and reports the ratio (issue 5: ours <= 1/4 of AprilTag's).
 // Run: ./build/bench/bench_peers
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -80,8 +81,17 @@ void BM_OursHelipad(benchmark::State& state) {
 }
 BENCHMARK(BM_OursHelipad)->Unit(benchmark::kMillisecond);
 
+/// This thread's CPU time, ms (the machine is shared: wall time includes other processes' turns).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
 /// Ours on the helipad views and AprilTag (decimate 2) on the tag views, alternately in one loop;
-/// counters: mean ms per frame of each and their ratio.
+/// counters: mean ms per frame of each and their ratio, in wall time (ours_ms, apriltag_ms, ratio)
+/// and in this thread's CPU time (ours_cpu_ms, apriltag_cpu_ms, cpu_ratio: what to compare on a
+/// loaded machine).
 void BM_OursVsAprilTag(benchmark::State& state) {
   cv::setNumThreads(1);
   std::unique_ptr<PeerDetector> ours = make_our_detector(CameraModel::paper_default(), HelipadGeometry{}.size_m);
@@ -94,16 +104,21 @@ void BM_OursVsAprilTag(benchmark::State& state) {
   AprilTagDetector april(CameraModel::paper_default(), AprilTagParams{});
   const auto& vh = views(Target::kHelipad);
   const auto& va = views(Target::kAprilTag);
-  double t_ours = 0.0, t_april = 0.0;
+  double t_ours = 0.0, t_april = 0.0, c_ours = 0.0, c_april = 0.0;
   std::size_t i = 0, n = 0;
   for (auto _ : state) {
+    const double c0 = thread_cpu_ms();
     auto t0 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(ours->detect(vh[i]));
     auto t1 = std::chrono::steady_clock::now();
+    const double c1 = thread_cpu_ms();
     benchmark::DoNotOptimize(april.detect(va[i]));
     auto t2 = std::chrono::steady_clock::now();
+    const double c2 = thread_cpu_ms();
     t_ours += std::chrono::duration<double, std::milli>(t1 - t0).count();
     t_april += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    c_ours += c1 - c0;
+    c_april += c2 - c1;
     ++n;
     i = (i + 1) % vh.size();
   }
@@ -111,6 +126,9 @@ void BM_OursVsAprilTag(benchmark::State& state) {
     state.counters["ours_ms"] = t_ours / static_cast<double>(n);
     state.counters["apriltag_ms"] = t_april / static_cast<double>(n);
     state.counters["ratio"] = t_ours / t_april;
+    state.counters["ours_cpu_ms"] = c_ours / static_cast<double>(n);
+    state.counters["apriltag_cpu_ms"] = c_april / static_cast<double>(n);
+    state.counters["cpu_ratio"] = c_ours / c_april;
   }
 }
 BENCHMARK(BM_OursVsAprilTag)->Unit(benchmark::kMillisecond);

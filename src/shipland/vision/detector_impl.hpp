@@ -91,6 +91,26 @@ void open3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2);
 // 3 x 3 median of a 0 / 255 mask (cv::medianBlur(3) on a binary image).
 void median3x3_binary(const cv::Mat& src, cv::Mat& dst);
 
+// ---- vspeed3: step 1 in one pass (image_ops.cpp) ----
+/// The HSV box of step 2 in the integer form of the per-pixel test: V = max(B, G, R) in
+/// [v_lo, v_hi] and 255 (V - min) in [s_lo V, s_hi V]; hue tested only when !any_hue.
+struct ZoneColourTest {
+  int v_lo = 0, v_hi = 255, s_lo = 0, s_hi = 255;
+  bool any_hue = true, hue_wraps = false;
+  double hue_min_deg = 0, hue_max_deg = 360;
+};
+/// Step 1 without its intermediate images: each output row decimates its block (the R = `rows`
+/// central rows of each d x d block, d in 1, 2, 4, 8, 16), takes the 3 x 3 mean of the decimated
+/// image (BORDER_REFLECT_101) and writes the intensity (Rec. 601, inverted for dark marks) and the
+/// zone test; the source rows two blocks ahead are prefetched (a frame is cold in the caches, and
+/// rows skipped by the decimation defeat the hardware's stream prefetch). The same numbers as
+/// box_decimate / row_pair_decimate + mean3x3_bgr + the per-pixel test, bit for bit. gray and
+/// zone must be CV_8UC1 of src.rows / d x src.cols / d. Returns false (nothing written) when the
+/// case is not handled here (widths above 4096 px, a working image under 2 x 2, other d / rows).
+bool fused_preprocess(const cv::Mat& src, int d, int rows, bool dark_marks, const ZoneColourTest& test, cv::Mat& gray,
+                      cv::Mat& zone);
+// ---- end vspeed3 ----
+
 /// One border found by ContourTracer.
 struct ContourInfo {
   bool is_hole = false;  ///< a hole's border (inside a component) or a component's outer border

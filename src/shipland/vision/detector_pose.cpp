@@ -520,8 +520,24 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     std::array<bool, 2> ok{};
     // The mirror is refined too unless IPPE already finds it clearly worse (3x the RMS + 0.5 px).
     const int n_refine = (nc == 2 && rms[1] > 3.0 * rms[0] + 0.5) ? 1 : nc;
-    for (int s = 0; s < n_refine; ++s)
-      ok[static_cast<std::size_t>(s)] = refine_pose(camera, obs, cand[static_cast<std::size_t>(s)], fits[static_cast<std::size_t>(s)], params.pixel_sigma_floor_px);
+    // vspeed3: the mirror's LM only has to decide against the first solution (LmRival): it stops
+    // when still far worse after a few iterations, or when it reaches the first's minimum.
+    const auto refine_second = [&](int s, int rival) {
+      LmRival r;
+      const LmRival* rp = nullptr;
+      if (ok[static_cast<std::size_t>(rival)]) {
+        r.T_C_D = cand[static_cast<std::size_t>(rival)];
+        r.cost = fits[static_cast<std::size_t>(rival)].cost;
+        r.abandon_ratio = params.mirror_abandon_cost_ratio;
+        r.abandon_after = params.mirror_abandon_after_iterations;
+        r.merge_px = params.mirror_merge_px;
+        rp = &r;
+      }
+      return refine_pose(camera, obs, cand[static_cast<std::size_t>(s)], fits[static_cast<std::size_t>(s)],
+                         params.pixel_sigma_floor_px, 15, 1e-3, rp);
+    };
+    ok[0] = refine_pose(camera, obs, cand[0], fits[0], params.pixel_sigma_floor_px);
+    if (n_refine == 2) ok[1] = refine_second(1, 0);
     int best = ok[0] ? 0 : (ok[1] ? 1 : -1);
     if (best < 0) return kLevelPose;
     if (n_refine == 1 && nc == 2) {
@@ -547,11 +563,10 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
       const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0, params.edge_outlier_px, obs);
       det.pose_outliers_dropped += dropped;
       if (dropped == 0) break;
-      for (int s = 0; s < 2; ++s)
-        if (ok[static_cast<std::size_t>(s)])
-          ok[static_cast<std::size_t>(s)] = refine_pose(camera, obs, cand[static_cast<std::size_t>(s)], fits[static_cast<std::size_t>(s)], params.pixel_sigma_floor_px);
-      if (!ok[static_cast<std::size_t>(best)]) return kLevelPose;
       const int other = 1 - best;
+      ok[static_cast<std::size_t>(best)] = refine_pose(camera, obs, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], params.pixel_sigma_floor_px);
+      if (ok[static_cast<std::size_t>(other)]) ok[static_cast<std::size_t>(other)] = refine_second(other, best);
+      if (!ok[static_cast<std::size_t>(best)]) return kLevelPose;
       if (ok[static_cast<std::size_t>(other)] && !(params.tracking && has_previous && det.mirror_cost_ratio > 0.5)) {
         if (fits[static_cast<std::size_t>(other)].cost < fits[static_cast<std::size_t>(best)].cost) best = other;
         det.mirror_cost_ratio = fits[static_cast<std::size_t>(best)].cost / std::max(1e-30, fits[static_cast<std::size_t>(1 - best)].cost);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <tuple>
 #include <vector>
@@ -164,6 +165,85 @@ TEST(FastOps, FiltersEqualOpenCv) {
       EXPECT_EQ(worst, 0) << "row pairs " << d;
     }
   }
+}
+
+// vspeed3: the one-pass step 1 against the separate steps it replaces (decimation, 3 x 3 mean,
+// then the per-pixel intensity and HSV test written out here as the detector had it), bit for bit,
+// on ROIs of random near-grey and coloured images, for every decimation and row count it handles,
+// both polarities, and hue ranges that are full, restricted and wrapping.
+TEST(FastOps, FusedPreprocessEqualsSeparateSteps) {
+  Rng rng(14, 0);
+  std::array<ZoneColourTest, 3> tests;
+  tests[0].s_hi = 77;  // the canonical box: S <= 0.30, V >= 0.06
+  tests[0].v_lo = 16;
+  tests[1].any_hue = false;  // hue 60..180, S >= 0.1
+  tests[1].hue_min_deg = 60;
+  tests[1].hue_max_deg = 180;
+  tests[1].s_lo = 26;
+  tests[2].any_hue = false;  // hue 300..40 (wrapping), V <= 0.9
+  tests[2].hue_wraps = true;
+  tests[2].hue_min_deg = 300;
+  tests[2].hue_max_deg = 40;
+  tests[2].v_hi = 230;
+  long zone_pixels = 0, pixels = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = static_cast<int>(rng.uniform(4, 300)), h = static_cast<int>(rng.uniform(4, 200));
+    cv::Mat grey(h, w, CV_8UC1), noise(h, w, CV_8UC3), bgr;
+    cv::randu(grey, 0, 256);
+    const int spread = static_cast<int>(rng.uniform(1, 120));
+    cv::randu(noise, 0, spread);
+    cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+    cv::add(bgr, noise, bgr);  // saturating: near-grey to strongly coloured pixels
+    const cv::Rect roi(static_cast<int>(rng.uniform(0, 3)), static_cast<int>(rng.uniform(0, 3)), w - 3, h - 3);
+    for (const auto& [d, rows] : std::vector<std::pair<int, int>>{{1, 1}, {2, 2}, {4, 4}, {4, 2}, {8, 8}, {8, 2}, {16, 2}}) {
+      const cv::Mat src = bgr(roi);
+      if (src.cols / d < 2 || src.rows / d < 2) continue;
+      const int ww = src.cols / d, hh = src.rows / d;
+      cv::Mat small, mean;
+      if (d == 1) small = src.clone();
+      else if (rows == d) box_decimate(src(cv::Rect(0, 0, ww * d, hh * d)), d, small);
+      else row_pair_decimate(src(cv::Rect(0, 0, ww * d, hh * d)), d, small);
+      mean3x3_bgr(small, mean);
+      for (const ZoneColourTest& t : tests)
+        for (bool dark : {false, true}) {
+          cv::Mat gray(hh, ww, CV_8UC1), zone(hh, ww, CV_8UC1);
+          ASSERT_TRUE(fused_preprocess(src, d, rows, dark, t, gray, zone));
+          int bad_gray = 0, bad_zone = 0;
+          for (int y = 0; y < hh; ++y)
+            for (int x = 0; x < ww; ++x) {
+              const cv::Vec3b p = mean.at<cv::Vec3b>(y, x);
+              const int B = p[0], G = p[1], R = p[2];
+              const int v = std::max({B, G, R}), mn = std::min({B, G, R});
+              const int gv = (B * 1868 + G * 9617 + R * 4899 + 8192) >> 14;
+              bad_gray += gray.at<uchar>(y, x) != (dark ? 255 - gv : gv);
+              bool in = v >= t.v_lo && v <= t.v_hi && 255 * (v - mn) >= t.s_lo * v && 255 * (v - mn) <= t.s_hi * v;
+              if (in && !t.any_hue) {
+                double hue = 0;
+                if (v > mn) {
+                  if (v == R) hue = 60.0 * (G - B) / (v - mn);
+                  else if (v == G) hue = 120.0 + 60.0 * (B - R) / (v - mn);
+                  else hue = 240.0 + 60.0 * (R - G) / (v - mn);
+                  if (hue < 0) hue += 360.0;
+                }
+                in = t.hue_wraps ? (hue >= t.hue_min_deg || hue <= t.hue_max_deg) : (hue >= t.hue_min_deg && hue <= t.hue_max_deg);
+              }
+              bad_zone += zone.at<uchar>(y, x) != (in ? 255 : 0);
+              zone_pixels += in;
+              ++pixels;
+            }
+          ASSERT_EQ(bad_gray, 0) << "intensity, d " << d << " rows " << rows << " " << ww << " x " << hh;
+          ASSERT_EQ(bad_zone, 0) << "zone, d " << d << " rows " << rows << " " << ww << " x " << hh;
+        }
+    }
+  }
+  // Both outcomes of the zone test occur often.
+  EXPECT_GT(zone_pixels, pixels / 10);
+  EXPECT_LT(zone_pixels, pixels - pixels / 10);
+  // Cases it leaves to the separate steps.
+  cv::Mat bgr(64, 64, CV_8UC3, cv::Scalar(90, 90, 90)), gray(8, 8, CV_8UC1), zone(8, 8, CV_8UC1);
+  EXPECT_FALSE(fused_preprocess(bgr, 16, 16, false, tests[0], gray, zone));
+  EXPECT_FALSE(fused_preprocess(bgr, 3, 3, false, tests[0], gray, zone));
+  EXPECT_FALSE(fused_preprocess(bgr(cv::Rect(0, 0, 12, 64)), 8, 2, false, tests[0], gray, zone));  // 1 px wide
 }
 
 }  // namespace

@@ -158,6 +158,153 @@ void mean3x3_bgr(const cv::Mat& src, cv::Mat& dst) {
   }
 }
 
+// vspeed3: step 1 in one pass (declared in detector_impl.hpp). Per working row: the block's R
+// central source rows summed into 16-bit column sums (vectorised), the D pixels of each block
+// added by log2(D) in-place folds (c[k] += c[k + 3], then + 6, + 12, ...: contiguous, vectorised;
+// a fold reads ahead of what it writes), the block means written as three planar rows; the 3 x 3
+// mean of the last three such rows, per plane; then intensity and zone test per pixel (planar,
+// vectorised). Only three decimated rows exist at a time, in the L1 cache.
+namespace {
+
+constexpr int kFusedMaxWidth = 4096;  // source pixels per row handled by fused_preprocess
+
+template <int S>
+inline void fold(std::uint16_t* c, int n) {
+  for (int k = 0; k + S < n; ++k) c[k] = static_cast<std::uint16_t>(c[k] + c[k + S]);
+}
+
+// One working row (block row y) of the decimation, as box_decimate_fixed<D, R>, into planes b, g, r.
+template <int D, int R>
+void decimate_row_planar(const cv::Mat& src, int y, int w, std::uint16_t* col, uchar* b, uchar* g, uchar* r) {
+  constexpr int kN = D * R, kHalf = kN / 2, kFirst = (D - R) / 2;
+  static_assert((kN & (kN - 1)) == 0, "the block's sample count is a power of two");
+  constexpr int kShift = kN == 1 ? 0 : kN == 2 ? 1 : kN == 4 ? 2 : kN == 8 ? 3 : kN == 16 ? 4 : kN == 32 ? 5 : kN == 64 ? 6 : 7;
+  const int n = 3 * w * D;
+  const uchar* r0 = src.ptr<uchar>(y * D + kFirst);
+  for (int k = 0; k < n; ++k) col[k] = r0[k];
+  for (int j = 1; j < R; ++j) {
+    const uchar* rj = src.ptr<uchar>(y * D + kFirst + j);
+    for (int k = 0; k < n; ++k) col[k] = static_cast<std::uint16_t>(col[k] + rj[k]);
+  }
+  if constexpr (D >= 2) fold<3>(col, n);
+  if constexpr (D >= 4) fold<6>(col, n);
+  if constexpr (D >= 8) fold<12>(col, n);
+  if constexpr (D >= 16) fold<24>(col, n);
+  for (int x = 0; x < w; ++x) {
+    const std::uint16_t* c = col + 3 * D * x;
+    b[x] = static_cast<uchar>((c[0] + kHalf) >> kShift);
+    g[x] = static_cast<uchar>((c[1] + kHalf) >> kShift);
+    r[x] = static_cast<uchar>((c[2] + kHalf) >> kShift);
+  }
+}
+
+// Asks for the cache lines of block row y's R central source rows.
+template <int D, int R>
+void prefetch_block(const cv::Mat& src, int y, int w) {
+  constexpr int kFirst = (D - R) / 2;
+  const int bytes = 3 * w * D;
+  for (int j = 0; j < R; ++j) {
+    const uchar* p = src.ptr<uchar>(y * D + kFirst + j);
+    for (int k = 0; k < bytes; k += 64) __builtin_prefetch(p + k);
+    __builtin_prefetch(p + bytes - 1);
+  }
+}
+
+template <int D, int R>
+void fused_preprocess_fixed(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat& gray, cv::Mat& zone) {
+  const int w = src.cols / D, h = src.rows / D;
+  std::array<std::uint16_t, 3 * kFusedMaxWidth> col;  // column sums of one block row (no init needed)
+  std::array<std::array<uchar, 3 * kFusedMaxWidth / D>, 3> ring;  // three decimated rows, planes B | G | R
+  std::array<std::uint16_t, kFusedMaxWidth / D + 2> cs;           // one plane's vertical 3-sums, reflected ends
+  std::array<uchar, 3 * kFusedMaxWidth / D> mean;                 // the 3 x 3 mean of one row, planes B | G | R
+  const auto plane = [&](int row, int ch) { return ring[static_cast<std::size_t>(row % 3)].data() + ch * w; };
+  const auto produce = [&](int row) {
+    if (row + 2 < h) prefetch_block<D, R>(src, row + 2, w);
+    decimate_row_planar<D, R>(src, row, w, col.data(), plane(row, 0), plane(row, 1), plane(row, 2));
+  };
+  prefetch_block<D, R>(src, 0, w);
+  prefetch_block<D, R>(src, 1, w);
+  produce(0);
+  produce(1);
+  const int gray_xor = dark ? 255 : 0;  // 255 - v == v ^ 255 for 0 <= v <= 255
+  const auto u16 = [](int v) { return static_cast<std::uint16_t>(std::clamp(v, 0, 255)); };
+  const std::uint16_t v_lo = u16(t.v_lo), v_hi = u16(t.v_hi), s_lo = u16(t.s_lo), s_hi = u16(t.s_hi);
+  for (int y = 0; y < h; ++y) {
+    if (y >= 1 && y + 1 < h) produce(y + 1);
+    const int ya = y == 0 ? 1 : y - 1, ye = y == h - 1 ? h - 2 : y + 1;  // BORDER_REFLECT_101
+    for (int ch = 0; ch < 3; ++ch) {
+      const uchar* a = plane(ya, ch);
+      const uchar* b = plane(y, ch);
+      const uchar* e = plane(ye, ch);
+      std::uint16_t* c = cs.data() + 1;
+      for (int x = 0; x < w; ++x) c[x] = static_cast<std::uint16_t>(a[x] + b[x] + e[x]);
+      c[-1] = c[1];
+      c[w] = c[w - 2];
+      uchar* m = mean.data() + ch * w;
+      // (s + 4) / 9 for s + 4 <= 9 x 255 + 4 = 2299 as ((s + 4) x 7282) >> 16: 7282 / 65536 exceeds
+      // 1/9 by 1/(9 x 32768), which adds < 0.008 to a quotient whose fraction is at most 8/9.
+      // In 16-bit lanes (the high half of a 16 x 16 product), so that it vectorises.
+      for (int x = 0; x < w; ++x) {
+        const std::uint16_t s9 = static_cast<std::uint16_t>(c[x - 1] + c[x] + c[x + 1] + 4);
+        m[x] = static_cast<uchar>((static_cast<std::uint32_t>(s9) * 7282u) >> 16);
+      }
+    }
+    const uchar* mb = mean.data();
+    const uchar* mg = mb + w;
+    const uchar* mr = mg + w;
+    uchar* gr = gray.ptr<uchar>(y);
+    uchar* zr = zone.ptr<uchar>(y);
+    for (int x = 0; x < w; ++x) {
+      const int gv = (mb[x] * 1868 + mg[x] * 9617 + mr[x] * 4899 + 8192) >> 14;  // Rec. 601 luma, as COLOR_BGR2GRAY
+      gr[x] = static_cast<uchar>(gv ^ gray_xor);
+    }
+    // The zone test in 8- and 16-bit lanes: V = max, S in 0..255 is 255 (V - min) / V, compared
+    // without dividing (255 x 255 fits in 16 bits).
+    for (int x = 0; x < w; ++x) {
+      const uchar v8 = std::max(mb[x], std::max(mg[x], mr[x])), mn8 = std::min(mb[x], std::min(mg[x], mr[x]));
+      const std::uint16_t v = v8, sn = static_cast<std::uint16_t>(255 * static_cast<std::uint16_t>(v8 - mn8));
+      const bool in = v >= v_lo && v <= v_hi && sn >= static_cast<std::uint16_t>(s_lo * v) && sn <= static_cast<std::uint16_t>(s_hi * v);
+      zr[x] = in ? 255 : 0;
+    }
+    if (!t.any_hue) {
+      for (int x = 0; x < w; ++x) {
+        if (!zr[x]) continue;
+        const int B = mb[x], G = mg[x], R8 = mr[x];
+        const int v = std::max(B, std::max(G, R8)), d = v - std::min(B, std::min(G, R8));
+        double hue = 0;
+        if (d > 0) {
+          if (v == R8) hue = 60.0 * (G - B) / d;
+          else if (v == G) hue = 120.0 + 60.0 * (B - R8) / d;
+          else hue = 240.0 + 60.0 * (R8 - G) / d;
+          if (hue < 0) hue += 360.0;
+        }
+        const bool in = t.hue_wraps ? (hue >= t.hue_min_deg || hue <= t.hue_max_deg)
+                                    : (hue >= t.hue_min_deg && hue <= t.hue_max_deg);
+        zr[x] = in ? 255 : 0;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+bool fused_preprocess(const cv::Mat& src, int d, int rows, bool dark_marks, const ZoneColourTest& test, cv::Mat& gray,
+                      cv::Mat& zone) {
+  if (src.type() != CV_8UC3 || src.cols > kFusedMaxWidth || d < 1 || src.cols / d < 2 || src.rows / d < 2) return false;
+  const auto run = [&](auto fn) {
+    fn(src, dark_marks, test, gray, zone);
+    return true;
+  };
+  if (d == 1 && rows == 1) return run(fused_preprocess_fixed<1, 1>);
+  if (d == 2 && rows == 2) return run(fused_preprocess_fixed<2, 2>);
+  if (d == 4 && rows == 4) return run(fused_preprocess_fixed<4, 4>);
+  if (d == 4 && rows == 2) return run(fused_preprocess_fixed<4, 2>);
+  if (d == 8 && rows == 8) return run(fused_preprocess_fixed<8, 8>);
+  if (d == 8 && rows == 2) return run(fused_preprocess_fixed<8, 2>);
+  if (d == 16 && rows == 2) return run(fused_preprocess_fixed<16, 2>);
+  return false;
+}
+
 // 3 x 3 erosion (minimum) or dilation (maximum) of an 8-bit single-channel image, pixels outside
 // the image ignored (what cv::erode / cv::dilate do with their default border), in place allowed
 // for dst != tmp. Separable: the row pass into tmp, the column pass into dst.

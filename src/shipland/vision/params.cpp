@@ -105,6 +105,13 @@ void DetectorParams::check() const {
   fraction(verify_max_bad_line_fraction, "verify_max_bad_line_fraction");
   require(std::isfinite(track_margin_frac) && track_margin_frac >= 0 && track_margin_frac <= 5, "track_margin_frac",
           track_margin_frac, "0..5");
+  // vspeed3 block.
+  require(std::isfinite(mirror_abandon_cost_ratio) && (mirror_abandon_cost_ratio == 0 || mirror_abandon_cost_ratio >= 2),
+          "mirror_abandon_cost_ratio", mirror_abandon_cost_ratio, "0 (off) or >= 2");
+  require(mirror_abandon_after_iterations >= 0 && mirror_abandon_after_iterations <= 15, "mirror_abandon_after_iterations",
+          mirror_abandon_after_iterations, "0..15");
+  require(std::isfinite(mirror_merge_px) && mirror_merge_px >= 0 && mirror_merge_px <= 1, "mirror_merge_px",
+          mirror_merge_px, "0..1 pixels (0 = off)");
 }
 
 }  // namespace shipland::vision

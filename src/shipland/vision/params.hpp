@@ -190,6 +190,17 @@ struct DetectorParams {
   /// a contaminated frame of detect_eval's 100 each (docs/vision.md "Speed"), so 0.5 stays.
   double edge_profile_step_px = 0.5;
 
+  // --- vspeed3: speed of step 5 ---
+  /// 5c: the mirror IPPE solution's LM stops once the choice is decided (LmRival in
+  /// reconstruction.hpp): when after mirror_abandon_after_iterations its cost is still above
+  /// mirror_abandon_cost_ratio x the first solution's (the first wins; Detection::mirror_cost_ratio
+  /// is then taken at that cost, an upper bound of the mirror's minimum, so the ratio is at most
+  /// 1 / mirror_abandon_cost_ratio), or when a step brings it within mirror_merge_px (image motion,
+  /// px) of the first solution (the same minimum). 0 turns a test off.
+  double mirror_abandon_cost_ratio = 100.0;
+  int mirror_abandon_after_iterations = 2;
+  double mirror_merge_px = 0.02;
+
   void check() const;
 };
 

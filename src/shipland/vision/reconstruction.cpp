@@ -495,7 +495,7 @@ bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, cons
 }
 
 bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T, PoseFit& fit,
-                 double sigma_floor_px, int max_iterations, double step_tol_px) {
+                 double sigma_floor_px, int max_iterations, double step_tol_px, const LmRival* rival) {
   fit = PoseFit{};
   const int m = obs.measurement_count();
   if (m < 6 || !(obs.point_sigma_px > 0) || !(obs.edge_sigma_px > 0)) return false;
@@ -520,8 +520,21 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   // (vspeed: before, 1e-4 x the mean diagonal, which in these units, metres and radians against
   // pixels, damped the first steps ~1e4-fold and took ~15 iterations to reach the minimum).
   double lambda = 1e-3;
+  // The image motion of a pose change (dt, dtheta) and a dilation change, bounded: a model point p
+  // (|p| <= extent) moves by at most |dt| + |dtheta| extent in C, i.e. by at most 2 f / z_near
+  // times that in the image (field of view <= 90 degrees); the dilation moves edges by at most the
+  // largest change of a, b, c (x 2).
+  const auto motion_bound_px = [&](const Vec3& dt, const Vec3& dtheta, const Vec3& ddil) {
+    const double z_near = std::max(T.t.z() - extent_m, 0.1 * T.t.z());
+    return 2.0 * f_px / std::max(z_near, 1e-9) * (dt.norm() + dtheta.norm() * extent_m) + 2.0 * ddil.cwiseAbs().maxCoeff();
+  };
   int it = 0;
   for (; it < max_iterations; ++it) {
+    // vspeed3: against a rival solution, stop once the comparison is decided (LmRival).
+    if (rival && rival->abandon_ratio > 0 && it >= rival->abandon_after && ne.cost > rival->abandon_ratio * rival->cost) {
+      fit.rival_stop = PoseFit::RivalStop::kAbandoned;
+      break;
+    }
     Mat8 A = H;
     A.diagonal() += lambda * (Vec8::Ones() + H.diagonal());
     const Vec8 d = A.ldlt().solve(-ne.g);
@@ -533,12 +546,8 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
     if (ok && nt.cost <= ne.cost) {
       T = trial;
       dil = dil_trial;
-      // The step's image motion, bounded: a model point p (|p| <= extent) moves by at most
-      // |dt| + |dtheta| extent in C, i.e. by at most 2 f / z_near times that in the image (field of
-      // view <= 90 degrees); the dilation moves edges by at most the largest change of a, b, c (x 2).
-      const double z_near = std::max(T.t.z() - extent_m, 0.1 * T.t.z());
-      const double motion_px = 2.0 * f_px / std::max(z_near, 1e-9) * (d.head<3>().norm() + d.segment<3>(3).norm() * extent_m) +
-                               2.0 * d.tail<3>().cwiseAbs().maxCoeff();
+      // The step's image motion, bounded.
+      const double motion_px = motion_bound_px(d.head<3>(), d.segment<3>(3), d.tail<3>());
       const bool small = motion_px < step_tol_px && lambda < 0.1;  // a small undamped step: converged
       const bool flat = ne.cost - nt.cost <= 1e-12 * std::max(ne.cost, 1e-30);
       ne = nt;
@@ -547,6 +556,17 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
       if (small || flat) {
         fit.converged = true;
         break;
+      }
+      if (rival && rival->merge_px > 0) {
+        // The perturbation that takes the rival to T (as in perturbed(): t + dt, Exp(dtheta) R).
+        const Eigen::AngleAxisd dR(Mat3(T.R * rival->T_C_D.R.transpose()));
+        const Vec3 dtheta = dR.angle() * dR.axis();
+        const Vec3 dt = T.t - rival->T_C_D.t;
+        if (motion_bound_px(dt, dtheta, Vec3::Zero()) < rival->merge_px) {
+          fit.rival_stop = PoseFit::RivalStop::kMerged;
+          ++it;
+          break;
+        }
       }
     } else {
       lambda *= 8.0;

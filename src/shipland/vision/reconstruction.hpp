@@ -125,14 +125,35 @@ struct PoseFit {
   Mat6 covariance = Mat6::Identity();
   double sigma_px = 0.0;        ///< the noise scale s used
   Vec3 dilation_px = Vec3::Zero();  ///< the marks' fitted dilation tensor (a, b, c), px; zero unless estimated
+  /// vspeed3: why the iterations ended early against a rival (LmRival); kNone = the LM's own stop.
+  enum class RivalStop { kNone, kAbandoned, kMerged };
+  RivalStop rival_stop = RivalStop::kNone;
+};
+
+/// vspeed3: the other solution of a two-fold ambiguity (the two IPPE poses), already refined.
+/// Refining the second one only has to decide between them, so its LM may stop early:
+/// - abandoned: after abandon_after iterations its cost is still above abandon_ratio x the rival's
+///   (the LM's cost never rises, so the rival wins; the cost reported is where it stopped, an upper
+///   bound of its minimum's);
+/// - merged: an accepted step brings the pose within merge_px of the rival's (the same image-motion
+///   bound as step_tol_px): both descend into the same minimum.
+/// A field at 0 turns its test off.
+struct LmRival {
+  Pose T_C_D;
+  double cost = 0.0;
+  double abandon_ratio = 0.0;
+  int abandon_after = 2;
+  double merge_px = 0.0;
 };
 
 /// Levenberg-Marquardt refinement of T_C_D in place (at most max_iterations). It stops when an
 /// accepted step moves the model's image by less than step_tol_px (an upper bound over the model's
-/// points, dilation included) or no longer lowers the cost. Returns false if the pose leaves the
+/// points, dilation included) or no longer lowers the cost, or when `rival` (optional) decides
+/// the comparison first (LmRival, PoseFit::rival_stop). Returns false if the pose leaves the
 /// camera's front (a point behind it) or the normal equations are singular.
 bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T_C_D, PoseFit& fit,
-                 double pixel_sigma_floor_px = 0.05, int max_iterations = 15, double step_tol_px = 1e-3);
+                 double pixel_sigma_floor_px = 0.05, int max_iterations = 15, double step_tol_px = 1e-3,
+                 const LmRival* rival = nullptr);
 
 /// Drops the measurements the fitted pose T explains badly (a shadow's or a deck line's edge taken
 /// for the pad's, dirt on a mark): a line whose samples' RMS distance to its image exceeds

@@ -1,6 +1,7 @@
 #include "shipland/vision/reconstruction.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -154,6 +155,58 @@ TEST(Reconstruction, IppeAndRefinementRecoverRandomPosesAndPickTheTrueMirror) {
   }
   EXPECT_GT(tilted, 100);
   EXPECT_EQ(wrong_mirror, 0);
+}
+
+// vspeed3: the mirror's LM against its rival (LmRival) stops early but decides as the full LM does.
+TEST(Reconstruction, RivalStopDecidesAsTheFullRefinement) {
+  const HelipadGeometry g;
+  Rng rng(27, 0);
+  const CameraModel cam = distorted_camera();
+  int pairs = 0, abandoned = 0, merged = 0, it_full = 0, it_rival = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Pose T = random_pose(rng, g.size_m);
+    const PoseObservations obs = observations(cam, T, g, rng, 0.2, 32);
+    std::array<Pose, 2> cand;
+    std::array<double, 2> rms{};
+    if (planar_pose_candidates(cam, obs.points_D, obs.points_px, cand, rms) != 2) continue;
+    ++pairs;
+    std::array<PoseFit, 2> fit;
+    Pose first = cand[0], full = cand[1], early = cand[1];
+    ASSERT_TRUE(refine_pose(cam, obs, first, fit[0]));
+    ASSERT_TRUE(refine_pose(cam, obs, full, fit[1]));
+    LmRival rival;
+    rival.T_C_D = first;
+    rival.cost = fit[0].cost;
+    rival.abandon_ratio = 100.0;
+    rival.abandon_after = 2;
+    rival.merge_px = 0.02;
+    PoseFit fe;
+    ASSERT_TRUE(refine_pose(cam, obs, early, fe, 0.05, 15, 1e-3, &rival));
+    it_full += fit[1].iterations;
+    it_rival += fe.iterations;
+    // The same winning pose (when both runs of the mirror reach the first's minimum, either copy of
+    // it may win by rounding), and the mirror's cost where it stopped bounds its minimum's from above.
+    const Pose& chosen_full = fit[1].cost < fit[0].cost ? full : first;
+    const Pose& chosen_early = fe.cost < fit[0].cost ? early : first;
+    EXPECT_LT(pose_difference(chosen_early, chosen_full).rotation_rad, 1e-4) << trial;
+    EXPECT_LT(pose_difference(chosen_early, chosen_full).translation_m, 1e-4 * T.t.norm()) << trial;
+    EXPECT_GE(fe.cost, fit[1].cost * (1 - 1e-9)) << trial;
+    if (fe.rival_stop == PoseFit::RivalStop::kAbandoned) {
+      ++abandoned;
+      EXPECT_GT(fe.cost, 100.0 * fit[0].cost);
+      EXPECT_GE(fit[1].cost, fit[0].cost * (1 - 1e-6)) << trial;  // the full LM does no better than the first
+    } else if (fe.rival_stop == PoseFit::RivalStop::kMerged) {
+      ++merged;
+      EXPECT_LT(pose_difference(early, first).rotation_rad, 1e-3) << trial;
+      EXPECT_NEAR(fe.cost, fit[0].cost, 1e-2 * fit[0].cost + 1e-9) << trial;
+    } else {
+      EXPECT_LT(pose_difference(early, full).rotation_rad, 1e-6) << trial;  // no early stop: the same LM
+    }
+  }
+  std::printf("rival stop: %d pairs, %d abandoned, %d merged, LM iterations %d -> %d\n", pairs, abandoned, merged, it_full, it_rival);
+  EXPECT_GT(pairs, 200);
+  EXPECT_GT(abandoned, 20);
+  EXPECT_LT(it_rival, it_full);
 }
 
 TEST(Reconstruction, CovarianceMatchesTheScatterOfNoisyEstimates) {

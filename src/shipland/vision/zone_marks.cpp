@@ -25,6 +25,25 @@ void Detector::Impl::preprocess(const cv::Mat& bgr) {
                                &zone_labels, &marks_in, &marks, &marks_tmp, &morph_tmp, &morph_tmp2};
   for (std::size_t i = 0; i < 12; ++i)
     *images[i] = view_of(store[i], work_h, work_w, i < 2 ? CV_8UC3 : CV_8UC1);
+  const HsvRange& c = params.zone_hsv;
+  ZoneColourTest test;
+  test.s_lo = static_cast<int>(std::lround(c.sat_min * 255));
+  test.s_hi = static_cast<int>(std::lround(c.sat_max * 255));
+  test.v_lo = static_cast<int>(std::ceil(c.val_min * 255 - 1e-9));
+  test.v_hi = static_cast<int>(std::floor(c.val_max * 255 + 1e-9));
+  test.any_hue = c.hue_min_deg <= 0.0 && c.hue_max_deg >= 360.0;
+  test.hue_wraps = c.hue_min_deg > c.hue_max_deg;
+  test.hue_min_deg = c.hue_min_deg;
+  test.hue_max_deg = c.hue_max_deg;
+  const bool dark = params.polarity == Polarity::kDarkMarks;
+  // vspeed3: decimation, mean, intensity and zone test in one pass (the same numbers); the
+  // separate steps below remain for the cases it does not handle (other mean kernels, widths).
+  const bool row_pair = decimation >= params.row_pair_min_decimation && (decimation == 4 || decimation == 8 || decimation == 16);
+  if (params.mean_kernel_px == 3 &&
+      fused_preprocess(src, decimation, row_pair ? 2 : decimation, dark, test, gray, zone)) {
+    if (!zone_pass) open_mask(gray, gray_open);  // the zone-first pass needs no intensity
+    return;
+  }
   if (decimation >= params.row_pair_min_decimation)
     row_pair_decimate(src, decimation, small_bgr);  // two rows per block: 16+ samples per pixel
   else if (decimation > 1)
@@ -39,12 +58,8 @@ void Detector::Impl::preprocess(const cv::Mat& bgr) {
     small_bgr.copyTo(blurred);
   gray.create(blurred.size(), CV_8UC1);
   zone.create(blurred.size(), CV_8UC1);
-  const HsvRange& c = params.zone_hsv;
-  const int s_lo = static_cast<int>(std::lround(c.sat_min * 255)), s_hi = static_cast<int>(std::lround(c.sat_max * 255));
-  const int v_lo = static_cast<int>(std::ceil(c.val_min * 255 - 1e-9)), v_hi = static_cast<int>(std::floor(c.val_max * 255 + 1e-9));
-  const bool any_hue = c.hue_min_deg <= 0.0 && c.hue_max_deg >= 360.0;
-  const bool wrap = c.hue_min_deg > c.hue_max_deg;
-  const bool dark = params.polarity == Polarity::kDarkMarks;
+  const int s_lo = test.s_lo, s_hi = test.s_hi, v_lo = test.v_lo, v_hi = test.v_hi;
+  const bool any_hue = test.any_hue, wrap = test.hue_wraps;
   for (int y = 0; y < blurred.rows; ++y) {
     const uchar* p = blurred.ptr<uchar>(y);
     uchar* g = gray.ptr<uchar>(y);
