@@ -68,8 +68,24 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
     debug.decimation = dec;
   }
   furthest = std::max(furthest, -1);
-  if (n_blobs == 0) return robust_attempt(bgr, n_zones, det);  // robust.cpp
-  t0 = Clock::now();
+  if (n_blobs > 0 && find_in_blobs(bgr, det)) return true;
+  // villum: a zone whose brightest class holds the pad's ground and the marks (four grey levels)
+  // gets its second threshold (marks_upper_split), steps 3-5 again; only where the first failed.
+  if (any_split) {
+    t0 = Clock::now();
+    split_pass = true;
+    const int n_split = extract_marks(n_zones);
+    split_pass = false;
+    det.times.marks_ms += ms_since(t0);
+    if (n_split > 0 && find_in_blobs(bgr, det)) return true;
+  }
+  return robust_attempt(bgr, n_zones, det);  // the paper's marks gave nothing: robust.cpp
+}
+
+// Steps 4-5 on the blobs of the last step 3: classification, then the pose of the first H
+// candidate that holds. Returns true on a detection.
+bool Detector::Impl::find_in_blobs(const cv::Mat& bgr, Detection& det) {
+  auto t0 = Clock::now();
   classify_blobs(det);  // step 4, levels 1-5
   // Levels 6-7 per H candidate (best MLP score first), then step 5 for the first that holds.
   std::sort(h_cands.begin(), h_cands.end(), [](const HCandidate& a, const HCandidate& b) { return a.p_h > b.p_h; });
@@ -92,7 +108,7 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
     save_blob_debug(hc, ring_blob);
     return true;
   }
-  return robust_attempt(bgr, n_zones, det);  // the paper's marks gave nothing: robust.cpp
+  return false;
 }
 
 void Detector::Impl::save_blob_debug(const HCandidate& hc, int ring_blob) {

@@ -60,6 +60,9 @@ void box_decimate(const cv::Mat& src, int d, cv::Mat& dst);
 // one separates the marks unless the middle class is within `min_step` of the upper class (then
 // it is part of the marks, and t1 is the threshold). Never below the zone's median + min_step.
 int marks_threshold(const int* hist, int min_step);
+// villum: the threshold that splits the class above `threshold` in two (pad ground, marks), or -1
+// when that class is not two populations (image_ops.cpp, the comment there).
+int marks_upper_split(const int* hist, int threshold, int min_step);
 
 // Edge location along a profile: the sub-pixel position of the steepest descent of `profile`
 // (samples at spacing `step` from -half to +half); returns false if the step is below `min_step`.
@@ -272,6 +275,12 @@ struct Detector::Impl {
   bool edge_consistency_ok(const Pose& T, double corner_rms_px);
   int last_h_lines = 0, last_h_lines_bad = 0;
   bool local_check_applies(const Pose& T) const;
+
+  // --- villum: the marks' second threshold (params.marks_upper_split; zone_marks.cpp, detector.cpp) ---
+  bool split_pass = false;                 // step 3 uses zone_split_threshold instead of zone_threshold
+  bool any_split = false;                  // some zone of the last primary step 3 has a second threshold
+  std::array<int, 256> zone_split_threshold{};
+  bool find_in_blobs(const cv::Mat& bgr, Detection& det);  // steps 4-5 on the current blobs
 };
 
 }  // namespace shipland::vision

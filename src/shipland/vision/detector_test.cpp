@@ -12,7 +12,9 @@
 #include "shipland/core/random.hpp"
 #include "shipland/render/effects.hpp"
 #include "shipland/render/helipad_renderer.hpp"
+#include "shipland/render/frame.hpp"
 #include "shipland/render/rasterizer.hpp"
+#include "shipland/vision/detector_impl.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 namespace shipland::vision {
@@ -459,6 +461,72 @@ TEST(DetectorTracking, ModelBasedTrackingLetsGoWhenTheHelipadIsGone) {
   }
   EXPECT_EQ(false_positives, 0);
   EXPECT_EQ(tracked, 20);
+}
+
+// ---- villum: the marks' second threshold (params.marks_upper_split) ----
+
+// A zone of four grey levels (deck 128, patches 160, pad 198, marks 230: what decimation 4 sees of
+// a pad at 2x illumination): Otsu's three classes put the threshold below the pad; the upper
+// split separates the pad from the marks. A marks class that is one population is not split.
+TEST(MarksThreshold, UpperSplitSeparatesThePadFromTheMarksInAFourLevelZone) {
+  std::array<int, 256> h{};
+  const auto bump = [&](int centre, int count) {
+    for (int d = -2; d <= 2; ++d) h[static_cast<std::size_t>(centre + d)] += count / 5;
+  };
+  bump(128, 6000);
+  bump(160, 900);
+  bump(198, 1800);
+  bump(230, 450);
+  const int t = detail::marks_threshold(h.data(), 15);
+  EXPECT_LT(t, 196);  // the failure: the pad's ground would be a mark
+  const int s = detail::marks_upper_split(h.data(), t, 15);
+  EXPECT_GE(s, 200);  // pixels > s are marks: the pad spans 196-200, the marks 228-232
+  EXPECT_LT(s, 228);
+  // Ground and marks alone: the threshold is already right, the class above it one population.
+  std::array<int, 256> g{};
+  for (int d = -2; d <= 2; ++d) {
+    g[static_cast<std::size_t>(128 + d)] += 1600;
+    g[static_cast<std::size_t>(235 + d)] += 400;
+  }
+  const int tg = detail::marks_threshold(g.data(), 15);
+  EXPECT_GT(tg, 135);
+  EXPECT_LT(tg, 230);
+  EXPECT_EQ(detail::marks_upper_split(g.data(), tg, 15), -1);
+}
+
+// Render scenes at 1.5x and 2x illumination (the frames of tools/vision/illumination_sweep, seed 7:
+// the same draws): without the second threshold the detector misses some of the first 40
+// (the camera's shoulder brings the pad to 173-198 DN, a fourth grey level in the zone), with it
+// it finds all, each with its corners within 5% of the square.
+TEST(MarksThreshold, BrightIlluminationFramesAreFoundWithTheSecondThreshold) {
+  Fixture& f = fixture();
+  render::FrameRenderer renderer(f.camera);
+  DetectorParams without;
+  without.marks_upper_split = false;
+  Detector with_split(DetectorParams{}, f.camera, f.classifier), no_split(without, f.camera, f.classifier);
+  cv::Mat img;
+  for (double gain : {1.5, 2.0}) {
+    Rng rng(7, 300);
+    int found = 0, found_without = 0;
+    constexpr int kFrames = 40;
+    for (int n = 0; n < kFrames; ++n) {
+      render::FrameSpec spec;
+      const double dist = rng.uniform(3.0, 8.0), tilt = rng.uniform(0, 45) * kDeg, az = rng.uniform(0, 2 * std::numbers::pi),
+                   roll = rng.uniform(0, 2 * std::numbers::pi);
+      spec.T_C_D = render::look_at_pad(dist * spec.geometry.size_m, tilt, az, roll);
+      spec.seed = rng.next_u64();
+      spec.effects.illumination = gain;
+      const auto r = renderer.render(spec, img);
+      const Detection d = with_split.detect(img);
+      if (d.detected) {
+        EXPECT_LE(corner_error_px(d, r.truth), 0.05 * testing::side_px(r.truth)) << "gain " << gain << " frame " << n;
+        ++found;
+      }
+      found_without += no_split.detect(img).detected;
+    }
+    EXPECT_EQ(found, kFrames) << "gain " << gain;
+    EXPECT_LE(found_without, kFrames - 2) << "gain " << gain;
+  }
 }
 
 }  // namespace

@@ -288,6 +288,46 @@ int marks_threshold(const int* hist, int min_step) {
   return std::max(t - 1, median + min_step);  // pixels > threshold are marks; t is the class's first value
 }
 
+// villum: the second marks threshold of a zone (the "upper split"). When the brightest class of
+// marks_threshold() holds two populations (the pad's ground AND its marks: four grey levels in the
+// zone, e.g. deck, grey patches or a hangar, pad, marks; seen at 2x illumination, where the
+// camera's shoulder brings the pad to 198 DN and the marks' smoothed values at decimation 4 to
+// 215-235), Otsu's two-class split of the values above `threshold` separates them. Returned only
+// when its two classes differ by at least `min_step` in mean, else -1. (No condition on the two
+// classes' sizes: a bright hangar in the zone can be as large as the pad and fall in the upper
+// class with the marks; the tree rejects what is not an H or a ring.) Pixels > the returned
+// value are marks.
+int marks_upper_split(const int* hist, int threshold, int min_step) {
+  const int a = std::clamp(threshold + 1, 0, 255);
+  double w_all = 0, s_all = 0;
+  for (int i = a; i < 256; ++i) {
+    w_all += hist[i];
+    s_all += static_cast<double>(i) * hist[i];
+  }
+  if (w_all <= 0) return -1;
+  double best = -1, w_lo = 0, s_lo = 0, best_w_lo = 0, best_s_lo = 0;
+  int split = -1;
+  for (int t = a + 1; t < 256; ++t) {  // lower class [a, t), upper [t, 256)
+    w_lo += hist[t - 1];
+    s_lo += static_cast<double>(t - 1) * hist[t - 1];
+    const double w_hi = w_all - w_lo;
+    if (w_lo <= 0 || w_hi <= 0) continue;
+    const double s_hi = s_all - s_lo;
+    const double v = s_lo * s_lo / w_lo + s_hi * s_hi / w_hi;
+    if (v > best) {
+      best = v;
+      split = t;
+      best_w_lo = w_lo;
+      best_s_lo = s_lo;
+    }
+  }
+  if (split < 0) return -1;
+  const double w_hi = w_all - best_w_lo;
+  const double mean_lo = best_s_lo / best_w_lo, mean_hi = (s_all - best_s_lo) / w_hi;
+  if (mean_hi - mean_lo < min_step) return -1;
+  return split - 1;
+}
+
 // Edge location along a profile: the sub-pixel position of the steepest descent of `profile`
 // (samples at spacing `step` from -half to +half); returns false if the step is below `min_step`.
 bool steepest_descent(const double* profile, int n, double step, double half, double min_step, double& offset) {

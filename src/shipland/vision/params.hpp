@@ -190,6 +190,15 @@ struct DetectorParams {
   /// a contaminated frame of detect_eval's 100 each (docs/vision.md "Speed"), so 0.5 stays.
   double edge_profile_step_px = 0.5;
 
+  // --- villum: the marks' second threshold (step 3) ---
+  /// When no helipad is found with a zone's marks threshold and the class above it holds two
+  /// populations (the pad's ground and the marks, e.g. at 2x illumination where the pad is at
+  /// 198 DN: deck, patches, pad and marks are four grey levels of one zone), steps 3-5 run again
+  /// with Otsu's split of that class (marks_upper_split in image_ops.cpp). Frames found with the
+  /// first threshold are unchanged; frames without a helipad pay the extra pass where a zone has
+  /// a split (robust_eval's negatives with decoys: median 8.3 -> 9.6 ms CPU, docs/vision.md).
+  bool marks_upper_split = true;
+
   void check() const;
 };
 

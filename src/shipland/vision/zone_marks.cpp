@@ -124,8 +124,9 @@ void Detector::Impl::open_mask(const cv::Mat& src, cv::Mat& dst) {
 int Detector::Impl::extract_marks(int n_zones) {
   // The intensity times the binary zone mask (figure 14), and each zone's histogram.
   marks_in.create(gray_open.size(), CV_8UC1);
-  for (int z = 0; z <= n_zones; ++z) zone_hist[static_cast<std::size_t>(z)].fill(0);
-  for (int y = 0; y < gray_open.rows; ++y) {
+  // (villum: the split pass reuses the first pass's image and histograms.)
+  for (int z = 0; z <= n_zones && !split_pass; ++z) zone_hist[static_cast<std::size_t>(z)].fill(0);
+  for (int y = 0; y < gray_open.rows && !split_pass; ++y) {
     const uchar* g = gray_open.ptr<uchar>(y);
     const uchar* l = zone_labels.ptr<uchar>(y);
     uchar* mi = marks_in.ptr<uchar>(y);
@@ -137,17 +138,26 @@ int Detector::Impl::extract_marks(int n_zones) {
   if (bar_pass) {
     threshold_marks_bar();  // the robust pass (robust.cpp): a bar test instead of a threshold
   } else {
+    const int min_step = static_cast<int>(std::lround(params.min_mark_contrast * 255.0));
     zone_threshold[0] = 256;  // outside every zone: never a mark
-    for (int z = 1; z <= n_zones; ++z) {
-      zone_threshold[static_cast<std::size_t>(z)] = marks_threshold(
-          zone_hist[static_cast<std::size_t>(z)].data(), static_cast<int>(std::lround(params.min_mark_contrast * 255.0)));
+    zone_split_threshold[0] = 256;
+    if (!split_pass) any_split = false;
+    for (int z = 1; z <= n_zones && !split_pass; ++z) {
+      const int* hist = zone_hist[static_cast<std::size_t>(z)].data();
+      const int t = marks_threshold(hist, min_step);
+      zone_threshold[static_cast<std::size_t>(z)] = t;
+      // villum: the second threshold, used by the split pass only (detector.cpp attempt()).
+      const int s = params.marks_upper_split ? marks_upper_split(hist, t, min_step) : -1;
+      zone_split_threshold[static_cast<std::size_t>(z)] = s >= 0 ? s : 256;
+      any_split |= s >= 0;
     }
+    const std::array<int, 256>& thr = split_pass ? zone_split_threshold : zone_threshold;
     marks.create(gray_open.size(), CV_8UC1);
     for (int y = 0; y < gray_open.rows; ++y) {
       const uchar* g = gray_open.ptr<uchar>(y);
       const uchar* l = zone_labels.ptr<uchar>(y);
       uchar* m = marks.ptr<uchar>(y);
-      for (int x = 0; x < gray_open.cols; ++x) m[x] = g[x] > zone_threshold[l[x]] ? 255 : 0;
+      for (int x = 0; x < gray_open.cols; ++x) m[x] = g[x] > thr[l[x]] ? 255 : 0;
     }
   }
   const int raw_mark_pixels = cv::countNonZero(marks);
