@@ -60,6 +60,9 @@ void box_decimate(const cv::Mat& src, int d, cv::Mat& dst);
 // one separates the marks unless the middle class is within `min_step` of the upper class (then
 // it is part of the marks, and t1 is the threshold). Never below the zone's median + min_step.
 int marks_threshold(const int* hist, int min_step);
+// villum: the threshold that splits the class above `threshold` in two (pad ground, marks), or -1
+// when that class is not two populations (image_ops.cpp, the comment there).
+int marks_upper_split(const int* hist, int threshold, int min_step);
 
 // Edge location along a profile: the sub-pixel position of the steepest descent of `profile`
 // (samples at spacing `step` from -half to +half); returns false if the step is below `min_step`.
@@ -90,6 +93,26 @@ void mean3x3_bgr(const cv::Mat& src, cv::Mat& dst);
 void open3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2);
 // 3 x 3 median of a 0 / 255 mask (cv::medianBlur(3) on a binary image).
 void median3x3_binary(const cv::Mat& src, cv::Mat& dst);
+
+// ---- vspeed3: step 1 in one pass (image_ops.cpp) ----
+/// The HSV box of step 2 in the integer form of the per-pixel test: V = max(B, G, R) in
+/// [v_lo, v_hi] and 255 (V - min) in [s_lo V, s_hi V]; hue tested only when !any_hue.
+struct ZoneColourTest {
+  int v_lo = 0, v_hi = 255, s_lo = 0, s_hi = 255;
+  bool any_hue = true, hue_wraps = false;
+  double hue_min_deg = 0, hue_max_deg = 360;
+};
+/// Step 1 without its intermediate images: each output row decimates its block (the R = `rows`
+/// central rows of each d x d block, d in 1, 2, 4, 8, 16), takes the 3 x 3 mean of the decimated
+/// image (BORDER_REFLECT_101) and writes the intensity (Rec. 601, inverted for dark marks) and the
+/// zone test; the source rows two blocks ahead are prefetched (a frame is cold in the caches, and
+/// rows skipped by the decimation defeat the hardware's stream prefetch). The same numbers as
+/// box_decimate / row_pair_decimate + mean3x3_bgr + the per-pixel test, bit for bit. gray and
+/// zone must be CV_8UC1 of src.rows / d x src.cols / d. Returns false (nothing written) when the
+/// case is not handled here (widths above 4096 px, a working image under 2 x 2, other d / rows).
+bool fused_preprocess(const cv::Mat& src, int d, int rows, bool dark_marks, const ZoneColourTest& test, cv::Mat& gray,
+                      cv::Mat& zone);
+// ---- end vspeed3 ----
 
 /// One border found by ContourTracer.
 struct ContourInfo {
@@ -277,6 +300,12 @@ struct Detector::Impl {
   Mat3 homography_of_pose(const Pose& T) const;
   bool partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_pairs, int& n_ok, int& n_covered) const;
   bool partial_check = false;  // the model check runs on a partial pose (its stricter local evidence)
+
+  // --- villum: the marks' second threshold (params.marks_upper_split; zone_marks.cpp, detector.cpp) ---
+  bool split_pass = false;                 // step 3 uses zone_split_threshold instead of zone_threshold
+  bool any_split = false;                  // some zone of the last primary step 3 has a second threshold
+  std::array<int, 256> zone_split_threshold{};
+  bool find_in_blobs(const cv::Mat& bgr, Detection& det);  // steps 4-5 on the current blobs
 };
 
 }  // namespace shipland::vision

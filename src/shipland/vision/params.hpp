@@ -216,6 +216,26 @@ struct DetectorParams {
   /// a contaminated frame of detect_eval's 100 each (docs/vision.md "Speed"), so 0.5 stays.
   double edge_profile_step_px = 0.5;
 
+  // --- vspeed3: speed of step 5 ---
+  /// 5c: the mirror IPPE solution's LM stops once the choice is decided (LmRival in
+  /// reconstruction.hpp): when after mirror_abandon_after_iterations its cost is still above
+  /// mirror_abandon_cost_ratio x the first solution's (the first wins; Detection::mirror_cost_ratio
+  /// is then taken at that cost, an upper bound of the mirror's minimum, so the ratio is at most
+  /// 1 / mirror_abandon_cost_ratio), or when a step brings it within mirror_merge_px (image motion,
+  /// px) of the first solution (the same minimum). 0 turns a test off.
+  double mirror_abandon_cost_ratio = 100.0;
+  int mirror_abandon_after_iterations = 2;
+  double mirror_merge_px = 0.02;
+
+  // --- villum: the marks' second threshold (step 3) ---
+  /// When no helipad is found with a zone's marks threshold and the class above it holds two
+  /// populations (the pad's ground and the marks, e.g. at 2x illumination where the pad is at
+  /// 198 DN: deck, patches, pad and marks are four grey levels of one zone), steps 3-5 run again
+  /// with Otsu's split of that class (marks_upper_split in image_ops.cpp). Frames found with the
+  /// first threshold are unchanged; frames without a helipad pay the extra pass where a zone has
+  /// a split (robust_eval's negatives with decoys: median 8.3 -> 9.6 ms CPU, docs/vision.md).
+  bool marks_upper_split = true;
+
   void check() const;
 };
 
