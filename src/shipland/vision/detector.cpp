@@ -47,6 +47,7 @@ using namespace detail;
 bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detection& det) {
   roi = region;
   decimation = dec;
+  marks_box_px = cv::Rect();
   if (roi.width / dec < 16 || roi.height / dec < 16) return false;
   ++det.attempts;
   auto t0 = Clock::now();
@@ -68,6 +69,16 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
     debug.decimation = dec;
   }
   furthest = std::max(furthest, -1);
+  // vspeed3: the box of this attempt's mark blobs (full-resolution px), where the ladder's next
+  // finer level looks first.
+  marks_box_px = cv::Rect();
+  for (const Blob& b : blobs) {
+    const cv::Rect bb = cv::boundingRect(contours[static_cast<std::size_t>(b.contour)]);
+    marks_box_px = marks_box_px.empty() ? bb : (marks_box_px | bb);
+  }
+  if (!marks_box_px.empty())
+    marks_box_px = cv::Rect(roi.x + marks_box_px.x * dec, roi.y + marks_box_px.y * dec, marks_box_px.width * dec,
+                            marks_box_px.height * dec);
   if (n_blobs > 0 && find_in_blobs(bgr, det)) return true;
   // villum: a zone whose brightest class holds the pad's ground and the marks (four grey levels)
   // gets its second threshold (marks_upper_split), steps 3-5 again; only where the first failed.
@@ -79,6 +90,7 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
     det.times.marks_ms += ms_since(t0);
     if (n_split > 0 && find_in_blobs(bgr, det)) return true;
   }
+  if (box_pass) return false;  // vspeed3: the ladder's box attempt is the paper's path only
   return robust_attempt(bgr, n_zones, det);  // the paper's marks gave nothing: robust.cpp
 }
 
@@ -148,16 +160,43 @@ int Detector::Impl::decimation_for_stroke(double stroke_px) const {
 // Attempts on `region` at decimation d, then finer while the last level saw marks it could not
 // resolve. The region is aligned to d (x, y, width and height multiples of d) so that its working
 // pixels are those of the whole image's decimation: the same blobs, the same results.
+//
+// vspeed3: before the next finer level searches the whole region, it searches the box of the
+// coarse level's mark blobs (grown by 0.3 x its larger side and two coarse pixels each side, so
+// that it holds the pad around the ring), when that box is at most a quarter of the region:
+// a far helipad whose H the coarse level could not resolve is found there at a fraction of the
+// cost. That attempt runs the paper's path only (no robust pass) and, when it fails, leaves no
+// rejection counts behind; the whole region at that level follows as before.
 bool Detector::Impl::ladder(const cv::Mat& bgr, const cv::Rect& region, int d, Detection& det) {
+  // The region aligned to d (clipped to the image's whole blocks); empty if nothing is left.
+  const auto aligned = [&](const cv::Rect& r, int dd) {
+    const int x0 = std::max(0, r.x - r.x % dd), y0 = std::max(0, r.y - r.y % dd);
+    int x1 = r.x + r.width, y1 = r.y + r.height;
+    x1 = std::min(x1 + (dd - x1 % dd) % dd, bgr.cols - bgr.cols % dd);
+    y1 = std::min(y1 + (dd - y1 % dd) % dd, bgr.rows - bgr.rows % dd);
+    return x1 <= x0 || y1 <= y0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0, y1 - y0);
+  };
   for (; d >= 1; d /= 2) {
-    const int x0 = region.x - region.x % d, y0 = region.y - region.y % d;
-    int x1 = region.x + region.width, y1 = region.y + region.height;
-    x1 = std::min(x1 + (d - x1 % d) % d, bgr.cols - bgr.cols % d);
-    y1 = std::min(y1 + (d - y1 % d) % d, bgr.rows - bgr.rows % d);
-    if (x1 <= x0 || y1 <= y0) return false;
+    const cv::Rect r = aligned(region, d);
+    if (r.empty()) return false;
     finer_may_help = false;
-    if (attempt(bgr, cv::Rect(x0, y0, x1 - x0, y1 - y0), d, det)) return true;
+    if (attempt(bgr, r, d, det)) return true;
     if (!finer_may_help) return false;
+    if (d > 1 && !marks_box_px.empty()) {
+      const cv::Rect& mb = marks_box_px;
+      const int grow = static_cast<int>(std::ceil(0.3 * std::max(mb.width, mb.height))) + 2 * d;
+      const cv::Rect box = aligned(cv::Rect(mb.x - grow, mb.y - grow, mb.width + 2 * grow, mb.height + 2 * grow) & r, d / 2);
+      if (!box.empty() && 4.0 * box.area() <= static_cast<double>(r.area())) {
+        const auto rejections = det.rejections;
+        const int furthest_before = furthest;
+        box_pass = true;
+        const bool found = attempt(bgr, box, d / 2, det);
+        box_pass = false;
+        if (found) return true;
+        det.rejections = rejections;
+        furthest = furthest_before;
+      }
+    }
   }
   return false;
 }

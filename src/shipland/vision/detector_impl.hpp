@@ -201,6 +201,10 @@ struct Detector::Impl {
   bool finer_may_help = false;  // this level saw blobs too small to classify, or shapes failing levels 1-3
   int decimation = 1;
   cv::Rect roi;
+  // vspeed3: the ladder's box of the last attempt's mark blobs (full-resolution px; empty: none)
+  // and whether the current attempt is the ladder's attempt in such a box (no robust pass).
+  cv::Rect marks_box_px;
+  bool box_pass = false;
 
   // ------------------------------------------------------------------------------------------
   Vec2 full_from_working(cv::Point2f p) const {

@@ -531,3 +531,37 @@ TEST(MarksThreshold, BrightIlluminationFramesAreFoundWithTheSecondThreshold) {
 
 }  // namespace
 }  // namespace shipland::vision
+
+// ---- vspeed3: the ladder's finer level searches the coarse level's marks box first ----
+namespace shipland::vision {
+namespace {
+
+// Far, tilted helipads whose H the coarsest level (4 at 640 x 480) cannot resolve: the next level
+// finds most of them in the box of the coarse level's mark blobs (two attempts, not three; measured
+// 25 of 28), with corners as accurate as elsewhere.
+TEST(DetectorLadder, AFarHelipadIsFoundInTheCoarseLevelsMarksBox) {
+  Fixture& f = fixture();
+  Detector det(DetectorParams{}, f.camera, f.classifier);
+  cv::Mat img;
+  int frames = 0, finer = 0, in_box = 0;
+  for (double dist : {8.0, 10.0, 12.0})
+    for (double tilt : {35.0, 45.0})
+      for (int k = 0; k < 6; ++k) {
+        const Pose T = render::look_at_pad(dist * f.pad.size_m, tilt * kDeg, 2 * std::numbers::pi * (k + 0.3) / 6, 0.9 * k);
+        const auto truth = f.renderer.render(T, f.pad, render::HelipadLook::paper(), img);
+        const Detection d = det.detect(img);
+        ++frames;
+        ASSERT_TRUE(d.detected) << dist << " sizes, tilt " << tilt << ", k " << k << ": " << d.reason;
+        EXPECT_LT(corner_error_px(d, truth), 1.0);
+        if (d.decimation < 4) {
+          ++finer;
+          in_box += d.attempts == 2;
+        }
+      }
+  std::printf("ladder: %d frames, %d found finer than the coarsest level, %d of them in the marks box\n", frames, finer, in_box);
+  EXPECT_GE(finer, 12);
+  EXPECT_GE(4 * in_box, 3 * finer);  // most in the box (the rest by the whole level, as before)
+}
+
+}  // namespace
+}  // namespace shipland::vision
