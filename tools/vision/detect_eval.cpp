@@ -79,7 +79,8 @@ int main(int argc, char** argv) {
   int per_case = 100, negatives = 5000, paper_frames = 300;
   std::uint64_t seed = 1;
   std::string out = "out/vision_eval.json";
-  // --robust-k / --verify-max-rms: the detector's pose_robust_k_sigma / verify_max_rms_px, so that
+  // --robust-k / --verify-max-rms / --incomplete-lines 0|1: the detector's pose_robust_k_sigma /
+  // verify_max_rms_px / verify_lines_when_incomplete, so that
   // before/after of those settings run in one binary on the same frames.
   vision::DetectorParams params;
   for (int i = 1; i < argc; ++i) {
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
       else if (a == "--out") out = argv[++i];
       else if (a == "--robust-k") params.pose_robust_k_sigma = std::stod(argv[++i]);
       else if (a == "--verify-max-rms") params.verify_max_rms_px = std::stod(argv[++i]);
+      else if (a == "--incomplete-lines") params.verify_lines_when_incomplete = std::stoi(argv[++i]) != 0;  // vquad: 0 = off
       else return std::fprintf(stderr, "detect_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {
       return std::fprintf(stderr, "detect_eval: bad value for %s\n", a.c_str()), 2;

@@ -96,7 +96,7 @@ std::vector<std::string> split(const std::string& s) {
 int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
-  bool baseline = false, verbose = false, no_partial = false;
+  bool baseline = false, verbose = false, no_partial = false, no_incomplete = false;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
@@ -107,6 +107,10 @@ int main(int argc, char** argv) {
     }
     if (a == "--verbose") {
       verbose = true;
+      continue;
+    }
+    if (a == "--no-incomplete-lines") {  // vquad: without verify_lines_when_incomplete
+      no_incomplete = true;
       continue;
     }
     if (a == "--no-partial") {  // vquad: without the partial-helipad pose and the dark-covered rule (the detector before vquad)
@@ -151,6 +155,7 @@ int main(int argc, char** argv) {
     params.bar_marks_fallback = false;
     params.local_model_check = false;
   }
+  if (no_incomplete) params.verify_lines_when_incomplete = false;
   if (no_partial) {
     params.partial_pose = false;
     params.verify_dark_is_covered = false;

@@ -197,6 +197,10 @@ struct DetectorParams {
   /// inside and outside each H edge; the supporting pairs must be partial_edge_min_fraction of
   /// those not covered (and verify_covered_min_fraction of all).
   bool partial_edge_test = true;
+  /// 5d's H-edge test for every refined pose with fewer than 12 H edges measured and a stroke below
+  /// verify_local_min_stroke_px, whatever its corner RMS: more than verify_max_bad_line_fraction of
+  /// them off the pose rejects it.
+  bool verify_lines_when_incomplete = true;
   double partial_edge_offset_frac = 0.25;
   double partial_edge_min_fraction = 0.8;
 

@@ -373,6 +373,14 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
     last_h_lines_bad += rms > params.verify_line_max_px;
   }
   VQ_LOG("  EC: rms %.2f lines %d bad %d\n", corner_rms_px, last_h_lines, last_h_lines_bad);
+  // vquad: a small pose (stroke below verify_local_min_stroke_px: the global 5d, no local check)
+  // with H edges left unmeasured passes on its corner RMS alone only if its measured edges agree
+  // with it (measured: an odd-H decoy on the paper's path at < 4 px stroke, 9 of 12 edges, 1 off,
+  // corner RMS 0.800 px; applied at every size it cost 1-2.5% of the occluded, contaminated and
+  // shadowed frames).
+  if (params.verify_lines_when_incomplete && last_h_lines < 12 && !local_check_applies(T) &&
+      last_h_lines_bad > params.verify_max_bad_line_fraction * last_h_lines)
+    return false;
   if (corner_rms_px <= params.verify_max_rms_px) return true;
   // Only where the H's stroke is >= verify_local_min_stroke_px: a smaller decoy's thinner stroke
   // moves its edges by less than the limit (measured: a thin-stroked H at 50 px of square).
