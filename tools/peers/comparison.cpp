@@ -116,6 +116,25 @@ FrameScore score(const std::string& detector, const PeerDetection& d, const rend
   s.position_error_pct = 100.0 * e.translation_m / truth.T_C_D.t.norm();
   s.angle_error_deg = e.rotation_rad * kDeg;
   s.wrong = (expected_id >= 0 && d.id != expected_id) || s.corner_error_frac > 0.05 || !std::isfinite(s.corner_error_frac);
+  if (d.has_covariance && !s.wrong) {
+    // The truth of the same half turn as the error above (the H's symmetry).
+    Pose T_true = truth.T_C_D;
+    if (yaw_mod_180) {
+      Pose half_turn;
+      half_turn.R = rot_z(std::numbers::pi);
+      const Pose alt = truth.T_C_D * half_turn;
+      if (pose_difference(d.T_C_D, alt).rotation_rad < pose_difference(d.T_C_D, T_true).rotation_rad) T_true = alt;
+    }
+    Eigen::Matrix<double, 6, 1> err;
+    err.head<3>() = d.T_C_D.t - T_true.t;
+    const Eigen::AngleAxisd aa(d.T_C_D.R * T_true.R.transpose());
+    err.tail<3>() = aa.angle() * aa.axis();
+    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(d.covariance);
+    if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+      s.nees = err.dot(ldlt.solve(err));
+      s.predicted_position_pct = 100.0 * std::sqrt(d.covariance.topLeftCorner<3, 3>().trace()) / truth.T_C_D.t.norm();
+    }
+  }
   return s;
 }
 
@@ -123,7 +142,8 @@ Summary summarize(const std::string& detector, const std::vector<FrameScore>& sc
   Summary m;
   m.detector = detector;
   m.frames = static_cast<int>(scores.size());
-  double pos_sq = 0.0, low_sq = 0.0, high_sq = 0.0, sigma_sq = 0.0;
+  double pos_sq = 0.0, low_sq = 0.0, high_sq = 0.0, sigma_sq = 0.0, nees_sum = 0.0, cov_pos_sq = 0.0, cov_pred_sq = 0.0;
+  int n_nees = 0;
   std::vector<double> times;
   times.reserve(scores.size());
   for (const FrameScore& s : scores) {
@@ -138,6 +158,12 @@ Summary summarize(const std::string& detector, const std::vector<FrameScore>& sc
     }
     ++m.correct;
     pos_sq += s.position_error_pct * s.position_error_pct;
+    if (std::isfinite(s.nees)) {
+      ++n_nees;
+      nees_sum += s.nees;
+      cov_pos_sq += s.position_error_pct * s.position_error_pct;
+      cov_pred_sq += s.predicted_position_pct * s.predicted_position_pct;
+    }
     const double sig = 0.01 * s.position_error_pct * std::sqrt(2.0) * s.side_px;
     sigma_sq += sig * sig;
     if (s.tilt_deg < 20.0) {
@@ -155,6 +181,10 @@ Summary summarize(const std::string& detector, const std::vector<FrameScore>& sc
   m.equivalent_corner_noise_px = rms(sigma_sq, m.correct);
   m.time_median_ms = percentile(times, 0.5);
   m.time_p90_ms = percentile(times, 0.9);
+  if (n_nees > 0) {
+    m.mean_nees = nees_sum / n_nees;
+    m.position_rms_over_predicted = cov_pred_sq > 0 ? std::sqrt(cov_pos_sq / cov_pred_sq) : std::nan("");
+  }
   return m;
 }
 
@@ -174,12 +204,14 @@ nlohmann::ordered_json Summary::to_json() const {
   j["equivalent_corner_noise_px"] = num(equivalent_corner_noise_px);
   j["time_median_ms"] = num(time_median_ms);
   j["time_p90_ms"] = num(time_p90_ms);
+  j["mean_nees"] = num(mean_nees);
+  j["position_rms_over_predicted"] = num(position_rms_over_predicted);
   j["misses"] = misses;
   return j;
 }
 
 std::vector<std::string> condition_names() {
-  return {"clean", "scene", "photometric", "shadows", "contamination", "occlusion", "moderate"};
+  return {"clean", "scene", "photometric", "shadows", "contamination", "occlusion", "moderate", "illumination", "noise", "blur"};
 }
 
 Condition condition_by_name(const std::string& name) {
@@ -219,9 +251,15 @@ Condition condition_by_name(const std::string& name) {
     s.shadows = {0, 1};
     s.shadow_factor = {0.4, 0.7};
     s.occlusion_fraction = {0, 0.25};
+  } else if (name == "illumination") {  // villum: the single effects of issue 5's list
+    s.illumination = {0.3, 2.0};
+  } else if (name == "noise") {
+    s.read_noise_dn = {5, 5};
+  } else if (name == "blur") {
+    s.motion_blur_px = {3, 3};
   } else if (name != "scene" && name != "photometric") {
     throw InputError(fmt::format("condition: '{}': expected one of clean, scene, photometric, shadows, contamination, "
-                                 "occlusion, moderate",
+                                 "occlusion, moderate, illumination, noise, blur",
                                  name));
   }
   return c;
@@ -342,7 +380,8 @@ RunResult run_comparison(const RunConfig& config, const CameraModel& camera, con
     const Condition& condition = config.cells[ri].second;
     int rejected = 0;
     const std::vector<PoseSample> poses =
-        sample_frames(range, condition, camera, helipad.size_m, config.seed + 1000 * ri, &rejected);
+        sample_frames(range, condition, camera, helipad.size_m,
+                      config.seed + 1000 * (config.cell_keys.empty() ? ri : static_cast<std::size_t>(config.cell_keys[ri])), &rejected);
     {
       RunResult::Cell cell;
       cell.range = range.name;
@@ -376,14 +415,62 @@ std::string markdown_table(const RunResult& result) {
   auto f = [](double v, const char* spec) { return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : std::string("-"); };
   std::string s =
       "| poses | condition | detector | frames | detected | wrong poses | position RMS (% of distance) | angle RMS, tilt < 20° "
-      "(deg) | angle RMS, tilt ≥ 20° (deg) | equivalent corner noise (px) | time median (ms) | time p90 (ms) |\n"
-      "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      "(deg) | angle RMS, tilt ≥ 20° (deg) | equivalent corner noise (px) | time median (ms) | time p90 (ms) | mean NEES (6) | "
+      "position RMS / predicted |\n"
+      "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& cell : result.cells)
     for (const Summary& m : cell.summaries)
-      s += fmt::format("| {} | {} | {} | {} | {:.1f}% | {} | {} | {} | {} | {} | {} | {} |\n", cell.range, cell.condition,
+      s += fmt::format("| {} | {} | {} | {} | {:.1f}% | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", cell.range, cell.condition,
                        m.detector, m.frames, 100.0 * m.detection_rate, m.wrong, f(m.position_rms_pct, "{:.3f}"),
                        f(m.angle_rms_low_deg, "{:.3f}"), f(m.angle_rms_high_deg, "{:.3f}"),
-                       f(m.equivalent_corner_noise_px, "{:.3f}"), f(m.time_median_ms, "{:.2f}"), f(m.time_p90_ms, "{:.2f}"));
+                       f(m.equivalent_corner_noise_px, "{:.3f}"), f(m.time_median_ms, "{:.2f}"), f(m.time_p90_ms, "{:.2f}"),
+                       f(m.mean_nees, "{:.2f}"), f(m.position_rms_over_predicted, "{:.2f}"));
+  return s;
+}
+
+namespace {
+
+// villum: ours (contender `a`) against contender `b` on the frames both detect correctly.
+struct CommonFrames {
+  int frames = 0;
+  double pos_a = 0, pos_b = 0, ang_a = 0, ang_b = 0;  // RMS, % of distance and degrees
+};
+
+CommonFrames common_frames(const std::vector<FrameScore>& a, const std::vector<FrameScore>& b) {
+  CommonFrames c;
+  double pa = 0, pb = 0, aa = 0, ab = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (!a[i].found || a[i].wrong || !b[i].found || b[i].wrong) continue;
+    ++c.frames;
+    pa += a[i].position_error_pct * a[i].position_error_pct;
+    pb += b[i].position_error_pct * b[i].position_error_pct;
+    aa += a[i].angle_error_deg * a[i].angle_error_deg;
+    ab += b[i].angle_error_deg * b[i].angle_error_deg;
+  }
+  c.pos_a = rms(pa, c.frames);
+  c.pos_b = rms(pb, c.frames);
+  c.ang_a = rms(aa, c.frames);
+  c.ang_b = rms(ab, c.frames);
+  return c;
+}
+
+}  // namespace
+
+std::string common_frames_table(const RunResult& result) {
+  const auto it = std::find(result.contenders.begin(), result.contenders.end(), "ours");
+  if (it == result.contenders.end()) return {};
+  const auto ours = static_cast<std::size_t>(it - result.contenders.begin());
+  auto f = [](double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : std::string("-"); };
+  std::string s =
+      "| poses | condition | peer | frames both detect | position RMS ours / peer (% of distance) | angle RMS ours / peer (deg) |\n"
+      "|---|---|---|---:|---:|---:|\n";
+  for (const auto& cell : result.cells)
+    for (std::size_t ci = 0; ci < result.contenders.size(); ++ci) {
+      if (ci == ours) continue;
+      const CommonFrames c = common_frames(cell.scores[ours], cell.scores[ci]);
+      s += fmt::format("| {} | {} | {} | {} | {} / {} | {} / {} |\n", cell.range, cell.condition, result.contenders[ci], c.frames,
+                       f(c.pos_a), f(c.pos_b), f(c.ang_a), f(c.ang_b));
+    }
   return s;
 }
 
@@ -407,6 +494,18 @@ nlohmann::ordered_json result_json(const RunResult& result, const RunConfig& con
     c["rejected_pose_draws"] = cell.rejected_draws;
     c["summaries"] = nlohmann::ordered_json::array();
     for (const Summary& m : cell.summaries) c["summaries"].push_back(m.to_json());
+    if (config.per_frame_json) {
+      auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
+      c["frames"] = nlohmann::ordered_json::object();
+      for (std::size_t ci = 0; ci < cell.scores.size(); ++ci) {
+        nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+        for (const FrameScore& fs : cell.scores[ci])
+          rows.push_back({{"distance_sizes", fs.distance_sizes}, {"tilt_deg", fs.tilt_deg}, {"found", fs.found}, {"wrong", fs.wrong},
+                          {"position_error_pct", fs.position_error_pct}, {"angle_error_deg", fs.angle_error_deg},
+                          {"corner_error_frac", fs.corner_error_frac}, {"nees", num(fs.nees)}, {"reason", fs.reason}});
+        c["frames"][result.contenders[ci]] = rows;
+      }
+    }
     j["cells"].push_back(c);
   }
   return j;

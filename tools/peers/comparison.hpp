@@ -3,6 +3,7 @@
 // same conditions, every detector run on its target's image, errors against the ground truth, and
 // the summary table (detection rate, pose error, wrong poses, time per frame).
 #include <cstdint>
+#include <limits>
 #include <functional>
 #include <map>
 #include <memory>
@@ -65,6 +66,11 @@ struct FrameScore {
   double side_px = 0.0;             ///< mean side of the square in the image, px
   double time_ms = 0.0;
   std::string reason;               ///< the detector's reason when nothing was found
+  /// villum: with the detector's covariance P (correct detections only, else NaN): the normalised
+  /// error e^T P^-1 e (6 on average if P is honest; e = (t_est - t_true, rotation vector of
+  /// R_est R_true^T)), and the position error P predicts, sqrt(trace P_tt) / |t_true|, %.
+  double nees = std::numeric_limits<double>::quiet_NaN();
+  double predicted_position_pct = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Scores detection `d` against `truth`; `yaw_mod_180`: the target is symmetric under a half turn.
@@ -88,6 +94,10 @@ struct Summary {
   double equivalent_corner_noise_px = 0.0;
   double time_median_ms = 0.0;
   double time_p90_ms = 0.0;
+  /// villum: over the correct detections with a covariance: mean NEES (6 = honest; lower =
+  /// conservative) and the position RMS over the RMS the covariance predicts; NaN without.
+  double mean_nees = std::numeric_limits<double>::quiet_NaN();
+  double position_rms_over_predicted = std::numeric_limits<double>::quiet_NaN();
   std::map<std::string, int> misses;  ///< reason -> frames without a detection
   nlohmann::ordered_json to_json() const;
 };
@@ -111,7 +121,9 @@ struct Condition {
 /// - "shadows": 1-2 hard shadows at 0.4-0.7 brightness;
 /// - "contamination": wear 0.1-0.3, 1-3 dirt patches, 1-2 scratches;
 /// - "occlusion": 5-25% of the square hidden by one object;
-/// - "moderate": everything of data/scenarios/moderate.yaml at once (its ranges start at 0).
+/// - "moderate": everything of data/scenarios/moderate.yaml at once (its ranges start at 0);
+/// - villum, one effect each (issue 5's list): "illumination" 0.3-2x alone, "noise" read noise
+///   sigma 5 DN alone, "blur" motion blur 3 px alone.
 /// Throws InputError for another name.
 Condition condition_by_name(const std::string& name);
 std::vector<std::string> condition_names();
@@ -160,6 +172,10 @@ struct RunConfig {
   std::vector<std::pair<PoseRange, Condition>> cells;  ///< the (poses, condition) pairs to run
   std::uint64_t seed = 1;
   bool progress = true;
+  /// villum: cell i's frames come from seed + 1000 * key, key = cell_keys[i] (its place in the full
+  /// run's list, so a run of some conditions has the full run's frames), or i when empty.
+  std::vector<int> cell_keys;
+  bool per_frame_json = false;  ///< every frame's score in the JSON (result_json)
 };
 
 /// Everything measured: per (range, condition) the scores of every contender.
@@ -177,6 +193,9 @@ RunResult run_comparison(const RunConfig& config, const CameraModel& camera, con
 
 /// The table as Markdown (one row per range x condition x contender).
 std::string markdown_table(const RunResult& result);
+/// villum: ours against each peer on the frames both detect correctly (position RMS and angle RMS
+/// over all tilts of each, same frames), as Markdown; empty without "ours".
+std::string common_frames_table(const RunResult& result);
 nlohmann::ordered_json result_json(const RunResult& result, const RunConfig& config, const CameraModel& camera,
                                    const HelipadGeometry& helipad);
 /// Figures: detection rate vs distance (all clean frames), position and angle error vs tilt (clean,

@@ -5,6 +5,7 @@
 //
 //   shipland_peers --quick --out out/peers          (< 30 s)
 //   shipland_peers --out docs/figures/peers         (the full run of docs/peers.md)
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -62,6 +63,11 @@ int run(int argc, char** argv) {
   app.add_option("--long-count", long_count, "poses per condition at long range (8-30 sizes)")->capture_default_str();
   app.add_option("--size-m", size_m, "helipad side S = the tags' black square, metres")->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress on stderr");
+  std::string conditions_arg;
+  bool no_long = false, per_frame = false;
+  app.add_option("--conditions", conditions_arg, "comma-separated conditions of the paper range (default: all; the frames are the full run's)");
+  app.add_flag("--no-long", no_long, "without the long-range cells");
+  app.add_flag("--per-frame", per_frame, "every frame's score of every detector in peers.json");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -82,13 +88,34 @@ int run(int argc, char** argv) {
   config.progress = !quiet;
   const peers::PoseRange paper{"paper", 2.0, 8.0, 45.0, 0.5, paper_count};
   const peers::PoseRange far{"long", 8.0, 30.0, 45.0, 0.8, long_count};
-  for (const std::string& name : peers::condition_names()) config.cells.emplace_back(paper, peers::condition_by_name(name));
-  config.cells.emplace_back(far, peers::condition_by_name("clean"));
-  config.cells.emplace_back(far, peers::condition_by_name("photometric"));
+  config.per_frame_json = per_frame;
+  std::vector<std::string> wanted;
+  for (std::size_t a = 0, b; a <= conditions_arg.size(); a = b + 1) {
+    b = conditions_arg.find(',', a);
+    if (b == std::string::npos) b = conditions_arg.size();
+    if (b > a) wanted.push_back(conditions_arg.substr(a, b - a));
+  }
+  for (const auto& w : wanted) peers::condition_by_name(w);  // an unknown name is an InputError (exit 2)
+  const auto wanted_here = [&](const std::string& n) { return wanted.empty() || std::find(wanted.begin(), wanted.end(), n) != wanted.end(); };
+  // The full run's list: the paper range's first seven conditions, the two long-range cells, then
+  // the single effects added later (so that the earlier cells keep their frames); a cell's key is
+  // its place in this list.
+  const auto names = peers::condition_names();
+  std::vector<std::pair<peers::PoseRange, std::string>> all;
+  for (std::size_t i = 0; i < 7; ++i) all.emplace_back(paper, names[i]);
+  all.emplace_back(far, "clean");
+  all.emplace_back(far, "photometric");
+  for (std::size_t i = 7; i < names.size(); ++i) all.emplace_back(paper, names[i]);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const bool is_long = all[k].first.name == "long";
+    if (is_long ? no_long || !wanted.empty() : !wanted_here(all[k].second)) continue;
+    config.cells.emplace_back(all[k].first, peers::condition_by_name(all[k].second));
+    config.cell_keys.push_back(static_cast<int>(k));
+  }
   io::ensure_directory(out);
   const peers::RunResult result = peers::run_comparison(config, camera, helipad);
   io::write_json_file(out + "/peers.json", peers::result_json(result, config, camera, helipad));
-  const std::string table = peers::markdown_table(result);
+  const std::string table = peers::markdown_table(result) + "\nOn the frames both detect correctly:\n\n" + peers::common_frames_table(result);
   io::write_text_file(out + "/peers.md", table);
   const auto figures = peers::write_figures(result, out);
   write_examples(camera, helipad, out);

@@ -25,6 +25,8 @@ class OurDetector final : public PeerDetector {
     d.T_C_D = v.T_C_D;
     d.corners_px = v.corners_px;
     d.quality = v.mirror_cost_ratio;
+    d.has_covariance = true;
+    d.covariance = v.covariance;
     return d;
   }
 

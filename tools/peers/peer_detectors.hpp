@@ -38,6 +38,10 @@ struct PeerDetection {
   double quality = kNaN;             ///< AprilTag decision_margin; ArUco: ratio of the two IPPE errors
   double time_ms = 0.0;              ///< detection + pose, from the BGR frame, wall clock on this thread
   std::string reason;                ///< why nothing was found, or "ok"
+  /// villum: the detector's own 6x6 pose covariance (t_C_D [m], then the rotation vector of the
+  /// error R_est R_true^T in C [rad]), when it reports one (ours; the tags do not).
+  bool has_covariance = false;
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 /// A peer detector: one per thread, buffers reused across frames.

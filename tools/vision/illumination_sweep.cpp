@@ -1,7 +1,7 @@
 // Detection against global illumination (docs/vision.md "Measured figures"): the same frames
 // (render scenes at 3-8 helipad sizes, tilt 0-45 deg, any yaw, drawn as robust_eval draws them)
 // rendered at each gain of --gains, and per gain the detection rate, wrong poses, position and
-// angle RMS, the reasons of the misses, and what the camera leaves of the marks' contrast: the
+// mean signed range error (the estimated distance's bias), angle RMS, the reasons of the misses, and what the camera leaves of the marks' contrast: the
 // median output value of the pad's ground and of the marks at the true pose (bilinear samples on
 // the bars' centre lines and between the ring and the square's corners), and the fraction of
 // frames whose marks are less than min_mark_contrast above the ground (no threshold can separate
@@ -106,14 +106,14 @@ int main(int argc, char** argv) {
       for (double f : {0.40, 0.44}) ground_pts.emplace_back(sx * f * S, sy * f * S, 0.0);
   const double min_step = params.min_mark_contrast * 255.0;
 
-  std::printf("| gain | frames | detected | wrong poses | position RMS (%% of distance) | angle RMS (deg) | pad ground (DN, median) | "
-              "marks (DN, median) | frames with marks < %.0f DN above the ground | misses by reason |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
+  std::printf("| gain | frames | detected | wrong poses | position RMS (%% of distance) | mean range error (%% of distance) | angle RMS (deg) | pad ground (DN, median) | "
+              "marks (DN, median) | frames with marks < %.0f DN above the ground | misses by reason |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
               min_step);
   cv::Mat img;
   for (double gain : gains) {
     Rng rng(seed, 300);  // the same frames at every gain
     int correct = 0, wrong = 0, flat = 0;
-    double pos2 = 0, rot2 = 0;
+    double pos2 = 0, rot2 = 0, range_bias = 0;
     std::vector<double> ground_med, marks_med;
     std::map<std::string, int> reasons;
     for (int n = 0; n < per_gain; ++n) {
@@ -146,6 +146,7 @@ int main(int argc, char** argv) {
         const Pose& est = pose_difference(d.T_C_D, r.truth.T_C_D).rotation_rad <= pose_difference(alt, r.truth.T_C_D).rotation_rad ? d.T_C_D : alt;
         const PoseDifference e = pose_difference(est, r.truth.T_C_D);
         pos2 += std::pow(e.translation_m / r.truth.T_C_D.t.norm(), 2);
+        range_bias += (est.t.norm() - r.truth.T_C_D.t.norm()) / r.truth.T_C_D.t.norm();
         rot2 += e.rotation_rad * e.rotation_rad;
       } else {
         ++reasons[d.detected ? "WRONG POSE" : d.reason];
@@ -156,8 +157,8 @@ int main(int argc, char** argv) {
     }
     std::string why;
     for (const auto& [k, v] : reasons) why += (why.empty() ? "" : "; ") + k + ": " + std::to_string(v);
-    std::printf("| %.2f | %d | %.3f | %d | %.4f | %.3f | %.0f | %.0f | %d | %s |\n", gain, per_gain, static_cast<double>(correct) / per_gain, wrong,
-                100 * std::sqrt(pos2 / std::max(1, correct)), std::sqrt(rot2 / std::max(1, correct)) / kDeg, median(ground_med), median(marks_med), flat,
+    std::printf("| %.2f | %d | %.3f | %d | %.4f | %+.4f | %.3f | %.0f | %.0f | %d | %s |\n", gain, per_gain, static_cast<double>(correct) / per_gain, wrong,
+                100 * std::sqrt(pos2 / std::max(1, correct)), 100 * range_bias / std::max(1, correct), std::sqrt(rot2 / std::max(1, correct)) / kDeg, median(ground_med), median(marks_med), flat,
                 why.c_str());
     std::fflush(stdout);
   }

@@ -1,0 +1,108 @@
+// The helipad detector on the foreign generator's frames (tools/vision/foreign_render.hpp; docs/
+// vision.md "Measured figures"): frames that do not come from the render stage, over the paper's
+// range (2-8 helipad sizes, tilt 0-45 deg, any yaw, the pad up to 0.5 of the half-image off
+// centre), in three conditions: "ideal" (canonical colours, linear camera, nothing else: checks
+// the generator), "look" (the random non-canonical look alone: yellowish worn H, darker ring,
+// tinted pad, textured deck) and "real" (the random look and the random camera: gamma, gain,
+// vignetting, colour cast, motion blur, noise, JPEG). Per condition and distance band: detection
+// rate, wrong poses (a corner off by > 5% of the square's side), position RMS (% of distance),
+// angle RMS, mean NEES of the reported covariance, and the reasons of the misses.
+//   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--dump DIR]
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "foreign_render.hpp"
+#include "shipland/core/random.hpp"
+#include "shipland/vision/detector.hpp"
+#include "shipland/vision/reconstruction.hpp"
+
+using namespace shipland;
+
+int main(int argc, char** argv) {
+  CLI::App app{"The helipad detector on frames of the foreign generator (not the render stage)"};
+  int per_band = 60;
+  std::uint64_t seed = 1;
+  std::string dump;
+  app.add_option("--per-band", per_band, "frames per condition and distance band")->check(CLI::Range(1, 100000));
+  app.add_option("--seed", seed, "seed of the poses, looks and cameras");
+  app.add_option("--dump", dump, "write the missed and wrong frames (PNG) into this folder");
+  CLI11_PARSE(app, argc, argv);
+  cv::setNumThreads(1);
+  if (!dump.empty()) std::filesystem::create_directories(dump);
+  const CameraModel camera = CameraModel::paper_default();
+  const HelipadGeometry pad;
+  foreign::ForeignRenderer renderer(camera, pad);
+  vision::Detector det(vision::DetectorParams{}, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
+  const std::vector<std::pair<double, double>> bands{{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};
+  const double deg = std::numbers::pi / 180.0;
+  std::printf("| condition | distance (sizes) | frames | detected | wrong poses | position RMS (%% of distance) | angle RMS (deg) | mean NEES (6) | misses |\n"
+              "|---|---|---:|---:|---:|---:|---:|---:|---|\n");
+  cv::Mat img;
+  int cond_index = 0;
+  for (const char* cond : {"ideal", "look", "real"}) {
+    for (std::size_t b = 0; b < bands.size(); ++b) {
+      Rng rng(seed, 1000 * static_cast<std::uint64_t>(cond_index) + b);
+      int found = 0, wrong = 0, n_nees = 0;
+      double pos2 = 0, ang2 = 0, nees = 0;
+      std::map<std::string, int> misses;
+      for (int n = 0; n < per_band; ++n) {
+        const Pose T = foreign::sample_pose(rng, camera, pad, bands[b].first, bands[b].second, 45.0, 0.5);
+        const foreign::ForeignLook look = cond == std::string("ideal") ? foreign::ForeignLook::canonical() : foreign::ForeignLook::random(rng);
+        const foreign::ForeignCamera cam = cond == std::string("real") ? foreign::ForeignCamera::random(rng) : foreign::ForeignCamera{};
+        renderer.render(T, look, cam, rng, img);
+        const vision::Detection d = det.detect(img);
+        bool ok = false;
+        if (d.detected) {
+          const auto truth = renderer.square_corners_px(T);
+          double side = 0, worst = 1e30;
+          for (int k = 0; k < 4; ++k) side += 0.25 * (truth[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>((k + 1) % 4)]).norm();
+          for (int shift : {0, 2}) {
+            double w = 0;
+            for (int k = 0; k < 4; ++k)
+              w = std::max(w, (d.corners_px[static_cast<std::size_t>((k + shift) % 4)] - truth[static_cast<std::size_t>(k)]).norm());
+            worst = std::min(worst, w);
+          }
+          ok = worst <= 0.05 * side;
+          if (!ok) ++wrong;
+        } else {
+          ++misses[d.reason];
+        }
+        if (ok) {
+          ++found;
+          const Pose alt = vision::rotated_180_about_deck_z(T);
+          const Pose& truth = pose_difference(d.T_C_D, T).rotation_rad <= pose_difference(d.T_C_D, alt).rotation_rad ? T : alt;
+          const PoseDifference e = pose_difference(d.T_C_D, truth);
+          pos2 += std::pow(e.translation_m / T.t.norm(), 2);
+          ang2 += e.rotation_rad * e.rotation_rad;
+          Eigen::Matrix<double, 6, 1> err;
+          err.head<3>() = d.T_C_D.t - truth.t;
+          const Eigen::AngleAxisd aa(d.T_C_D.R * truth.R.transpose());
+          err.tail<3>() = aa.angle() * aa.axis();
+          const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(d.covariance);
+          if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+            nees += err.dot(ldlt.solve(err));
+            ++n_nees;
+          }
+        }
+        if (!ok && !dump.empty()) cv::imwrite(fmt::format("{}/{}_{}_{:03d}{}.png", dump, cond, b, n, d.detected ? "_WRONG" : ""), img);
+      }
+      std::string why;
+      for (const auto& [k, v] : misses) why += (why.empty() ? "" : "; ") + k + ": " + std::to_string(v);
+      std::printf("| %s | %.0f-%.0f | %d | %.3f | %d | %.4f | %.3f | %.2f | %s |\n", cond, bands[b].first, bands[b].second, per_band,
+                  static_cast<double>(found) / per_band, wrong, found ? 100 * std::sqrt(pos2 / found) : std::nan(""),
+                  found ? std::sqrt(ang2 / found) / deg : std::nan(""), n_nees ? nees / n_nees : std::nan(""), why.c_str());
+      std::fflush(stdout);
+    }
+    ++cond_index;
+  }
+  return 0;
+}

@@ -1,0 +1,113 @@
+// The detector on frames of the foreign generator (foreign_render.hpp: OpenCV's anti-aliased
+// texture + warpPerspective + another camera model, not the render stage). The limits below are
+// set from tools/vision/foreign_eval (docs/vision.md "Measured figures") with a margin; a detector
+// tuned to the render stage's quirks fails them.
+#include "foreign_render.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "shipland/vision/detector.hpp"
+#include "shipland/vision/reconstruction.hpp"
+
+namespace shipland::foreign {
+namespace {
+
+struct Tally {
+  int frames = 0, found = 0, wrong = 0;
+  double pos2 = 0, max_pos = 0;
+  double rate() const { return frames ? static_cast<double>(found) / frames : 0.0; }
+  double pos_rms_pct() const { return found ? 100 * std::sqrt(pos2 / found) : 1e9; }
+};
+
+// `n` frames at `min_sizes`-`max_sizes`; `real`: random look and camera, else the canonical look
+// and a linear camera without effects.
+Tally run(bool real, int n, double min_sizes, double max_sizes, std::uint64_t stream) {
+  const CameraModel camera = CameraModel::paper_default();
+  const HelipadGeometry pad;
+  ForeignRenderer renderer(camera, pad, 1024);  // 256 texels per S (foreign_eval: 512); CI time
+  vision::Detector det(vision::DetectorParams{}, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
+  Rng rng(17, stream);
+  cv::Mat img;
+  Tally t;
+  for (int i = 0; i < n; ++i) {
+    const Pose T = sample_pose(rng, camera, pad, min_sizes, max_sizes, 45.0, 0.5);
+    const ForeignLook look = real ? ForeignLook::random(rng) : ForeignLook::canonical();
+    const ForeignCamera cam = real ? ForeignCamera::random(rng) : ForeignCamera{};
+    renderer.render(T, look, cam, rng, img);
+    const vision::Detection d = det.detect(img);
+    ++t.frames;
+    if (!d.detected) continue;
+    const auto truth = renderer.square_corners_px(T);
+    double side = 0, worst = 1e30;
+    for (int k = 0; k < 4; ++k) side += 0.25 * (truth[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>((k + 1) % 4)]).norm();
+    for (int shift : {0, 2}) {
+      double w = 0;
+      for (int k = 0; k < 4; ++k) w = std::max(w, (d.corners_px[static_cast<std::size_t>((k + shift) % 4)] - truth[static_cast<std::size_t>(k)]).norm());
+      worst = std::min(worst, w);
+    }
+    if (worst > 0.05 * side) {
+      ++t.wrong;
+      continue;
+    }
+    ++t.found;
+    const Pose alt = vision::rotated_180_about_deck_z(T);
+    const double e = std::min(pose_difference(d.T_C_D, T).rotation_rad, pose_difference(d.T_C_D, alt).rotation_rad) ==
+                             pose_difference(d.T_C_D, T).rotation_rad
+                         ? pose_difference(d.T_C_D, T).translation_m
+                         : pose_difference(d.T_C_D, alt).translation_m;
+    t.pos2 += std::pow(e / T.t.norm(), 2);
+    t.max_pos = std::max(t.max_pos, 100 * e / T.t.norm());
+  }
+  std::printf("foreign %s: %d frames, %d found, %d wrong, position RMS %.4f%%, max %.4f%%\n", real ? "real" : "canonical", t.frames, t.found,
+              t.wrong, t.pos_rms_pct(), t.max_pos);
+  return t;
+}
+
+TEST(ForeignRender, SameSeedSameImageAndTheSquareWhereThePoseSaysItIs) {
+  const CameraModel camera = CameraModel::paper_default();
+  const HelipadGeometry pad;
+  ForeignRenderer renderer(camera, pad, 1024);
+  cv::Mat a, b;
+  Rng r1(5, 1), r2(5, 1);
+  const Pose T = sample_pose(r1, camera, pad, 4.0, 4.0, 20.0, 0.0);
+  sample_pose(r2, camera, pad, 4.0, 4.0, 20.0, 0.0);
+  const ForeignLook l1 = ForeignLook::random(r1), l2 = ForeignLook::random(r2);
+  const ForeignCamera c1 = ForeignCamera::random(r1), c2 = ForeignCamera::random(r2);
+  renderer.render(T, l1, c1, r1, a);
+  renderer.render(T, l2, c2, r2, b);
+  ASSERT_EQ(a.size(), cv::Size(camera.width_px, camera.height_px));
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  // The pad is brighter than the deck just inside its corners and darker than the deck is
+  // bright just outside them (canonical look, linear camera): the geometry is the pose's.
+  renderer.render(T, ForeignLook::canonical(), ForeignCamera{}, r1, a);
+  const auto corners = renderer.square_corners_px(T);
+  Vec2 centre = Vec2::Zero();
+  for (const Vec2& c : corners) centre += 0.25 * c;
+  for (const Vec2& c : corners) {
+    const Vec2 in = c + 4.0 * (centre - c).normalized(), out = c - 4.0 * (centre - c).normalized();
+    const auto v_in = a.at<cv::Vec3b>(static_cast<int>(std::lround(in.y())), static_cast<int>(std::lround(in.x())));
+    const auto v_out = a.at<cv::Vec3b>(static_cast<int>(std::lround(out.y())), static_cast<int>(std::lround(out.x())));
+    EXPECT_NEAR(v_in[1], 128, 3);
+    EXPECT_NEAR(v_out[1], 98, 3);
+  }
+}
+
+TEST(ForeignRender, CanonicalLookIsFoundAccuratelyWithoutTheRenderStage) {
+  const Tally t = run(false, 24, 2.0, 8.0, 1);
+  EXPECT_EQ(t.found, t.frames);
+  EXPECT_EQ(t.wrong, 0);
+  EXPECT_LT(t.pos_rms_pct(), 0.03);
+}
+
+TEST(ForeignRender, RealLookAndCameraAreFoundWithoutWrongPoses) {
+  const Tally t = run(true, 30, 2.0, 8.0, 2);
+  EXPECT_GE(t.rate(), 0.85);
+  EXPECT_EQ(t.wrong, 0);
+  EXPECT_LT(t.pos_rms_pct(), 0.08);
+}
+
+}  // namespace
+}  // namespace shipland::foreign
