@@ -201,6 +201,10 @@ struct Detector::Impl {
   bool finer_may_help = false;  // this level saw blobs too small to classify, or shapes failing levels 1-3
   int decimation = 1;
   cv::Rect roi;
+  // vspeed3: the ladder's box of the last attempt's mark blobs (full-resolution px; empty: none)
+  // and whether the current attempt is the ladder's attempt in such a box (no robust pass).
+  cv::Rect marks_box_px;
+  bool box_pass = false;
 
   // ------------------------------------------------------------------------------------------
   Vec2 full_from_working(cv::Point2f p) const {
@@ -295,6 +299,11 @@ struct Detector::Impl {
   bool edge_consistency_ok(const Pose& T, double corner_rms_px);
   int last_h_lines = 0, last_h_lines_bad = 0;
   bool local_check_applies(const Pose& T) const;
+  // --- vquad (partial_pose.cpp): a pose from the partly measured helipad ---
+  int partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, bool ring_found, Detection& det);
+  Mat3 homography_of_pose(const Pose& T) const;
+  bool partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_pairs, int& n_ok, int& n_covered) const;
+  bool partial_check = false;  // the model check runs on a partial pose (its stricter local evidence)
 
   // --- villum: the marks' second threshold (params.marks_upper_split; zone_marks.cpp, detector.cpp) ---
   bool split_pass = false;                 // step 3 uses zone_split_threshold instead of zone_threshold
