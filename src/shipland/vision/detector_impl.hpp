@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -13,6 +15,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "shipland/vision/detector.hpp"
+
+// Development trace of the robust pass's decisions in robust.cpp and partial_pose.cpp (off unless
+// SHIPLAND_VQ_DEBUG is defined).
+#ifdef SHIPLAND_VQ_DEBUG
+#define VQ_LOG(...) std::fprintf(stderr, __VA_ARGS__)
+#else
+#define VQ_LOG(...) static_cast<void>(0)
+#endif
 
 namespace shipland::vision {
 namespace detail {
@@ -139,6 +149,32 @@ class ContourTracer {
 /// cv::drawContours(FILLED) does; xs is scratch.
 void fill_contour(const std::vector<cv::Point>& poly, cv::Mat& dst, uchar value, std::vector<double>& xs);
 // ---- end vfast
+
+// The noise of one edge sample of a family of edges (the H's, or the square's sides): the pooled
+// scatter of their samples about their fitted lines, never below floor_px; the valid edges are
+// appended to obs.lines with that sigma (their count in *n_added if given). Returns the sigma (px).
+// Used by step 5 (detector_pose.cpp) and the partial pose (partial_pose.cpp).
+template <std::size_t N, typename Edge>
+double pooled_edges_into_obs(std::array<Edge, N>& edges, double floor_px, PoseObservations& obs,
+                             int* n_added = nullptr) {
+  double ss = 0;
+  int dof = 0;
+  for (const Edge& ef : edges)
+    if (ef.ok) {
+      ss += ef.ss_px2;
+      dof += ef.dof;
+    }
+  const double sigma = std::max(floor_px, dof > 0 ? std::sqrt(ss / dof) : 0.0);
+  int n = 0;
+  for (Edge& ef : edges)
+    if (ef.ok) {
+      ef.line.sigma_px = sigma;
+      obs.lines.push_back(ef.line);
+      ++n;
+    }
+  if (n_added) *n_added = n;
+  return sigma;
+}
 
 }  // namespace detail
 

@@ -89,27 +89,6 @@ void tls_line(const Vec2* pts, int n, Vec2& c, Vec2& d, Eigen::Matrix2d& scatter
   }
 }
 
-// The noise of one edge sample of a family of edges (the H's, or the square's sides): the pooled
-// scatter of their samples about their fitted lines, never below floor_px; the valid edges are
-// appended to obs.lines with that sigma. Returns the sigma (px).
-template <std::size_t N, typename Edge>
-double pooled_edges_into_obs(std::array<Edge, N>& edges, double floor_px, PoseObservations& obs) {
-  double ss = 0;
-  int dof = 0;
-  for (const Edge& ef : edges)
-    if (ef.ok) {
-      ss += ef.ss_px2;
-      dof += ef.dof;
-    }
-  const double sigma = std::max(floor_px, dof > 0 ? std::sqrt(ss / dof) : 0.0);
-  for (Edge& ef : edges)
-    if (ef.ok) {
-      ef.line.sigma_px = sigma;
-      obs.lines.push_back(ef.line);
-    }
-  return sigma;
-}
-
 }  // namespace
 
 bool Detector::Impl::measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2& b, const Vec2& nout, double half_px,

@@ -16,41 +16,12 @@
 
 #include <cstdio>
 
-// Development trace of the robust pass's decisions (off unless SHIPLAND_VQ_DEBUG is defined).
-#ifdef SHIPLAND_VQ_DEBUG
-#define VQ_LOG(...) std::fprintf(stderr, __VA_ARGS__)
-#else
-#define VQ_LOG(...) static_cast<void>(0)
-#endif
-
 namespace shipland::vision {
 
 using namespace detail;
 
 namespace {
 
-// The noise of one edge sample of a family of edges: their pooled scatter about their lines
-// (floor_px at least); the valid edges go into obs.lines with that sigma. Returns the sigma (px)
-// and the number of edges added. (The same pooling as 5c's in detector_pose.cpp.)
-template <std::size_t N, typename Edge>
-double pool_edges(std::array<Edge, N>& edges, double floor_px, PoseObservations& obs, int& n_added) {
-  double ss = 0;
-  int dof = 0;
-  n_added = 0;
-  for (const Edge& ef : edges)
-    if (ef.ok) {
-      ss += ef.ss_px2;
-      dof += ef.dof;
-    }
-  const double sigma = std::max(floor_px, dof > 0 ? std::sqrt(ss / dof) : 0.0);
-  for (Edge& ef : edges)
-    if (ef.ok) {
-      ef.line.sigma_px = sigma;
-      obs.lines.push_back(ef.line);
-      ++n_added;
-    }
-  return sigma;
-}
 
 }  // namespace
 
@@ -154,11 +125,11 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     const double half = last ? std::clamp(0.1 * stroke_px, 1.0, 2.0) : std::max(1.5, params.edge_search_frac * stroke_px);
     n_corners = refine_h_corners(bgr, Hu, stroke_px, half, last ? params.max_edge_samples : params.edge_samples, cu, valid);
     obs.clear();
-    sigma_h = pool_edges(h_edges, params.pixel_sigma_floor_px, obs, n_h);
+    sigma_h = pooled_edges_into_obs(h_edges, params.pixel_sigma_floor_px, obs, &n_h);
     n_sq = 0;
     if (params.use_square_edges) {
       measure_square_edges(bgr, Hu, side_px);
-      pool_edges(square_edges, params.pixel_sigma_floor_px, obs, n_sq);
+      pooled_edges_into_obs(square_edges, params.pixel_sigma_floor_px, obs, &n_sq);
     }
     n_ring = collect_ring_edges(bgr, Hu, ring_w_px);
     // Enough to fix the pose: H edges for the yaw (the ring is round, the square 90-degree

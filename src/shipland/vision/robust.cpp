@@ -12,13 +12,6 @@
 
 #include <cstdio>
 
-// Development trace of the robust pass's decisions (off unless SHIPLAND_VQ_DEBUG is defined).
-#ifdef SHIPLAND_VQ_DEBUG
-#define VQ_LOG(...) std::fprintf(stderr, __VA_ARGS__)
-#else
-#define VQ_LOG(...) static_cast<void>(0)
-#endif
-
 namespace shipland::vision {
 
 using namespace detail;
