@@ -16,3 +16,4 @@ target_link_libraries(shipland_foreign_render PUBLIC shipland::core opencv_core 
 add_executable(foreign_eval foreign_eval.cpp)
 target_link_libraries(foreign_eval PRIVATE shipland_foreign_render shipland::vision CLI11::CLI11 fmt::fmt shipland_warnings)
 shipland_add_test(foreign_render_test SOURCES foreign_render_test.cpp DEPS shipland_foreign_render shipland::vision)
+shipland_add_test(ring_contrast_test SOURCES ring_contrast_test.cpp DEPS shipland_foreign_render shipland::vision)

@@ -389,15 +389,22 @@ bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_fo
   std::nth_element(gs.begin(), gs.begin() + ng / 2, gs.begin() + ng);
   const double mark = hs[static_cast<std::size_t>(nh / 2)], ground = gs[static_cast<std::size_t>(ng / 2)];
   if (mark - ground < params.min_verify_contrast * 255.0) return false;
+  // The H and the ground against the threshold halfway between them; the ring, which may be a
+  // different paint than the H (a yellow helideck ring beside a white H, a worn ring), only has to
+  // be clearly brighter than the ground: ground + max(min contrast, verify_ring_contrast_ratio x
+  // the H's contrast) (0.5 = the H's threshold).
   const double tau = 0.5 * (mark + ground);
-  const auto frac_above = [&](const double* v, int n) {
+  const double tau_ring =
+      ground + std::max(params.min_verify_contrast * 255.0, params.verify_ring_contrast_ratio * (mark - ground));
+  const auto frac_above = [](const double* v, int n, double t) {
     int c = 0;
-    for (int i = 0; i < n; ++i) c += v[i] > tau;
+    for (int i = 0; i < n; ++i) c += v[i] > t;
     return static_cast<double>(c) / n;
   };
   const double need_ring = ring_found ? params.verify_ring_fraction : params.verify_ring_fraction_h_only;
-  return frac_above(hs.data(), nh) >= params.verify_h_fraction &&
-         1.0 - frac_above(gs.data(), ng) >= params.verify_ground_fraction && frac_above(rs.data(), nr) >= need_ring;
+  return frac_above(hs.data(), nh, tau) >= params.verify_h_fraction &&
+         1.0 - frac_above(gs.data(), ng, tau) >= params.verify_ground_fraction &&
+         frac_above(rs.data(), nr, tau_ring) >= need_ring;
 }
 
 // Chooses between the two 180-degree solutions: continuity with the previous pose in tracking

@@ -73,6 +73,7 @@ void DetectorParams::check() const {
   fraction(verify_ground_fraction, "verify_ground_fraction");
   fraction(verify_ring_fraction, "verify_ring_fraction");
   fraction(verify_ring_fraction_h_only, "verify_ring_fraction_h_only");
+  fraction(verify_ring_contrast_ratio, "verify_ring_contrast_ratio");
   require(std::isfinite(max_reprojection_rms_px) && max_reprojection_rms_px > 0, "max_reprojection_rms_px",
           max_reprojection_rms_px, "> 0 pixels");
   require(std::isfinite(edge_profile_step_px) && edge_profile_step_px > 0 && edge_profile_step_px <= 1.0,

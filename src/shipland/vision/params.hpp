@@ -236,6 +236,14 @@ struct DetectorParams {
   /// a split (robust_eval's negatives with decoys: median 8.3 -> 9.6 ms CPU, docs/vision.md).
   bool marks_upper_split = true;
 
+  // --- vring: the ring's threshold in the global model check (5d) ---
+  /// The global model check's ring samples count as ring when they are above the ground's median
+  /// by max(min_verify_contrast, verify_ring_contrast_ratio x (H median - ground median)): the ring
+  /// has to be clearly brighter than the ground, not nearly as bright as the H (a ring 0.81-0.87
+  /// of the H's brightness, e.g. yellow beside a white H, failed the former halfway threshold).
+  /// Fraction of the H's contrast, in [0, 1]; 0.5 = the H's own threshold (the former rule).
+  double verify_ring_contrast_ratio = 0.25;
+
   void check() const;
 };
 
