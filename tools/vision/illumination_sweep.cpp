@@ -26,6 +26,7 @@
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/reconstruction.hpp"
+#include "shipland/vision/testing/campaign_stream.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 using namespace shipland;
@@ -117,11 +118,7 @@ int main(int argc, char** argv) {
     std::vector<double> ground_med, marks_med;
     std::map<std::string, int> reasons;
     for (int n = 0; n < per_gain; ++n) {
-      render::FrameSpec spec;
-      const double dist = rng.uniform(3.0, 8.0), tilt = rng.uniform(0, 45) * kDeg, az = rng.uniform(0, 2 * std::numbers::pi),
-                   roll = rng.uniform(0, 2 * std::numbers::pi);
-      spec.T_C_D = render::look_at_pad(dist * spec.geometry.size_m, tilt, az, roll);
-      spec.seed = rng.next_u64();
+      render::FrameSpec spec = vision::testing::random_view_between(rng, 3.0, 8.0);
       spec.effects.illumination = gain;
       const auto r = renderer.render(spec, img);
       std::vector<double> g, m;
@@ -151,7 +148,8 @@ int main(int argc, char** argv) {
       } else {
         ++reasons[d.detected ? "WRONG POSE" : d.reason];
         if (verbose)
-          std::fprintf(stderr, "gain %.2f frame %03d (%.1f sizes, tilt %.0f deg): %s; ground %.0f marks %.0f DN\n", gain, n, dist, tilt / kDeg,
+          std::fprintf(stderr, "gain %.2f frame %03d (%.1f sizes, tilt %.0f deg): %s; ground %.0f marks %.0f DN\n", gain, n,
+                       r.truth.T_C_D.t.norm() / spec.geometry.size_m, std::acos(std::min(1.0, std::abs(r.truth.T_C_D.R(2, 2)))) / kDeg,
                        d.detected ? "WRONG POSE" : d.reason, gm, mm);
       }
     }

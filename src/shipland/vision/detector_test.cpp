@@ -15,6 +15,7 @@
 #include "shipland/render/frame.hpp"
 #include "shipland/render/rasterizer.hpp"
 #include "shipland/vision/detector_impl.hpp"
+#include "shipland/vision/testing/campaign_stream.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 namespace shipland::vision {
@@ -510,11 +511,7 @@ TEST(MarksThreshold, BrightIlluminationFramesAreFoundWithTheSecondThreshold) {
     int found = 0, found_without = 0;
     constexpr int kFrames = 40;
     for (int n = 0; n < kFrames; ++n) {
-      render::FrameSpec spec;
-      const double dist = rng.uniform(3.0, 8.0), tilt = rng.uniform(0, 45) * kDeg, az = rng.uniform(0, 2 * std::numbers::pi),
-                   roll = rng.uniform(0, 2 * std::numbers::pi);
-      spec.T_C_D = render::look_at_pad(dist * spec.geometry.size_m, tilt, az, roll);
-      spec.seed = rng.next_u64();
+      render::FrameSpec spec = testing::random_view_between(rng, 3.0, 8.0);
       spec.effects.illumination = gain;
       const auto r = renderer.render(spec, img);
       const Detection d = with_split.detect(img);

@@ -32,4 +32,19 @@ inline render::FrameSpec random_view_in(Rng& rng, double lo_sizes, double hi_siz
   return spec;
 }
 
+/// A view at a distance drawn in [lo_sizes, hi_sizes] helipad sizes, then tilt 0-45 deg, azimuth and
+/// roll, each drawn in that order (the illumination sweep's and its test's views: a stream of its
+/// own, different from random_view_in's, whose draws are one call's arguments).
+inline render::FrameSpec random_view_between(Rng& rng, double lo_sizes, double hi_sizes) {
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  render::FrameSpec spec;
+  const double dist = rng.uniform(lo_sizes, hi_sizes);
+  const double tilt = rng.uniform(0, 45) * kDeg;
+  const double az = rng.uniform(0, 2 * std::numbers::pi);
+  const double roll = rng.uniform(0, 2 * std::numbers::pi);
+  spec.T_C_D = render::look_at_pad(dist * spec.geometry.size_m, tilt, az, roll);
+  spec.seed = rng.next_u64();
+  return spec;
+}
+
 }  // namespace shipland::vision::testing
