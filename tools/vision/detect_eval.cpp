@@ -79,8 +79,8 @@ int main(int argc, char** argv) {
   int per_case = 100, negatives = 5000, paper_frames = 300;
   std::uint64_t seed = 1;
   std::string out = "out/vision_eval.json";
-  // --robust-k / --verify-max-rms / --incomplete-lines 0|1: the detector's pose_robust_k_sigma /
-  // verify_max_rms_px / verify_lines_when_incomplete, so that
+  // --robust-k / --verify-max-rms / --incomplete-lines 0|1 / --square-outline 0|1: the detector's
+  // pose_robust_k_sigma / verify_max_rms_px / verify_lines_when_incomplete / square_outline, so that
   // before/after of those settings run in one binary on the same frames.
   vision::DetectorParams params;
   for (int i = 1; i < argc; ++i) {
@@ -95,6 +95,7 @@ int main(int argc, char** argv) {
       else if (a == "--robust-k") params.pose_robust_k_sigma = std::stod(argv[++i]);
       else if (a == "--verify-max-rms") params.verify_max_rms_px = std::stod(argv[++i]);
       else if (a == "--incomplete-lines") params.verify_lines_when_incomplete = std::stoi(argv[++i]) != 0;  // vquad: 0 = off
+      else if (a == "--square-outline") params.square_outline = std::stoi(argv[++i]) != 0;  // vsquare: 0 = off (the detector before vsquare)
       else return std::fprintf(stderr, "detect_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {
       return std::fprintf(stderr, "detect_eval: bad value for %s\n", a.c_str()), 2;

@@ -56,7 +56,7 @@ double median(std::vector<double> v) {
 }
 
 struct CaseTally {
-  int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0, by_partial = 0;
+  int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0, by_partial = 0, by_square = 0;
   double sum_pos_rel2 = 0, sum_rot2 = 0;  // over the correct detections: (error / distance)^2, rad^2
   std::array<long, vision::kLevelCount> rejections{};
   std::map<std::string, int> reasons;
@@ -74,6 +74,7 @@ struct CaseTally {
             {"found_by_bar_marks", by_fallback},
             {"found_by_ring_fallback", by_ring},
             {"found_by_partial_pose", by_partial},
+            {"found_by_square_outline", by_square},
             {"rejections", rej},
             {"missed_reasons", why},
             {"median_cpu_ms_paper_path", median(t_paper)},
@@ -96,7 +97,9 @@ std::vector<std::string> split(const std::string& s) {
 int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
-  bool baseline = false, verbose = false, no_partial = false, no_incomplete = false;
+  bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false;
+  double sq_bad = -1, sq_cov = -1, sq_rms = -1, sq_yaw_all = -1;
+  std::string negative_effect;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
@@ -113,12 +116,16 @@ int main(int argc, char** argv) {
       no_incomplete = true;
       continue;
     }
+    if (a == "--no-square") {  // vsquare: without the square-outline hypothesis (the detector before vsquare)
+      no_square = true;
+      continue;
+    }
     if (a == "--no-partial") {  // vquad: without the partial-helipad pose and the dark-covered rule (the detector before vquad)
       no_partial = true;
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -134,6 +141,11 @@ int main(int argc, char** argv) {
       else if (a == "--robust-k") robust_k = std::stod(argv[++i]);
       else if (a == "--verify-max-rms") verify_rms = std::stod(argv[++i]);
       else if (a == "--bar-ratio") bar_ratio = std::stod(argv[++i]);
+      else if (a == "--square-bad-lines") sq_bad = std::stod(argv[++i]);      // vsquare: square_max_bad_line_fraction
+      else if (a == "--square-covered-min") sq_cov = std::stod(argv[++i]);    // square_covered_min_fraction
+      else if (a == "--square-corner-rms") sq_rms = std::stod(argv[++i]);     // square_max_corner_rms_px
+      else if (a == "--square-yaw-all") sq_yaw_all = std::stod(argv[++i]);    // square_min_h_fraction_all
+      else if (a == "--negative-effect") negative_effect = argv[++i];         // contamination | occlusion: decoys under dirt / an occluder
       else if (a == "--sizes") {
         const auto v = split(argv[++i]);
         if (v.size() != 2) return std::fprintf(stderr, "robust_eval: --sizes MIN,MAX\n"), 2;
@@ -156,6 +168,18 @@ int main(int argc, char** argv) {
     params.local_model_check = false;
   }
   if (no_incomplete) params.verify_lines_when_incomplete = false;
+  if (no_square) params.square_outline = false;
+  if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
+  if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
+  if (sq_rms > 0) params.square_max_corner_rms_px = sq_rms;
+  if (sq_yaw_all >= 0) params.square_min_h_fraction_all = sq_yaw_all;
+  if (!negative_effect.empty() && negative_effect != "contamination" && negative_effect != "occlusion")
+    return std::fprintf(stderr, "robust_eval: --negative-effect contamination|occlusion\n"), 2;
+  try {
+    params.check();
+  } catch (const std::exception& e) {
+    return std::fprintf(stderr, "robust_eval: %s\n", e.what()), 2;
+  }
   if (no_partial) {
     params.partial_pose = false;
     params.verify_dark_is_covered = false;
@@ -215,6 +239,7 @@ int main(int argc, char** argv) {
       if (ok && d.bar_marks) ++t.by_fallback;
       if (ok && d.ring_fallback) ++t.by_ring;
       if (ok && d.partial_pose) ++t.by_partial;
+      if (ok && d.square_outline) ++t.by_square;
       if (d.detected) (d.bar_marks ? t.t_fallback : t.t_paper).push_back(cpu);
       else t.t_missed.push_back(cpu);
       t.fallback_part.push_back(d.times.fallback_ms);
@@ -222,9 +247,9 @@ int main(int argc, char** argv) {
       if (verbose) {
         std::string rej;
         for (int l = 0; l < vision::kLevelCount; ++l) rej += fmt::format(" {}", d.rejections[static_cast<std::size_t>(l)]);
-        std::fprintf(stderr, "%s %03d: %s%s (dec %d, bar %d, ring %d, partial %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d) rejections%s\n",
+        std::fprintf(stderr, "%s %03d: %s%s (dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d) rejections%s\n",
                      name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, d.decimation, d.bar_marks,
-                     d.ring_fallback, d.partial_pose, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
+                     d.ring_fallback, d.partial_pose, d.square_outline, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
                      d.h_lines_measured, d.h_lines_inconsistent, rej.c_str());
       }
       if (d.detected && !ok) {
@@ -232,9 +257,9 @@ int main(int argc, char** argv) {
         vision::Detection dm = d;
         const auto sq = spec.geometry.square_corners_D();
         for (std::size_t k = 0; k < 4; ++k) camera.project(d.T_C_D_mirror * sq[k], dm.corners_px[k]);
-        std::fprintf(stderr, "wrong pose: %s frame %d, corner error %.1f px of %.1f (mirror %.1f, cost ratio %.2f), bar %d ring %d, rms %.2f, refined %d, ring edges %d\n",
+        std::fprintf(stderr, "wrong pose: %s frame %d, corner error %.1f px of %.1f (mirror %.1f, cost ratio %.2f), bar %d ring %d square %d, rms %.2f, refined %d, ring edges %d\n",
                      name.c_str(), n, corner_error_px(d, r.truth), side_px(r.truth), corner_error_px(dm, r.truth), d.mirror_cost_ratio,
-                     d.bar_marks, d.ring_fallback, d.reprojection_rms_px, d.h_corners_refined, d.ring_edge_points);
+                     d.bar_marks, d.ring_fallback, d.square_outline, d.reprojection_rms_px, d.h_corners_refined, d.ring_edge_points);
         if (!dump.empty()) {
           io::ensure_directory(dump);
           cv::imwrite(fmt::format("{}/WRONG_{}_{:03d}.png", dump, name, n), img);
@@ -270,14 +295,18 @@ int main(int argc, char** argv) {
       render::FrameSpec spec = vision::testing::random_view_in(rng, 2.0, 10.0);
       spec.scene.helipad = false;
       spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+      // vsquare: the first decoy (where the heliport would be) under dirt or an occluder, as the
+      // helipad is in the contamination and occlusion cases.
+      if (negative_effect == "contamination") spec.scene.dirt_blobs = 6;
+      if (negative_effect == "occlusion") spec.effects.occlusion_fraction = 0.25;
       renderer.render(spec, img);
       const double c0 = cpu_ms();
       const vision::Detection d = detector.detect(img);
       times.push_back(cpu_ms() - c0);
       fp += d.detected;
       if (d.detected && verbose)
-        std::fprintf(stderr, "negative %05d: FALSE POSITIVE (dec %d, bar %d, ring %d, partial %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d)\n", n,
-                     d.decimation, d.bar_marks, d.ring_fallback, d.partial_pose, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined,
+        std::fprintf(stderr, "negative %05d: FALSE POSITIVE (dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d)\n", n,
+                     d.decimation, d.bar_marks, d.ring_fallback, d.partial_pose, d.square_outline, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined,
                      d.pose_outliers_dropped, d.h_lines_measured, d.h_lines_inconsistent);
       if (d.detected && !dump.empty()) {
         io::ensure_directory(dump);

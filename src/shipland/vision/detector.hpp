@@ -87,6 +87,8 @@ struct Detection {
   // vquad: the pose came from the partly measured helipad (partial_pose.cpp: H edges, square sides,
   // ring points, fewer than 6 refined H corners allowed).
   bool partial_pose = false;
+  // vsquare: the pose started from the heliport square's outline (robust.cpp square_hypothesis).
+  bool square_outline = false;
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };

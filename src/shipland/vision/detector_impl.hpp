@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/square_outline.hpp"
 
 // Development trace of the robust pass's decisions in robust.cpp and partial_pose.cpp (off unless
 // SHIPLAND_VQ_DEBUG is defined).
@@ -340,6 +341,14 @@ struct Detector::Impl {
   Mat3 homography_of_pose(const Pose& T) const;
   bool partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_pairs, int& n_ok, int& n_covered) const;
   bool partial_check = false;  // the model check runs on a partial pose (its stricter local evidence)
+  // --- vsquare (robust.cpp, square_outline.cpp): the square-outline hypothesis ---
+  bool square_hypothesis(const cv::Mat& bgr, int n_zones, Detection& det);
+  cv::Mat sq_mask, sq_mask_clean;                        // the pad's mask (working px)
+  std::vector<std::vector<cv::Point>> sq_contours;      // its borders (reused)
+  std::vector<detail::ContourInfo> sq_info;
+  detail::OutlineScratch sq_scratch;
+  bool square_check = false;    // partial_pose runs from the square's outline
+  bool square_relaxed = false;  // ... and measured the 4 sides: the square_* limits apply (params.hpp)
 
   // --- villum: the marks' second threshold (params.marks_upper_split; zone_marks.cpp, detector.cpp) ---
   bool split_pass = false;                 // step 3 uses zone_split_threshold instead of zone_threshold

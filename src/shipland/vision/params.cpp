@@ -96,6 +96,15 @@ void DetectorParams::check() const {
   require(std::isfinite(partial_edge_offset_frac) && partial_edge_offset_frac > 0 && partial_edge_offset_frac <= 1,
           "partial_edge_offset_frac", partial_edge_offset_frac, "in (0, 1] (fraction of the H's stroke)");
   fraction(partial_edge_min_fraction, "partial_edge_min_fraction");
+  // vsquare
+  require(square_max_outlines >= 0 && square_max_outlines <= 16, "square_max_outlines", square_max_outlines, "0..16");
+  require(square_max_poses >= 0 && square_max_poses <= 24, "square_max_poses", square_max_poses, "0..24");
+  fraction(square_min_support, "square_min_support");
+  fraction(square_min_h_fraction_seen, "square_min_h_fraction_seen");
+  fraction(square_min_h_fraction_all, "square_min_h_fraction_all");
+  fraction(square_max_bad_line_fraction, "square_max_bad_line_fraction");
+  fraction(square_covered_min_fraction, "square_covered_min_fraction");
+  require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
   // Robustness block (vrobust).
   require(std::isfinite(bar_mark_ratio) && bar_mark_ratio >= 0 && bar_mark_ratio <= 4, "bar_mark_ratio",
           bar_mark_ratio, "0..4");

@@ -248,6 +248,34 @@ struct DetectorParams {
   /// Fraction of the H's contrast, in [0, 1]; 0.5 = the H's own threshold (the former rule).
   double verify_ring_contrast_ratio = 0.25;
 
+  // --- vsquare: the square-outline hypothesis of the robust pass (robust.cpp, square_outline.cpp) ---
+  /// When the robust pass's bands find no helipad (the ring broken into many pieces, the H too
+  /// damaged for its signature), the pad's outline (zone pixels brighter than Otsu's split of the
+  /// zone's levels below the marks threshold: the grey square against the darker deck) is fitted
+  /// with a quadrilateral, its sides are measured at full resolution, and the square's homography
+  /// in its 2 distinct yaws (90 degrees apart; the H has 180-degree symmetry) starts the partial
+  /// pose (partial_pose.cpp), the yaw with the most H evidence first; then the partial pose's tests.
+  bool square_outline = true;
+  /// Largest outlines tried per robust pass.
+  int square_max_outlines = 3;
+  /// Partial poses tried per robust pass (the hypotheses with the most H support first).
+  int square_max_poses = 3;
+  /// The 4 sides' runs must cover this fraction of the quad's perimeter (an occluder hides the rest).
+  double square_min_support = 0.45;
+  /// A yaw is tried if its H samples support it: this fraction of those not covered, and
+  /// square_min_h_fraction_all of all of them.
+  double square_min_h_fraction_seen = 0.5;
+  double square_min_h_fraction_all = 0.34;
+  /// The square-outline poses whose 4 sides are measured (the pose is fixed by the square and the
+  /// ring; the H only picks the yaw): at most this fraction of the measured H edges may lie off the
+  /// pose (5d's H-edge test; verify_max_bad_line_fraction elsewhere: under dirt one H edge of 7 is
+  /// often fitted partly along a dirt blob's edge), the H-edge pair test and the local 5d's covered
+  /// form need this fraction of all their samples to support it (verify_covered_min_fraction
+  /// elsewhere), and the H corners' RMS may reach square_max_corner_rms_px (px).
+  double square_max_bad_line_fraction = 0.25;
+  double square_covered_min_fraction = 0.4;
+  double square_max_corner_rms_px = 3.0;
+
   void check() const;
 };
 

@@ -87,7 +87,8 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
     n_covered += dark_inside || (flat && !at_level);
   }
   const int seen = n - n_covered;
-  return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && n_ok >= params.verify_covered_min_fraction * n;
+  const double min_all = square_relaxed ? params.square_covered_min_fraction : params.verify_covered_min_fraction;
+  return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && n_ok >= min_all * n;
 }
 
 // The homography deck (metres) -> undistorted px of a pose: K [r1 r2 t].
@@ -104,6 +105,7 @@ Mat3 Detector::Impl::homography_of_pose(const Pose& T) const {
 // diagonal in full-resolution px (its scale).
 int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, bool ring_found, Detection& det) {
   if (!params.partial_pose || params.pose_method != PoseMethod::kRefined) return kLevelPose;
+  square_relaxed = false;
   const auto& g = params.helipad;
   const auto deck = g.h_corners_D();
   const auto sq_D = g.square_corners_D();
@@ -202,7 +204,9 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     ++nk;
   }
   det.reprojection_rms_px = nk > 0 ? std::sqrt(css / (2.0 * nk)) : 0.0;
-  if (det.reprojection_rms_px > params.max_reprojection_rms_px) return kLevelPose;
+  // vsquare: a pose fixed by the square's 4 sides (and the ring) takes the square_* limits.
+  square_relaxed = square_check && n_sq == 4;
+  if (det.reprojection_rms_px > (square_relaxed ? params.square_max_corner_rms_px : params.max_reprojection_rms_px)) return kLevelPose;
   // Every measured H edge must agree with the pose (the test 5d applies above 0.8 px of corner
   // RMS, here whatever the corners: with few corners their RMS says little), and so must the
   // square's sides.

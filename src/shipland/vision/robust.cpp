@@ -127,6 +127,8 @@ bool Detector::Impl::robust_attempt(const cv::Mat& bgr, int n_zones, Detection& 
     }
     if (!found && params.ring_fallback) found = ring_fallback(bgr, det);
   }
+  // vsquare: no band found the helipad: the square's outline gives a start of its own.
+  if (!found && params.square_outline) found = square_hypothesis(bgr, n_zones, det);
   bar_pass = false;
   finer_may_help = finer_before;
   det.bar_marks = found;
@@ -335,9 +337,9 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   // found as a mark of its own (a ring blob, or the ring fallback's ellipse): an H pose from a
   // few corners with its ring broken too is not trusted this far (measured: one wrong pose).
   const int h_seen = e.h_n - e.h_covered, r_seen = e.r_n - e.r_covered;
+  const double min_all = square_relaxed ? params.square_covered_min_fraction : params.verify_covered_min_fraction;  // vsquare
   return params.verify_allow_covered && ring_found && e.h_ok >= params.verify_local_h_fraction * h_seen &&
-         e.r_ok >= need_ring * r_seen && e.h_ok >= params.verify_covered_min_fraction * e.h_n &&
-         e.r_ok >= params.verify_covered_min_fraction * e.r_n;
+         e.r_ok >= need_ring * r_seen && e.h_ok >= min_all * e.h_n && e.r_ok >= min_all * e.r_n;
 }
 
 // The pose against the H's own measured edges (5a's lines, kept in h_edges): for each, its
@@ -371,14 +373,14 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
   // with it (measured: an odd-H decoy on the paper's path at < 4 px stroke, 9 of 12 edges, 1 off,
   // corner RMS 0.800 px; applied at every size it cost 1-2.5% of the occluded, contaminated and
   // shadowed frames).
+  const double bad_frac = square_relaxed ? params.square_max_bad_line_fraction : params.verify_max_bad_line_fraction;  // vsquare
   if (params.verify_lines_when_incomplete && last_h_lines < 12 && !local_check_applies(T) &&
-      last_h_lines_bad > params.verify_max_bad_line_fraction * last_h_lines)
+      last_h_lines_bad > bad_frac * last_h_lines)
     return false;
   if (corner_rms_px <= params.verify_max_rms_px) return true;
   // Only where the H's stroke is >= verify_local_min_stroke_px: a smaller decoy's thinner stroke
   // moves its edges by less than the limit (measured: a thin-stroked H at 50 px of square).
-  return local_check_applies(T) && last_h_lines > 0 &&
-         last_h_lines_bad <= params.verify_max_bad_line_fraction * last_h_lines;
+  return local_check_applies(T) && last_h_lines > 0 && last_h_lines_bad <= bad_frac * last_h_lines;
 }
 
 // The ring fallback, on the blobs of the current marks pass: the ring's image (an ellipse, whole
@@ -536,6 +538,207 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
   }
   det.ring_fallback = true;
   return true;
+}
+
+// vsquare: the square-outline hypothesis. The heliport's grey square is the helipad's largest
+// and least damaged part: dirt lies inside it and an occluder cuts a corner or a strip at most,
+// while the ring may be broken into many pieces and the H lose its signature. The pad's outline
+// (zone pixels above Otsu's split between the deck and the pad) gives a quadrilateral
+// (square_outline.cpp), its four sides are measured on the full-resolution image, and the square's
+// homography starts the partial pose in the yaw the H's local evidence supports; the square is
+// 90-degree symmetric and the H 180-degree, so two yaws are distinct. The pose then passes the
+// partial pose's tests (H edges against the pose, the H-edge pair test, the local 5d).
+namespace {
+
+// Otsu's split of the histogram's bins [0, hi): the threshold t (class 0 below t) and the two
+// class means; false when fewer than 2 populated bins.
+bool otsu_below(const int* hist, int hi, int& t, double& m0, double& m1) {
+  double n = 0, s = 0;
+  for (int i = 0; i < hi; ++i) {
+    n += hist[i];
+    s += static_cast<double>(i) * hist[i];
+  }
+  if (n <= 0) return false;
+  double n0 = 0, s0 = 0, best = -1;
+  for (int i = 0; i + 1 < hi; ++i) {
+    n0 += hist[i];
+    s0 += static_cast<double>(i) * hist[i];
+    const double n1 = n - n0;
+    if (n0 <= 0 || n1 <= 0) continue;
+    const double a = s0 / n0, b = (s - s0) / n1;
+    const double v = n0 * n1 * (a - b) * (a - b);
+    if (v > best) {
+      best = v;
+      t = i + 1;
+      m0 = a;
+      m1 = b;
+    }
+  }
+  return best >= 0;
+}
+
+}  // namespace
+
+bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detection& det) {
+  if (!params.partial_pose || params.pose_method != PoseMethod::kRefined || n_zones <= 0) return false;
+  const auto& g = params.helipad;
+  const int rows = gray_open.rows, cols = gray_open.cols;
+  // The pad's level split from the deck's in each zone, below the zone's marks threshold; a zone
+  // with one level there (the deck not of the zone's colour) is the pad as it is.
+  std::array<int, 256> t_pad{};
+  const double contrast = params.min_mark_contrast * 255.0;
+  for (int z = 1; z <= n_zones; ++z) {
+    const int hi = std::clamp(zone_threshold[static_cast<std::size_t>(z)], 2, 256);
+    int t = 0;
+    double m0 = 0, m1 = 0;
+    t_pad[static_cast<std::size_t>(z)] = otsu_below(zone_hist[static_cast<std::size_t>(z)].data(), hi, t, m0, m1) && m1 - m0 >= contrast ? t : 0;
+  }
+  sq_mask.create(rows, cols, CV_8UC1);
+  for (int y = 0; y < rows; ++y) {
+    const uchar* gr = gray_open.ptr<uchar>(y);
+    const uchar* l = zone_labels.ptr<uchar>(y);
+    uchar* m = sq_mask.ptr<uchar>(y);
+    for (int x = 0; x < cols; ++x) m[x] = l[x] && gr[x] >= t_pad[l[x]] ? 255 : 0;
+  }
+  median3x3_binary(sq_mask, sq_mask_clean);
+  const int n = tracer.trace(sq_mask_clean, sq_contours, sq_info);
+  // The largest outer borders.
+  constexpr int kMaxOutlines = 16;
+  std::array<std::pair<double, int>, kMaxOutlines> outl{};
+  int n_out = 0;
+  const int max_out = std::min(params.square_max_outlines, kMaxOutlines);
+  const double min_area = params.min_zone_area_px / (decimation * decimation);
+  for (int i = 0; i < n && max_out > 0; ++i) {
+    if (sq_info[static_cast<std::size_t>(i)].is_hole) continue;
+    const double a = cv::contourArea(sq_contours[static_cast<std::size_t>(i)]);
+    if (a < min_area) continue;
+    if (n_out < max_out) {
+      outl[static_cast<std::size_t>(n_out++)] = {a, i};
+    } else {
+      auto* smallest = std::min_element(outl.begin(), outl.begin() + n_out);
+      if (a > smallest->first) *smallest = {a, i};
+    }
+  }
+  std::sort(outl.begin(), outl.begin() + n_out, [](const auto& a, const auto& b) { return a.first > b.first; });
+  detail::OutlineLimits lim;
+  lim.min_support_frac = params.square_min_support;
+  const auto sq = g.square_corners_D();
+  const auto deck = g.h_corners_D();
+  const bool dark = params.polarity == Polarity::kDarkMarks;
+  // Every (outline, quad, yaw) whose H samples support it, the best supported tried first.
+  struct Hypothesis {
+    Mat3 Hu;
+    int h_ok = 0;
+  };
+  constexpr int kMaxHyp = kMaxOutlines * detail::kMaxOutlineQuads * 2;
+  std::array<Hypothesis, kMaxHyp> hyp;
+  int n_hyp = 0;
+  std::array<detail::OutlineQuad, detail::kMaxOutlineQuads> quads;
+  for (int o = 0; o < n_out; ++o) {
+    const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
+                                              lim, sq_scratch, quads);
+    if (nq == 0) VQ_LOG("  SQ: outline %d area %.0f: no quad\n", o, outl[static_cast<std::size_t>(o)].first);
+    for (int qi = 0; qi < nq; ++qi) {
+      const auto& qw = quads[static_cast<std::size_t>(qi)].corners;
+      // Undistorted full-resolution px, in the deck square's orientation (the deck's x, y seen
+      // from the camera keep their handedness in the image's u, v).
+      std::array<Vec2, 4> c;
+      for (int k = 0; k < 4; ++k)
+        c[static_cast<std::size_t>(k)] = undistorted_px(full_from_working(
+            cv::Point2f(static_cast<float>(qw[static_cast<std::size_t>(k)].x()), static_cast<float>(qw[static_cast<std::size_t>(k)].y()))));
+      double a_deck = 0, a_img = 0;
+      for (int k = 0; k < 4; ++k) {
+        const Vec3 &p = sq[static_cast<std::size_t>(k)], &p1 = sq[static_cast<std::size_t>((k + 1) % 4)];
+        const Vec2 &u = c[static_cast<std::size_t>(k)], &u1 = c[static_cast<std::size_t>((k + 1) % 4)];
+        a_deck += p.x() * p1.y() - p1.x() * p.y();
+        a_img += u.x() * u1.y() - u1.x() * u.y();
+      }
+      if (a_deck * a_img < 0) std::swap(c[1], c[3]);
+      // The four sides measured on the full-resolution image (the outline is at working
+      // resolution), each within the outline's uncertainty; a side not measured keeps the outline's line.
+      Vec2 centre = Vec2::Zero();
+      for (const Vec2& p : c) centre += 0.25 * p;
+      double side_px = 0;
+      for (int k = 0; k < 4; ++k) side_px += 0.25 * (c[static_cast<std::size_t>((k + 1) % 4)] - c[static_cast<std::size_t>(k)]).norm();
+      const double gap_px = (0.5 - g.ring_outer_frac) * side_px;
+      const double window = std::clamp(0.35 * gap_px, 1.5, 4.0);
+      const double half = std::clamp(1.5 * decimation + 1.0, 2.0, 8.0);
+      std::array<Vec2, 4> lc, ld;
+      int n_measured = 0;
+      for (int k = 0; k < 4; ++k) {
+        const Vec2 a = c[static_cast<std::size_t>(k)], b = c[static_cast<std::size_t>((k + 1) % 4)];
+        const double len = (b - a).norm();
+        const Vec2 t = (b - a) / std::max(1e-9, len);
+        Vec2 nout(t.y(), -t.x());
+        if (nout.dot(0.5 * (a + b) - centre) < 0) nout = -nout;
+        lc[static_cast<std::size_t>(k)] = 0.5 * (a + b);
+        ld[static_cast<std::size_t>(k)] = t;
+        EdgeFit& ef = square_edges[static_cast<std::size_t>(k)];
+        const double margin = std::min(0.45 * len, 0.1 * len + half);
+        if (len >= 8.0 && measure_edge(bgr, a, b, nout, half, window, margin, params.max_square_edge_samples, false, ef)) {
+          const int n_expected = std::clamp(static_cast<int>((len - 2 * margin) / params.edge_sample_spacing_px) + 1, 3,
+                                            params.max_square_edge_samples);
+          if (2 * ef.line.count >= n_expected) {
+            lc[static_cast<std::size_t>(k)] = ef.c;
+            ld[static_cast<std::size_t>(k)] = ef.d;
+            ++n_measured;
+          }
+        }
+      }
+      std::array<Vec2, 4> cr;
+      bool ok = true;
+      for (int k = 0; k < 4 && ok; ++k)  // corner k joins side k - 1 and side k
+        ok = intersect_lines(lc[static_cast<std::size_t>((k + 3) % 4)], ld[static_cast<std::size_t>((k + 3) % 4)], lc[static_cast<std::size_t>(k)],
+                             ld[static_cast<std::size_t>(k)], cr[static_cast<std::size_t>(k)]);
+      for (int k = 0; k < 4 && ok; ++k) ok = (cr[static_cast<std::size_t>(k)] - c[static_cast<std::size_t>(k)]).norm() <= 0.1 * side_px + 2.0 * decimation;
+      if (!ok) {
+        VQ_LOG("  SQ: outline %d quad %d: refined corners moved too far\n", o, qi);
+        continue;
+      }
+      // The two yaws: deck corner k at image corner k + r.
+      for (int r = 0; r < 2 && n_hyp < kMaxHyp; ++r) {
+        std::array<Vec2, 4> xy, uv;
+        for (int k = 0; k < 4; ++k) {
+          xy[static_cast<std::size_t>(k)] = sq[static_cast<std::size_t>(k)].head<2>();
+          uv[static_cast<std::size_t>(k)] = cr[static_cast<std::size_t>((k + r) % 4)];
+        }
+        Hypothesis& h = hyp[static_cast<std::size_t>(n_hyp)];
+        if (!homography_dlt(xy.data(), uv.data(), 4, h.Hu)) continue;
+        const Mat3& Hu = h.Hu;
+        const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
+                                                params.verify_covered_not_bare, params.verify_dark_is_covered, false,
+                                                [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); });
+        VQ_LOG("  SQ: outline %d quad %d support %.2f sides %d yaw %d: h %d/%d cov %d\n", o, qi, quads[static_cast<std::size_t>(qi)].support,
+               n_measured, r, ev.h_ok, ev.h_n, ev.h_covered);
+        if (ev.h_n < 10 || ev.h_ok < params.square_min_h_fraction_seen * (ev.h_n - ev.h_covered) ||
+            ev.h_ok < params.square_min_h_fraction_all * ev.h_n)
+          continue;
+        h.h_ok = ev.h_ok;
+        ++n_hyp;
+      }
+    }
+  }
+  std::sort(hyp.begin(), hyp.begin() + n_hyp, [](const Hypothesis& a, const Hypothesis& b) { return a.h_ok > b.h_ok; });
+  for (int i = 0; i < std::min(n_hyp, params.square_max_poses); ++i) {
+    const Mat3& Hu = hyp[static_cast<std::size_t>(i)].Hu;
+    std::array<Vec2, 4> hq;
+    for (int k = 0; k < 4; ++k)
+      hq[static_cast<std::size_t>(k)] =
+          apply_homography(Hu, deck[static_cast<std::size_t>(HelipadGeometry::kHOuterCornerIndices[static_cast<std::size_t>(k)])].head<2>());
+    const double diag_full = 0.5 * ((hq[0] - hq[2]).norm() + (hq[1] - hq[3]).norm());
+    reach(kLevelPose);
+    square_check = true;
+    const int status = partial_pose(bgr, Hu, diag_full, true, det);
+    square_check = square_relaxed = false;
+    if (status == kLevelCount) {
+      det.square_outline = true;
+      return true;
+    }
+    VQ_LOG("  SQ: hypothesis %d (h %d): pose status %d\n", i, hyp[static_cast<std::size_t>(i)].h_ok, status);
+    reach(status);
+    ++det.rejections[static_cast<std::size_t>(status)];
+  }
+  return false;
 }
 
 }  // namespace shipland::vision

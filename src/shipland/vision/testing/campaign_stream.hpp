@@ -7,6 +7,7 @@
 
 #include "shipland/core/random.hpp"
 #include "shipland/render/frame.hpp"
+#include "shipland/render/helipad_renderer.hpp"  // look_at_pad
 
 namespace shipland::vision::testing {
 

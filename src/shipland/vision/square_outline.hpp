@@ -1,0 +1,55 @@
+// vsquare (issue 5, robustness): the heliport square's outline as a quadrilateral, for the robust
+// pass's square-outline hypothesis (robust.cpp square_hypothesis). Private to the vision stage.
+//
+// The outline of the pad's blob (the grey square with its marks, against the darker deck) is a
+// closed pixel chain. Dirt lies inside it and leaves it whole; an occluder may cut a corner (a 5 or
+// 6 sided outline) or a strip, and the image border may cut the pad. The chain is simplified by
+// Douglas-Peucker, a total-least-squares line is fitted to the inner part of each run between two
+// vertices, and the 4 runs (in the chain's cyclic order, none on the image border) whose lines
+// make a convex quadrilateral that the runs lie on, with the most chain length on its sides, give
+// the quad; a missing corner is the intersection of its two sides' lines.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "shipland/core/camera.hpp"
+
+namespace shipland::vision::detail {
+
+/// Reused buffers of quad_from_outline (grown, never shrunk: no allocation once warmed up).
+struct OutlineScratch {
+  std::vector<cv::Point> chain;     // the outline, one point per pixel step
+  std::vector<unsigned char> keep;  // Douglas-Peucker vertex flags, per chain point
+  std::vector<Vec2> run;            // one run's points for its line fit
+};
+
+/// Limits of the quad fit (all lengths in the outline's pixels).
+struct OutlineLimits {
+  double dp_epsilon_frac = 0.01;    ///< Douglas-Peucker tolerance, fraction of the perimeter (>= dp_epsilon_min_px)
+  double dp_epsilon_min_px = 1.5;
+  double min_side_frac = 0.15;      ///< a run shorter than this fraction of the longest run is no side
+  double min_support_frac = 0.45;   ///< the 4 runs must cover this fraction of the quad's perimeter
+  double run_off_side_frac = 0.12;  ///< a run may reach this fraction of its side beyond the side's corners
+  double border_margin_px = 1.5;    ///< a run within this of the image border lies on the border
+};
+
+/// One quad of an outline: its corners (in the chain's cyclic order; corner q joins side q and
+/// side q + 1) and the fraction of its perimeter covered by its 4 runs.
+struct OutlineQuad {
+  std::array<Vec2, 4> corners{};
+  double support = 0;
+};
+constexpr int kMaxOutlineQuads = 4;
+
+/// The quads of a closed outline (`poly`: a traced border, e.g. CHAIN_APPROX_SIMPLE vertices, in
+/// pixels of an image of size `image`), at most kMaxOutlineQuads, the most chain length on their
+/// sides first. An outline cut by an occluder's straight edge has more than one reading (which run
+/// is the cut?), so the caller lets the marks decide. Returns how many were found (0: none within
+/// the limits).
+int quads_from_outline(const std::vector<cv::Point>& poly, cv::Size image, const OutlineLimits& lim, OutlineScratch& scratch,
+                       std::array<OutlineQuad, kMaxOutlineQuads>& quads);
+
+}  // namespace shipland::vision::detail

@@ -1,0 +1,205 @@
+// The square-outline hypothesis (square_outline.cpp, robust.cpp square_hypothesis): the quad of a
+// traced outline with a corner cut off or a side broken, and render scenes with dirt or an
+// occluder over the H found from the square's outline, against the renderer's ground truth; grey
+// squares without an H refused.
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "shipland/core/error.hpp"
+#include "shipland/core/random.hpp"
+#include "shipland/render/frame.hpp"
+#include "shipland/render/helipad_renderer.hpp"
+#include "shipland/render/scene_builder.hpp"
+#include "shipland/vision/detector.hpp"
+#include "shipland/vision/square_outline.hpp"
+#include "shipland/vision/testing/campaign_stream.hpp"
+#include "shipland/vision/testing/truth_check.hpp"
+
+namespace shipland::vision {
+namespace {
+
+using shipland::vision::testing::corner_error_px;
+using shipland::vision::testing::random_view_in;
+using shipland::vision::testing::side_px;
+
+// The outer border of the filled polygon (pixel centres), as the detector's tracer gives it.
+std::vector<cv::Point> outline_of(const std::vector<cv::Point>& poly, cv::Size size) {
+  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
+  cv::fillPoly(m, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255));
+  std::vector<std::vector<cv::Point>> cs;
+  cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  EXPECT_EQ(cs.size(), 1u);
+  return cs.empty() ? std::vector<cv::Point>{} : cs[0];
+}
+
+// The distance of each true corner to the nearest fitted corner, the largest.
+double worst_corner_error(const std::array<Vec2, 4>& fitted, const std::vector<Vec2>& truth) {
+  double worst = 0;
+  for (const Vec2& t : truth) {
+    double best = 1e300;
+    for (const Vec2& f : fitted) best = std::min(best, (f - t).norm());
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+// The quad among `quads[0, n)` nearest the truth: its index and its worst corner error.
+std::pair<int, double> best_match(const std::array<detail::OutlineQuad, detail::kMaxOutlineQuads>& quads, int n, const std::vector<Vec2>& truth) {
+  std::pair<int, double> best{-1, 1e300};
+  for (int i = 0; i < n; ++i) {
+    const double e = worst_corner_error(quads[static_cast<std::size_t>(i)].corners, truth);
+    if (e < best.second) best = {i, e};
+  }
+  return best;
+}
+
+TEST(SquareOutline, AQuadWithACutCornerGivesTheMissingCornerFromItsTwoSides) {
+  // A perspective-like quadrilateral; the corner at (230, 190) is cut off by a chord (an occluder's
+  // straight edge) longer than the short part of one side it leaves.
+  const std::vector<Vec2> truth = {{60, 50}, {250, 70}, {230, 190}, {40, 170}};
+  const Vec2 cut_a = truth[1] + 0.35 * (truth[2] - truth[1]), cut_b = truth[2] + 0.3 * (truth[3] - truth[2]);
+  const auto P = [](const Vec2& v) { return cv::Point(static_cast<int>(std::lround(v.x())), static_cast<int>(std::lround(v.y()))); };
+  const std::vector<cv::Point> cut = {P(truth[0]), P(truth[1]), P(cut_a), P(cut_b), P(truth[3])};
+  detail::OutlineScratch sc;
+  detail::OutlineLimits lim;
+  std::array<detail::OutlineQuad, detail::kMaxOutlineQuads> quads;
+  // A pentagon has two readings here (the chord as a side, or the short run): both are returned,
+  // and one of them has the missing corner where the two sides' lines meet. The traced border runs
+  // on the pixel centres inside the region's edge: within ~1.5 px.
+  const int n = detail::quads_from_outline(outline_of(cut, {320, 240}), {320, 240}, lim, sc, quads);
+  ASSERT_GE(n, 2);
+  const auto [i, err] = best_match(quads, n, truth);
+  EXPECT_LT(err, 2.0);
+  EXPECT_GT(quads[static_cast<std::size_t>(i)].support, 0.6);
+  EXPECT_LT(quads[static_cast<std::size_t>(i)].support, 0.9);  // the cut's share of the perimeter is not on a side
+  // The whole quad: one reading, the same corners, the whole perimeter supporting.
+  const std::vector<cv::Point> whole = {P(truth[0]), P(truth[1]), P(truth[2]), P(truth[3])};
+  const int n_whole = detail::quads_from_outline(outline_of(whole, {320, 240}), {320, 240}, lim, sc, quads);
+  ASSERT_EQ(n_whole, 1);
+  EXPECT_LT(worst_corner_error(quads[0].corners, truth), 2.0);
+  EXPECT_GT(quads[0].support, 0.9);
+}
+
+TEST(SquareOutline, ASideBrokenByABrightBarAndNonQuadsAreHandled) {
+  // The pad with a bright bar across it that reaches beyond the pad: the outline is a cross; the
+  // best-supported quad's sides are the pad's sides, not the bar's edges.
+  const std::vector<Vec2> truth = {{80, 60}, {240, 60}, {240, 200}, {80, 200}};
+  cv::Mat m = cv::Mat::zeros(260, 320, CV_8UC1);
+  cv::rectangle(m, cv::Point(80, 60), cv::Point(240, 200), cv::Scalar(255), cv::FILLED);
+  cv::rectangle(m, cv::Point(0, 115), cv::Point(319, 140), cv::Scalar(255), cv::FILLED);  // to the image borders
+  std::vector<std::vector<cv::Point>> cs;
+  cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  ASSERT_EQ(cs.size(), 1u);
+  detail::OutlineScratch sc;
+  detail::OutlineLimits lim;
+  std::array<detail::OutlineQuad, detail::kMaxOutlineQuads> quads;
+  const int n = detail::quads_from_outline(cs[0], m.size(), lim, sc, quads);
+  ASSERT_GE(n, 1);
+  EXPECT_LT(worst_corner_error(quads[0].corners, truth), 2.0);
+  // A disc is no quad (its 4 best runs cover too little of any quad's perimeter).
+  cv::Mat d = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::circle(d, cv::Point(160, 120), 70, cv::Scalar(255), cv::FILLED);
+  cv::findContours(d, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(detail::quads_from_outline(cs[0], d.size(), lim, sc, quads), 0);
+  // Too few points.
+  EXPECT_EQ(detail::quads_from_outline({cv::Point(1, 1), cv::Point(5, 1), cv::Point(5, 5)}, d.size(), lim, sc, quads), 0);
+}
+
+struct Counts {
+  int frames = 0, correct = 0, wrong = 0, square = 0;
+};
+
+template <class Effect>
+Counts run_scenes(const DetectorParams& params, std::uint64_t seed, int n, Effect&& effect) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  Detector det(params, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(seed, 5);
+  cv::Mat img;
+  Counts c;
+  for (int i = 0; i < n; ++i) {
+    render::FrameSpec spec = random_view_in(rng, 3.0, 8.0);
+    effect(spec);
+    const auto r = renderer.render(spec, img);
+    const Detection d = det.detect(img);
+    ++c.frames;
+    if (!d.detected) continue;
+    if (corner_error_px(d, r.truth) <= 0.05 * side_px(r.truth)) {
+      ++c.correct;
+      c.square += d.square_outline;
+    } else {
+      ++c.wrong;
+    }
+  }
+  return c;
+}
+
+DetectorParams without_square() {
+  DetectorParams p;
+  p.square_outline = false;
+  return p;
+}
+
+TEST(SquareOutline, ContaminatedHelipadsAreFoundFromTheSquaresOutline) {
+  const auto dirt = [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; };
+  const Counts before = run_scenes(without_square(), 41, 40, dirt);
+  const Counts after = run_scenes(DetectorParams{}, 41, 40, dirt);
+  EXPECT_GE(after.square, 10) << "of " << after.frames;
+  EXPECT_GE(after.correct, before.correct + 10) << "before " << before.correct;
+  EXPECT_EQ(after.wrong, 0);
+  EXPECT_EQ(before.wrong, 0);
+}
+
+TEST(SquareOutline, OccludedHelipadsAreFoundFromTheSquaresOutline) {
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  const Counts before = run_scenes(without_square(), 42, 40, occluder);
+  const Counts after = run_scenes(DetectorParams{}, 42, 40, occluder);
+  EXPECT_GE(after.square, 2) << "of " << after.frames;
+  EXPECT_GE(after.correct, before.correct + 2) << "before " << before.correct;
+  EXPECT_EQ(after.wrong, 0);
+}
+
+// Grey squares with no H (bare, with a ring, with a letter in a ring) where the heliport would be,
+// under dirt: the square's outline and the ring are there, the H is not.
+TEST(SquareOutline, GreySquaresWithoutAnHAreRefused) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(43, 7);
+  cv::Mat img;
+  int found = 0;
+  for (int n = 0; n < 60; ++n) {
+    render::FrameSpec spec = random_view_in(rng, 2.0, 6.0);
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1;
+    spec.scene.decoy_kinds = {render::DecoyKind::kGreySquare, render::DecoyKind::kLoneRing, render::DecoyKind::kLetterInRing,
+                              render::DecoyKind::kOddH};
+    spec.scene.dirt_blobs = n % 2 == 0 ? 6 : 0;
+    renderer.render(spec, img);
+    found += det.detect(img).detected;
+  }
+  EXPECT_EQ(found, 0);
+}
+
+TEST(SquareOutline, BadSquareParametersAreInputErrors) {
+  DetectorParams p;
+  p.square_max_outlines = -1;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_min_support = 1.5;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_max_corner_rms_px = std::nan("");
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_covered_min_fraction = -0.1;
+  EXPECT_THROW(p.check(), InputError);
+}
+
+}  // namespace
+}  // namespace shipland::vision
