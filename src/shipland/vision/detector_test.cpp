@@ -504,6 +504,7 @@ TEST(MarksThreshold, BrightIlluminationFramesAreFoundWithTheSecondThreshold) {
   render::FrameRenderer renderer(f.camera);
   DetectorParams without;
   without.marks_upper_split = false;
+  without.square_outline = false;  // vsquare: the square-outline hypothesis finds these frames too (by the pad's outline)
   Detector with_split(DetectorParams{}, f.camera, f.classifier), no_split(without, f.camera, f.classifier);
   cv::Mat img;
   for (double gain : {1.5, 2.0}) {
