@@ -7,8 +7,11 @@
 // frames whose marks are less than min_mark_contrast above the ground (no threshold can separate
 // them there: the physical limit of an intensity-based detector).
 //   build/tools/vision/illumination_sweep [--gains 0.3,0.5,0.7,1,1.5,2] [--per-gain 200] [--seed 7]
-//                                         [--no-upper-split] [--verbose]
-// --no-upper-split runs the detector without the marks' second threshold (before/after).
+//                                         [--no-upper-split] [--no-square-bias] [--no-square-edges] [--verbose]
+// --no-upper-split runs the detector without the marks' second threshold (before/after);
+// --no-square-bias without the square's fitted edge bias (DetectorParams::estimate_square_edge_bias).
+// Also per gain: the mean NEES of the reported covariance against the truth (6 if honest) and the
+// mean fitted square edge bias (Detection::square_edge_bias_px).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -48,6 +51,12 @@ double luma_at(const cv::Mat& bgr, const Vec2& uv) {
   return (1 - fy) * ((1 - fx) * l(x0, y0) + fx * l(x0 + 1, y0)) + fy * ((1 - fx) * l(x0, y0 + 1) + fx * l(x0 + 1, y0 + 1));
 }
 
+// The truth of the H's half turn nearer the estimate (the helipad is symmetric under it).
+Pose est_truth(const vision::Detection& d, const Pose& truth) {
+  const Pose alt = vision::rotated_180_about_deck_z(truth);
+  return pose_difference(d.T_C_D, alt).rotation_rad < pose_difference(d.T_C_D, truth).rotation_rad ? alt : truth;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -69,11 +78,13 @@ int main(int argc, char** argv) {
   std::string gains_arg = "0.3,0.5,0.7,1,1.5,2";
   int per_gain = 200;
   std::uint64_t seed = 7;
-  bool no_split = false, verbose = false;
+  bool no_split = false, no_square_bias = false, no_square = false, verbose = false;
   app.add_option("--gains", gains_arg, "comma-separated illumination gains (render EffectParams::illumination, 0.05-5)");
   app.add_option("--per-gain", per_gain, "frames per gain (the same poses and scenes at every gain)")->check(CLI::Range(1, 100000));
   app.add_option("--seed", seed, "seed of the poses and scenes");
   app.add_flag("--no-upper-split", no_split, "detector without the marks' second threshold (DetectorParams::marks_upper_split)");
+  app.add_flag("--no-square-bias", no_square_bias, "square's sides fitted undilated (DetectorParams::estimate_square_edge_bias false)");
+  app.add_flag("--no-square-edges", no_square, "pose without the square's sides (DetectorParams::use_square_edges false)");
   app.add_flag("--verbose", verbose, "one line per missed frame on stderr");
   CLI11_PARSE(app, argc, argv);
   std::vector<double> gains;
@@ -92,6 +103,8 @@ int main(int argc, char** argv) {
   render::FrameRenderer renderer(camera);
   vision::DetectorParams params;
   params.marks_upper_split = !no_split;
+  params.estimate_square_edge_bias = !no_square_bias;
+  params.use_square_edges = !no_square;
   vision::Detector detector(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const HelipadGeometry pad;
   // Deck points of the marks (the bars' centre lines) and of the bare ground (between the ring and
@@ -107,14 +120,15 @@ int main(int argc, char** argv) {
       for (double f : {0.40, 0.44}) ground_pts.emplace_back(sx * f * S, sy * f * S, 0.0);
   const double min_step = params.min_mark_contrast * 255.0;
 
-  std::printf("| gain | frames | detected | wrong poses | position RMS (%% of distance) | mean range error (%% of distance) | angle RMS (deg) | pad ground (DN, median) | "
-              "marks (DN, median) | frames with marks < %.0f DN above the ground | misses by reason |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
+  std::printf("| gain | frames | detected | wrong poses | position RMS (%% of distance) | mean range error (%% of distance) | angle RMS (deg) | mean NEES (6) | marks' dilation (px, mean) | square edge bias (px, mean) | pad ground (DN, median) | "
+              "marks (DN, median) | frames with marks < %.0f DN above the ground | misses by reason |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
               min_step);
   cv::Mat img;
   for (double gain : gains) {
     Rng rng(seed, 300);  // the same frames at every gain
     int correct = 0, wrong = 0, flat = 0;
-    double pos2 = 0, rot2 = 0, range_bias = 0;
+    double pos2 = 0, rot2 = 0, range_bias = 0, nees = 0, square_bias = 0, mark_dilation = 0;
+    int n_nees = 0;
     std::vector<double> ground_med, marks_med;
     std::map<std::string, int> reasons;
     for (int n = 0; n < per_gain; ++n) {
@@ -145,6 +159,18 @@ int main(int argc, char** argv) {
         pos2 += std::pow(e.translation_m / r.truth.T_C_D.t.norm(), 2);
         range_bias += (est.t.norm() - r.truth.T_C_D.t.norm()) / r.truth.T_C_D.t.norm();
         rot2 += e.rotation_rad * e.rotation_rad;
+        square_bias += d.square_edge_bias_px;
+        mark_dilation += d.mark_dilation_px;
+        // NEES in the covariance's parameters (t_C_D [m], rotation vector in C [rad]).
+        Eigen::Matrix<double, 6, 1> err;
+        err.head<3>() = d.T_C_D.t - est_truth(d, r.truth.T_C_D).t;
+        const Eigen::AngleAxisd aa(Mat3(d.T_C_D.R * est_truth(d, r.truth.T_C_D).R.transpose()));
+        err.tail<3>() = aa.angle() * aa.axis();
+        const Eigen::LDLT<vision::Mat6> ldlt(d.covariance);
+        if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+          nees += err.dot(ldlt.solve(err));
+          ++n_nees;
+        }
       } else {
         ++reasons[d.detected ? "WRONG POSE" : d.reason];
         if (verbose)
@@ -155,8 +181,9 @@ int main(int argc, char** argv) {
     }
     std::string why;
     for (const auto& [k, v] : reasons) why += (why.empty() ? "" : "; ") + k + ": " + std::to_string(v);
-    std::printf("| %.2f | %d | %.3f | %d | %.4f | %+.4f | %.3f | %.0f | %.0f | %d | %s |\n", gain, per_gain, static_cast<double>(correct) / per_gain, wrong,
-                100 * std::sqrt(pos2 / std::max(1, correct)), 100 * range_bias / std::max(1, correct), std::sqrt(rot2 / std::max(1, correct)) / kDeg, median(ground_med), median(marks_med), flat,
+    std::printf("| %.2f | %d | %.3f | %d | %.4f | %+.4f | %.3f | %.2f | %+.3f | %+.3f | %.0f | %.0f | %d | %s |\n", gain, per_gain, static_cast<double>(correct) / per_gain, wrong,
+                100 * std::sqrt(pos2 / std::max(1, correct)), 100 * range_bias / std::max(1, correct), std::sqrt(rot2 / std::max(1, correct)) / kDeg,
+                n_nees > 0 ? nees / n_nees : std::nan(""), mark_dilation / std::max(1, correct), square_bias / std::max(1, correct), median(ground_med), median(marks_med), flat,
                 why.c_str());
     std::fflush(stdout);
   }

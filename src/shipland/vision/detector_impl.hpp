@@ -287,6 +287,9 @@ struct Detector::Impl {
     LineObservation line;
     double ss_px2 = 0;  // squared distances of the inliers to their line
     int dof = 0;        // inliers - 2
+    // vbias: profiles whose inner side was the brighter minus those whose outer side was (the
+    // heliport square's sides, bright_inside false in measure_edge; 0 for the H's edges).
+    int brighter_inside_votes = 0;
   };
   std::array<EdgeFit, 12> h_edges;
   std::array<EdgeFit, 4> square_edges;

@@ -110,6 +110,7 @@ bool Detector::Impl::measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2&
   const bool dark = params.polarity == Polarity::kDarkMarks;
   const double min_step = params.min_verify_contrast * 255.0;
   edge_pts.clear();
+  out.brighter_inside_votes = 0;
   const auto base_of = [&](int s) { return Vec2(a + t * (margin_px + (s + 0.5) / n_s * usable)); };
   constexpr int kAhead = 3;  // profiles prefetched ahead of use
   if (!camera.has_distortion())
@@ -127,6 +128,7 @@ bool Detector::Impl::measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2&
       // The heliport's edge: ground against deck, either may be the brighter.
       const double in = profile[0], outside = profile[static_cast<std::size_t>(np - 1)];
       if (in < 0 || outside < 0) continue;
+      out.brighter_inside_votes += in < outside ? -1 : 1;
       if (in < outside)
         for (double& v : profile) v = 255.0 - v;
     }
@@ -245,8 +247,10 @@ int Detector::Impl::measure_square_edges(const cv::Mat& bgr, const Mat3& Hu, dou
     }
     ef.line.a_D = A;
     ef.line.b_D = B;
-    ef.line.dilation_group = 0;  // the pad's edge against the deck: no mark dilation
-    ef.line.outward = nout;
+    // vbias: the pad's edge against the deck is not moved by the marks' dilation, but by its own
+    // edge bias (estimate_square_edge_bias), toward the side's darker region.
+    ef.line.dilation_group = params.estimate_square_edge_bias ? 2 : 0;
+    ef.line.outward = ef.brighter_inside_votes >= 0 ? nout : Vec2(-nout);
     ++n;
   }
   return n;
@@ -302,7 +306,12 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
       double off = 0, contrast = 0;
       if (!locate_step(profile.data(), np, step, w, min_step, off, contrast)) continue;
       obs.edge_px.push_back(image_px(p + nrm * off));
-      obs.edge_normal.push_back(sign * nrm);
+      // vbias: nrm already runs from the mark toward the ground on both circles (the profile's
+      // bright side first), which is the direction the marks' dilation moves the edge. It was
+      // sign * nrm, i.e. the inner circle's dilation had the wrong sign: a dilation then changed
+      // the ring's mean radius, a range bias of -0.08% at 0.3x illumination and +0.03% at 2x
+      // (illumination_sweep, H and ring only).
+      obs.edge_normal.push_back(nrm);
       obs.edge_radius_m.push_back(rho);
       ++n;
     }
@@ -546,7 +555,8 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     }
     // Outliers against the chosen pose are dropped and both solutions refitted, at most twice.
     for (int round = 0; round < 2; ++round) {
-      const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0, params.edge_outlier_px, obs);
+      const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0, params.edge_outlier_px, obs,
+                                        fits[static_cast<std::size_t>(best)].square_bias_px);
       det.pose_outliers_dropped += dropped;
       if (dropped == 0) break;
       const int other = 1 - best;
@@ -568,6 +578,7 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
       const Vec3 D = fits[static_cast<std::size_t>(best)].dilation_px;
       det.mark_dilation_px = 0.5 * (D.x() + D.z());
       det.mark_dilation_anisotropy_px = std::hypot(0.5 * (D.x() - D.z()), D.y());
+      det.square_edge_bias_px = fits[static_cast<std::size_t>(best)].square_bias_px;
     }
     // The corners' RMS against the final pose (the consistency check of the edges' intersections).
     double css = 0;

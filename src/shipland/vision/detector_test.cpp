@@ -562,3 +562,77 @@ TEST(DetectorLadder, AFarHelipadIsFoundInTheCoarseLevelsMarksBox) {
 
 }  // namespace
 }  // namespace shipland::vision
+
+// ---- vbias: range bias under a non-linear camera response (the ring's dilation sign, the
+// square's edge bias) ----
+namespace shipland::vision {
+namespace {
+
+struct RangeBias {
+  double mean_range_error_pct = 0;  // mean signed (|t_est| - |t_true|) / |t_true|, %
+  double mean_square_bias_px = 0;   // mean Detection::square_edge_bias_px
+  int found = 0;
+};
+
+// The first kFrames views of tools/vision/illumination_sweep (seed 7: render scenes at 3-8 sizes,
+// tilt 0-45 deg, any yaw) at one gain.
+RangeBias range_bias_at(double gain, const DetectorParams& params, int frames) {
+  Fixture& f = fixture();
+  render::FrameRenderer renderer(f.camera);
+  Detector det(params, f.camera, f.classifier);
+  Rng rng(7, 300);
+  cv::Mat img;
+  RangeBias out;
+  for (int n = 0; n < frames; ++n) {
+    render::FrameSpec spec = testing::random_view_between(rng, 3.0, 8.0);
+    spec.effects.illumination = gain;
+    const auto r = renderer.render(spec, img);
+    const Detection d = det.detect(img);
+    if (!d.detected || corner_error_px(d, r.truth) > 0.05 * testing::side_px(r.truth)) continue;
+    ++out.found;
+    out.mean_range_error_pct += 100.0 * (d.T_C_D.t.norm() - r.truth.T_C_D.t.norm()) / r.truth.T_C_D.t.norm();
+    out.mean_square_bias_px += d.square_edge_bias_px;
+  }
+  if (out.found > 0) {
+    out.mean_range_error_pct /= out.found;
+    out.mean_square_bias_px /= out.found;
+  }
+  return out;
+}
+
+// The H and the ring alone (no square sides): the marks' fitted dilation (-0.18 px at 0.3x, the
+// marks look thinner; +0.05 px at 2x) must not change the ring's mean radius. With the inner
+// circle's dilation of the wrong sign the range was off by -0.07% at 0.3x and +0.03% at 2x
+// (illumination_sweep --no-square-edges, 200 frames); now +0.002% at both.
+TEST(RangeBias, TheMarksDilationDoesNotChangeTheRingsScale) {
+  DetectorParams p;
+  p.use_square_edges = false;
+  for (double gain : {0.3, 2.0}) {
+    const RangeBias b = range_bias_at(gain, p, 30);
+    EXPECT_EQ(b.found, 30) << "gain " << gain;
+    EXPECT_LT(std::abs(b.mean_range_error_pct), 0.015) << "gain " << gain;
+  }
+}
+
+// With the square's sides: at 2x the pad (198 DN) against the deck (132 DN) lies on the response's
+// shoulder, so its anti-aliased sides move toward the deck, 0.094 px by the render's response
+// (averaged over the pixel phase). Fitted undilated that was a range bias of -0.076% (the pad
+// looked larger); with the square's edge bias it is fitted (+0.10 px) and the range is unbiased.
+// At 1x (the linear part) the fitted bias is near zero.
+TEST(RangeBias, TheSquaresEdgeBiasTakesUpTheResponsesShiftAtTwiceTheLight) {
+  const RangeBias b2 = range_bias_at(2.0, DetectorParams{}, 30);
+  EXPECT_EQ(b2.found, 30);
+  EXPECT_LT(std::abs(b2.mean_range_error_pct), 0.015);
+  EXPECT_GT(b2.mean_square_bias_px, 0.06);
+  EXPECT_LT(b2.mean_square_bias_px, 0.14);
+  DetectorParams undilated;
+  undilated.estimate_square_edge_bias = false;
+  EXPECT_LT(range_bias_at(2.0, undilated, 30).mean_range_error_pct, -0.04);  // the former model's bias
+  const RangeBias b1 = range_bias_at(1.0, DetectorParams{}, 30);
+  EXPECT_EQ(b1.found, 30);
+  EXPECT_LT(std::abs(b1.mean_range_error_pct), 0.01);
+  EXPECT_LT(std::abs(b1.mean_square_bias_px), 0.03);
+}
+
+}  // namespace
+}  // namespace shipland::vision

@@ -248,6 +248,16 @@ struct DetectorParams {
   /// Fraction of the H's contrast, in [0, 1]; 0.5 = the H's own threshold (the former rule).
   double verify_ring_contrast_ratio = 0.25;
 
+  // --- vbias: the heliport square's edge bias (step 5c) ---
+  /// With estimate_dilation, the square's four sides share one more fitted parameter, an edge bias
+  /// (px, along each side's normal from its brighter region to its darker one; prior
+  /// PoseObservations::dilation_prior_px): a concave camera response moves an anti-aliased or
+  /// blurred step toward its dark side, so the pad looks larger against a darker deck (the render
+  /// at 2x illumination: 0.094 px per side, a -0.076% range bias before). The H and the ring fix
+  /// the scale; the sides then give the pose their position and direction, not their size.
+  /// false = the sides fitted undilated (the former model).
+  bool estimate_square_edge_bias = true;
+
   void check() const;
 };
 

@@ -289,9 +289,12 @@ int PoseObservations::line_sample_count() const {
 
 namespace {
 
-using Row8 = Eigen::Matrix<double, 1, 9>;  // a residual's row: 6 pose + 3 dilation-tensor columns
-using Mat8 = Eigen::Matrix<double, 9, 9>;
-using Vec8 = Eigen::Matrix<double, 9, 1>;
+// A residual's row: 6 pose + 3 dilation-tensor columns + (vbias) the square's edge bias.
+constexpr int kStates = 10;
+using Row8 = Eigen::Matrix<double, 1, kStates>;
+using Mat8 = Eigen::Matrix<double, kStates, kStates>;
+using Vec8 = Eigen::Matrix<double, kStates, 1>;
+using Dil = Eigen::Vector4d;  // the fitted shifts: the marks' tensor (a, b, c), the square's bias b
 
 // The marks' dilation along the outward unit normal o: o^T D o with D = [[a, b], [b, c]], and its
 // gradient with respect to (a, b, c).
@@ -315,9 +318,10 @@ Eigen::Matrix2d cholesky2(const Eigen::Matrix2d& C) {
 
 // Visits every residual (divided by its sigma) with its Jacobian row and group; returns false if a
 // point is behind the camera.
-// The fit's state: the pose and the marks' dilation tensor (a, b, c) (PoseFit::dilation_px).
+// The fit's state: the pose, the marks' dilation tensor (a, b, c) (PoseFit::dilation_px) and the
+// square's edge bias (PoseFit::square_bias_px) in dil = (a, b, c, bias).
 template <typename Visit>
-bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Vec3& dil,
+bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& dil,
                        Visit&& visit) {
   Eigen::Matrix<double, 2, 3> Jp;
   Vec2 uv;
@@ -325,7 +329,7 @@ bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, c
   for (std::size_t i = 0; i < obs.points_D.size(); ++i) {
     const Vec3 Rp = T.R * obs.points_D[i];
     if (!camera.project(Rp + T.t, uv, &Jp)) return false;
-    Eigen::Matrix<double, 2, 9> J = Eigen::Matrix<double, 2, 9>::Zero();
+    Eigen::Matrix<double, 2, kStates> J = Eigen::Matrix<double, 2, kStates>::Zero();
     J.leftCols<3>() = wp * Jp;
     J.middleCols<3>(3) = -wp * Jp * skew(Rp);
     const Vec2 r = wp * (uv - obs.points_px[i]);
@@ -365,8 +369,8 @@ bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, c
     if (obs.estimate_dilation) {
       const double cd = nrm.dot(obs.edge_normal[i]);
       const Vec3 gd = dilation_gradient(obs.edge_normal[i]);
-      r += cd * gd.dot(dil);
-      J.rightCols<3>() = we * cd * gd.transpose();
+      r += cd * gd.dot(dil.head<3>());
+      J.middleCols<3>(6) = we * cd * gd.transpose();
     }
     visit(kEdgeRow, we * r, J);
   }
@@ -403,8 +407,13 @@ bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, c
     if (dg) {
       const double no = lh.head<2>().dot(L.outward);
       const Vec3 gd = dilation_gradient(L.outward);
-      r1 -= no * gd.dot(dil);
-      J.rightCols<3>() = -w * sq * no * gd.transpose();
+      r1 -= no * gd.dot(dil.head<3>());
+      J.middleCols<3>(6) = -w * sq * no * gd.transpose();
+    } else if (obs.estimate_dilation && L.dilation_group == 2) {
+      // vbias: the square's side, moved by the edge bias along its bright -> dark normal.
+      const double no = lh.head<2>().dot(L.outward);
+      r1 -= no * dil(3);
+      J(9) = -w * sq * no;
     }
     visit(kLineRow, w * sq * r1, J);
     const Eigen::Matrix2d Lc = cholesky2(L.scatter);  // scatter = Lc Lc^T
@@ -426,7 +435,7 @@ struct Normal {
   std::array<double, 3> ss{};  // per group, sigma-scaled
 };
 
-bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Vec3& dil,
+bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& dil,
                       Normal& ne) {
   ne = Normal{};
   const double kr = obs.robust_k_sigma;
@@ -436,7 +445,7 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
     const double w = (kr > 0 && u > kr) ? kr / u : 1.0;
     double ss = 0;
     for (int i = 0; i < rows; ++i) {
-      ne.H.noalias() += w * J[i].transpose() * J[i];  // the full 9 x 9 outer product (vspeed), weighted
+      ne.H.noalias() += w * J[i].transpose() * J[i];  // the full 10 x 10 outer product (vspeed), weighted
       ne.g += w * J[i].transpose() * r[i];
       ss += r[i] * r[i];
     }
@@ -462,9 +471,10 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
     add(group, lr.data(), lJ.data(), 3, std::sqrt((lr[0] * lr[0] + lr[1] * lr[1] + lr[2] * lr[2]) / n), n);
     nl = 0;
   });
-  // The dilations' prior (zero, dilation_prior_px), which also keeps an unused one determined.
+  // The dilations' and the square bias' prior (zero, dilation_prior_px), which also keeps an unused
+  // one determined.
   const double wd = 1.0 / obs.dilation_prior_px;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 4; ++k) {
     ne.H(6 + k, 6 + k) += wd * wd;
     ne.g(6 + k) += wd * wd * dil(k);
     ne.cost += wd * wd * dil(k) * dil(k);
@@ -487,7 +497,7 @@ bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, cons
   r.resize(m);
   if (J) J->resize(m, 6);
   int k = 0;
-  return for_each_residual(camera, obs, T, Vec3::Zero(), [&](int, double ri, const Row8& Ji) {
+  return for_each_residual(camera, obs, T, Dil::Zero(), [&](int, double ri, const Row8& Ji) {
     r(k) = ri;
     if (J) J->row(k) = Ji.leftCols<6>();
     ++k;
@@ -508,7 +518,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   for (double r : obs.edge_radius_m) extent_m = std::max(extent_m, r);
   if (!(obs.dilation_prior_px > 0)) return false;
   const double f_px = std::max(camera.fx_px, camera.fy_px);
-  Vec3 dil = Vec3::Zero();
+  Dil dil = Dil::Zero();
   Normal ne;
   if (!normal_equations(camera, obs, T, dil, ne)) return false;
   const auto full = [](const Mat8& upper) {
@@ -524,7 +534,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   // (|p| <= extent) moves by at most |dt| + |dtheta| extent in C, i.e. by at most 2 f / z_near
   // times that in the image (field of view <= 90 degrees); the dilation moves edges by at most the
   // largest change of a, b, c (x 2).
-  const auto motion_bound_px = [&](const Vec3& dt, const Vec3& dtheta, const Vec3& ddil) {
+  const auto motion_bound_px = [&](const Vec3& dt, const Vec3& dtheta, const Dil& ddil) {
     const double z_near = std::max(T.t.z() - extent_m, 0.1 * T.t.z());
     return 2.0 * f_px / std::max(z_near, 1e-9) * (dt.norm() + dtheta.norm() * extent_m) + 2.0 * ddil.cwiseAbs().maxCoeff();
   };
@@ -540,14 +550,14 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
     const Vec8 d = A.ldlt().solve(-ne.g);
     if (!d.allFinite()) return false;
     const Pose trial = perturbed(T, d.head<6>());
-    const Vec3 dil_trial = dil + d.tail<3>();
+    const Dil dil_trial = dil + d.tail<4>();
     Normal nt;
     const bool ok = normal_equations(camera, obs, trial, dil_trial, nt);
     if (ok && nt.cost <= ne.cost) {
       T = trial;
       dil = dil_trial;
       // The step's image motion, bounded.
-      const double motion_px = motion_bound_px(d.head<3>(), d.segment<3>(3), d.tail<3>());
+      const double motion_px = motion_bound_px(d.head<3>(), d.segment<3>(3), d.tail<4>());
       const bool small = motion_px < step_tol_px && lambda < 0.1;  // a small undamped step: converged
       const bool flat = ne.cost - nt.cost <= 1e-12 * std::max(ne.cost, 1e-30);
       ne = nt;
@@ -562,7 +572,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
         const Eigen::AngleAxisd dR(Mat3(T.R * rival->T_C_D.R.transpose()));
         const Vec3 dtheta = dR.angle() * dR.axis();
         const Vec3 dt = T.t - rival->T_C_D.t;
-        if (motion_bound_px(dt, dtheta, Vec3::Zero()) < rival->merge_px) {
+        if (motion_bound_px(dt, dtheta, Dil::Zero()) < rival->merge_px) {
           fit.rival_stop = PoseFit::RivalStop::kMerged;
           ++it;
           break;
@@ -593,7 +603,8 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
       const Vec3 l = a.cross(b);
       const Vec3 lh = l / std::max(1e-300, l.head<2>().norm());
       double d = lh.head<2>().dot(L.centroid_px) + lh.z();
-      if (obs.estimate_dilation && L.dilation_group == 1) d -= lh.head<2>().dot(L.outward) * dilation_gradient(L.outward).dot(dil);
+      if (obs.estimate_dilation && L.dilation_group == 1) d -= lh.head<2>().dot(L.outward) * dilation_gradient(L.outward).dot(dil.head<3>());
+      if (obs.estimate_dilation && L.dilation_group == 2) d -= lh.head<2>().dot(L.outward) * dil(3);
       ss += L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>());
     }
     fit.line_rms_px = std::sqrt(ss / n_line);
@@ -603,7 +614,8 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   const double s2 = obs.sigmas_known ? std::max(1.0, fit.chi2_per_dof)
                                      : std::max(sigma_floor_px * sigma_floor_px, fit.chi2_per_dof);
   fit.sigma_px = std::sqrt(s2);
-  fit.dilation_px = dil;
+  fit.dilation_px = dil.head<3>();
+  fit.square_bias_px = dil(3);
   // The pose's block of the inverse: the dilations marginalised (their uncertainty widens the pose's).
   const Eigen::LDLT<Mat8> ldlt(H);
   if (ldlt.info() != Eigen::Success) return false;
@@ -614,14 +626,15 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
 }
 
 int drop_outliers(const CameraModel& camera, const Pose& T, const Vec3& dilation_px, double k_sigma, double min_px,
-                  PoseObservations& obs) {
+                  PoseObservations& obs, double square_bias_px) {
   // Per line: the sum of its three rows' squares times sigma^2 is the samples' sum of squared
   // distances; per edge point: its row times sigma.
   const std::size_t n_points = obs.points_D.size(), n_edges = obs.edge_px.size();
   std::size_t row = 0;
   double line_ss = 0;
   bool any = false;
-  const bool ok = for_each_residual(camera, obs, T, dilation_px, [&](int group, double r, const Row8&) {
+  const Dil dil(dilation_px.x(), dilation_px.y(), dilation_px.z(), square_bias_px);
+  const bool ok = for_each_residual(camera, obs, T, dil, [&](int group, double r, const Row8&) {
     if (group == kEdgeRow) {
       const std::size_t i = row - 2 * n_points;
       if (std::abs(r) * obs.edge_sigma_px > std::max(k_sigma * obs.edge_sigma_px, min_px)) {

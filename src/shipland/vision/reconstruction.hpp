@@ -55,9 +55,12 @@ struct LineObservation {
   Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();  ///< sum of (p - centroid)(p - centroid)^T, px^2
   int count = 0;                                   ///< samples (>= 2)
   double sigma_px = 1.0;                           ///< noise of one sample across the edge, px (> 0)
-  /// Whether the marks' dilation moves this edge (PoseObservations::estimate_dilation): 0 no (the
-  /// heliport square's sides), 1 yes (the H); `outward` = the unit image normal from the mark
-  /// toward the ground.
+  /// Whether a fitted edge shift moves this edge (PoseObservations::estimate_dilation): 0 no; 1 the
+  /// marks' dilation tensor (the H), `outward` = the unit image normal from the mark toward the
+  /// ground; 2 (vbias) the heliport square's edge bias, one scalar shared by the square's sides,
+  /// `outward` = the unit image normal from the side's brighter region toward its darker one (a
+  /// concave camera response makes the bright side of a blurred or anti-aliased step look larger:
+  /// the pad against a darker deck moves outward, against a brighter deck inward).
   int dilation_group = 0;
   Vec2 outward = Vec2::Zero();
 };
@@ -88,6 +91,10 @@ struct PoseObservations {
   /// its path only). Blur through a non-linear camera response, blooming or the paint make bright
   /// marks look wider than they are; without this the pose's scale and tilt take it up. a, b, c
   /// have zero-mean priors of dilation_prior_px; the pose covariance includes their uncertainty.
+  /// vbias: with it, lines of dilation_group 2 (the heliport square's sides) are moved by one more
+  /// fitted scalar, the square's edge bias b px along their `outward` (bright -> dark), prior
+  /// dilation_prior_px too (PoseFit::square_bias_px). Without it the four sides' shift under a
+  /// non-linear response (0.06-0.09 px at 1.5-2x illumination in the render) became a range bias.
   bool estimate_dilation = false;
   double dilation_prior_px = 0.2;
   /// vrobust2: robust loss (Huber) of the fit, in units of each measurement's sigma; 0 = least
@@ -125,6 +132,7 @@ struct PoseFit {
   Mat6 covariance = Mat6::Identity();
   double sigma_px = 0.0;        ///< the noise scale s used
   Vec3 dilation_px = Vec3::Zero();  ///< the marks' fitted dilation tensor (a, b, c), px; zero unless estimated
+  double square_bias_px = 0.0;      ///< vbias: the square's sides' fitted edge bias (bright side grows), px; 0 unless estimated
   /// vspeed3: why the iterations ended early against a rival (LmRival); kNone = the LM's own stop.
   enum class RivalStop { kNone, kAbandoned, kMerged };
   RivalStop rival_stop = RivalStop::kNone;
@@ -158,9 +166,10 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
 /// Drops the measurements the fitted pose T explains badly (a shadow's or a deck line's edge taken
 /// for the pad's, dirt on a mark): a line whose samples' RMS distance to its image exceeds
 /// max(k_sigma x its sigma, min_px), an edge point farther than max(k_sigma x edge_sigma_px, min_px).
-/// Points are kept. Returns how many measurements were dropped (no allocation).
+/// Points are kept. Returns how many measurements were dropped (no allocation). square_bias_px: the
+/// fit's PoseFit::square_bias_px (vbias).
 int drop_outliers(const CameraModel& camera, const Pose& T_C_D, const Vec3& dilation_px, double k_sigma, double min_px,
-                  PoseObservations& obs);
+                  PoseObservations& obs, double square_bias_px = 0.0);
 
 /// Stacked residuals (each divided by its sigma) and their Jacobian (rows = residual_count()) at T_C_D, the perturbation as in
 /// PoseFit::covariance. Returns false if a point is behind the camera. Exposed for the tests.
