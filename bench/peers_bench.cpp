@@ -14,6 +14,9 @@
 
 #include "comparison.hpp"
 #include "our_detector.hpp"
+#include "shipland/vision/classifier.hpp"
+#include "shipland/vision/detector.hpp"
+#include "shipland/vision/params.hpp"
 
 namespace {
 
@@ -80,6 +83,46 @@ void BM_OursHelipad(benchmark::State& state) {
   run_detector(state, *det, Target::kHelipad);
 }
 BENCHMARK(BM_OursHelipad)->Unit(benchmark::kMillisecond);
+
+/// vspeed4: where our time goes on the same 16 helipad views: shipland::vision::Detector itself
+/// (default parameters, as make_our_detector), counters = mean ms per frame of each step from the
+/// detector's own timers (Detection::times: step 1, 2, 3, 4, 5, the robust pass), mean attempts
+/// (runs of steps 1-5) and the fraction found. The timers' own cost is in the total (time column).
+void BM_OursHelipadSteps(benchmark::State& state) {
+  cv::setNumThreads(1);
+  vision::DetectorParams p;
+  p.helipad.size_m = HelipadGeometry{}.size_m;
+  vision::Detector det(p, CameraModel::paper_default(), vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
+  const auto& v = views(Target::kHelipad);
+  for (const auto& img : v) det.detect(img);  // warm-up
+  vision::StageTimes sum;
+  double attempts = 0, found = 0, frames = 0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const vision::Detection d = det.detect(v[i]);
+    sum.preprocess_ms += d.times.preprocess_ms;
+    sum.zone_ms += d.times.zone_ms;
+    sum.marks_ms += d.times.marks_ms;
+    sum.classify_ms += d.times.classify_ms;
+    sum.pose_ms += d.times.pose_ms;
+    sum.fallback_ms += d.times.fallback_ms;
+    attempts += d.attempts;
+    found += d.detected ? 1 : 0;
+    ++frames;
+    i = (i + 1) % v.size();
+  }
+  if (frames > 0) {
+    state.counters["step1_ms"] = sum.preprocess_ms / frames;
+    state.counters["step2_ms"] = sum.zone_ms / frames;
+    state.counters["step3_ms"] = sum.marks_ms / frames;
+    state.counters["step4_ms"] = sum.classify_ms / frames;
+    state.counters["step5_ms"] = sum.pose_ms / frames;
+    state.counters["robust_ms"] = sum.fallback_ms / frames;
+    state.counters["attempts"] = attempts / frames;
+    state.counters["found_frac"] = found / frames;
+  }
+}
+BENCHMARK(BM_OursHelipadSteps)->Unit(benchmark::kMillisecond);
 
 /// This thread's CPU time, ms (the machine is shared: wall time includes other processes' turns).
 double thread_cpu_ms() {

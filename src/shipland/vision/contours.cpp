@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 #include "shipland/vision/detector_impl.hpp"
 
@@ -42,36 +44,78 @@ int ContourTracer::trace(const cv::Mat& mask, std::vector<std::vector<cv::Point>
   int delta[16];
   for (int k = 0; k < 8; ++k) delta[k] = delta[k + 8] = kDx[k] + kDy[k] * step;
 
+  // vspeed4: the raster scan visits only the pixels where the mask changes between zero and
+  // non-zero (found 8 bytes at a time). Every start condition of a new border needs such a change
+  // (one of the two pixels is background), and the work image is zero exactly where the mask is.
+  // Suzuki's lnbd (the last border met on the row) is only needed at a new border: it is then
+  // taken by a backward scan of the pixels since the previous one, whose values have not changed
+  // since the full scan would have visited them (only a border's following changes values, and
+  // that happens at the new borders), so the borders, their order and their parents are the same.
   int n = 0;
   for (int y = 1; y <= h; ++y) {
     int* row = f + static_cast<std::ptrdiff_t>(step) * y;
-    int lnbd = -1;  // the last border met on this row (-1: the frame)
-    for (int x = 1; x <= w; ++x) {
+    const uchar* m = mask.ptr<uchar>(y - 1);  // m[x - 1] is row[x]
+    int lnbd = -1;     // the last border met on this row (-1: the frame), up to pixel `scanned`
+    int scanned = 0;
+    int k = 0;         // next mask index to examine: a change between m[k - 1] and m[k] (m[-1] = 0)
+    while (k < w) {
+      if (k == 0) {
+        if (m[0] == 0) {
+          k = 1;
+          continue;
+        }
+      } else {
+        // Skip 8 at a time where m[k - 1 .. k + 6] equals m[k .. k + 7].
+        while (k + 8 <= w) {
+          std::uint64_t a, b;
+          std::memcpy(&a, m + k - 1, 8);
+          std::memcpy(&b, m + k, 8);
+          const std::uint64_t d = a ^ b;
+          if (d != 0) {
+            k += __builtin_ctzll(d) >> 3;
+            break;
+          }
+          k += 8;
+        }
+        if (k >= w) break;
+        if ((m[k] != 0) == (m[k - 1] != 0)) {
+          ++k;
+          continue;
+        }
+      }
+      const int x = k + 1;  // the padded column of m[k]
+      ++k;
       const int prev = row[x - 1], p = row[x];
       const bool outer = prev == 0 && p == 1;
       const bool hole = !outer && p == 0 && prev >= 1;
-      if (outer || hole) {
-        // A new border: its parent by Suzuki's rule from the last border on the row (B'):
-        // same kind -> B''s parent, other kind -> B' itself. For a hole, also the outer border
-        // of the component it belongs to (findContours' RETR_CCOMP parent).
-        ContourInfo ci;
-        ci.is_hole = hole;
-        if (lnbd < 0) ci.parent = -1;
-        else ci.parent = info[static_cast<std::size_t>(lnbd)].is_hole == hole ? info[static_cast<std::size_t>(lnbd)].parent : lnbd;
-        if (hole) ci.outer = lnbd < 0 ? -1 : (info[static_cast<std::size_t>(lnbd)].is_hole ? info[static_cast<std::size_t>(lnbd)].outer : lnbd);
-        if (n == static_cast<int>(info.size())) info.push_back(ci);
-        else info[static_cast<std::size_t>(n)] = ci;
-        if (n == static_cast<int>(contours.size())) contours.emplace_back();
-        std::vector<cv::Point>& pts = contours[static_cast<std::size_t>(n)];
-        pts.clear();
-        const int ox = hole ? x - 1 : x;
-        follow(row + ox, delta, n + 2, cv::Point(ox - 1, y - 1), hole, pts);
-        lnbd = n;
-        ++n;
-        // The start pixel of an outer border may carry its mark now; re-read below.
+      if (!outer && !hole) continue;
+      for (int xx = x - 1; xx > scanned; --xx) {  // lnbd over the pixels since the last new border
+        const int v = row[xx];
+        if (v != 0 && v != 1) {
+          lnbd = (v > 0 ? v : -v) - 2;
+          break;
+        }
       }
-      const int v = row[x];
-      if (v != 0 && v != 1) lnbd = (v > 0 ? v : -v) - 2;
+      // A new border: its parent by Suzuki's rule from the last border on the row (B'):
+      // same kind -> B''s parent, other kind -> B' itself. For a hole, also the outer border
+      // of the component it belongs to (findContours' RETR_CCOMP parent).
+      ContourInfo ci;
+      ci.is_hole = hole;
+      if (lnbd < 0) ci.parent = -1;
+      else ci.parent = info[static_cast<std::size_t>(lnbd)].is_hole == hole ? info[static_cast<std::size_t>(lnbd)].parent : lnbd;
+      if (hole) ci.outer = lnbd < 0 ? -1 : (info[static_cast<std::size_t>(lnbd)].is_hole ? info[static_cast<std::size_t>(lnbd)].outer : lnbd);
+      if (n == static_cast<int>(info.size())) info.push_back(ci);
+      else info[static_cast<std::size_t>(n)] = ci;
+      if (n == static_cast<int>(contours.size())) contours.emplace_back();
+      std::vector<cv::Point>& pts = contours[static_cast<std::size_t>(n)];
+      pts.clear();
+      const int ox = hole ? x - 1 : x;
+      follow(row + ox, delta, n + 2, cv::Point(ox - 1, y - 1), hole, pts);
+      // After the follow, pixel x holds this border's mark (an outer start) or is background (a
+      // hole start, whose border pixel is x - 1): either way the last border met is this one.
+      lnbd = n;
+      scanned = x;
+      ++n;
     }
   }
   return n;

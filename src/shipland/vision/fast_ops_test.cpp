@@ -93,6 +93,36 @@ TEST(ContourTracer, SameContoursAsFindContoursCcompAndExternal) {
   EXPECT_GT(holes, 200);
 }
 
+// vspeed4: the scan skips runs 8 mask bytes at a time; a mask whose non-zero pixels have any
+// values (not only 255) must give the same borders, in the same order, with the same links.
+TEST(ContourTracer, AnyNonZeroValueGivesTheSameBordersInOrder) {
+  Rng rng(12, 0);
+  ContourTracer tracer;
+  std::vector<std::vector<cv::Point>> a, b;
+  std::vector<ContourInfo> ia, ib;
+  int total = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int w = static_cast<int>(rng.uniform(1, 90)), h = static_cast<int>(rng.uniform(1, 70));
+    const cv::Mat m = random_mask(rng, w, h);
+    cv::Mat v = m.clone();
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (v.at<uchar>(y, x)) v.at<uchar>(y, x) = static_cast<uchar>(rng.uniform(1, 255.999));
+    const int na = tracer.trace(m, a, ia);
+    const int nb = tracer.trace(v, b, ib);
+    ASSERT_EQ(na, nb) << "trial " << trial;
+    for (int i = 0; i < na; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      ASSERT_EQ(as_pairs(a[k]), as_pairs(b[k])) << "trial " << trial << " border " << i;
+      ASSERT_EQ(ia[k].is_hole, ib[k].is_hole);
+      ASSERT_EQ(ia[k].parent, ib[k].parent);
+      ASSERT_EQ(ia[k].outer, ib[k].outer);
+    }
+    total += na;
+  }
+  EXPECT_GT(total, 1000);
+}
+
 TEST(ContourTracer, FillEqualsDrawContoursFilled) {
   Rng rng(12, 0);
   ContourTracer tracer;

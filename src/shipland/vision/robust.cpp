@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 #include "shipland/vision/detector_impl.hpp"
 #include "shipland/vision/reconstruction.hpp"
@@ -36,10 +37,14 @@ constexpr std::array<unsigned, 3> kBarBands = {0b0000111u, 0b0011100u, 0b1110000
 void Detector::Impl::compute_bar_bits() {
   const int rows = gray_open.rows, cols = gray_open.cols;
   bar_bits.create(gray_open.size(), CV_8UC1);
-  bar_bits.setTo(0);
+  for (int y = 0; y < rows; ++y) std::fill_n(bar_bits.ptr<uchar>(y), cols, uchar{0});  // vspeed4: setTo allocates
   // v >= (1 + ratio) s + c, in 1/64 units (integers, so the inner loop vectorises).
   const int k64 = static_cast<int>(std::lround(64.0 * (1.0 + params.bar_mark_ratio)));
   const int c64 = static_cast<int>(std::lround(64.0 * params.bar_mark_min_contrast * 255.0));
+  // vspeed4: in 16-bit lanes (twice the lanes of int) when both sides fit (the defaults: 80 x 255
+  // + 490 = 20890); the same comparison, so the same bits.
+  const bool fits16 = k64 * 255 + c64 <= 65535;
+  const auto k16 = static_cast<std::uint16_t>(fits16 ? k64 : 0), c16 = static_cast<std::uint16_t>(fits16 ? c64 : 0);
   for (int wi = 0; wi < kNumBarWidths; ++wi) {
     const int w = kBarWidths[wi];
     const uchar bit = static_cast<uchar>(1u << wi);
@@ -56,6 +61,14 @@ void Detector::Impl::compute_bar_bits() {
         const uchar* ga = gray_open.ptr<uchar>(y - dy) - dx;
         const uchar* gb = gray_open.ptr<uchar>(y + dy) + dx;
         uchar* m = bar_bits.ptr<uchar>(y);
+        if (fits16) {
+          for (int x = ax; x < cols - ax; ++x) {
+            const std::uint16_t s = std::max(ga[x], gb[x]);
+            const auto lhs = static_cast<std::uint16_t>(g[x] << 6), rhs = static_cast<std::uint16_t>(s * k16 + c16);
+            m[x] |= lhs >= rhs ? bit : 0;
+          }
+          continue;
+        }
         for (int x = ax; x < cols - ax; ++x) {
           const int s = std::max<int>(ga[x], gb[x]);
           m[x] |= (64 * static_cast<int>(g[x]) >= k64 * s + c64) ? bit : 0;

@@ -139,9 +139,11 @@ void Detector::Impl::open_mask(const cv::Mat& src, cv::Mat& dst) {
 int Detector::Impl::extract_marks(int n_zones) {
   // The intensity times the binary zone mask (figure 14), and each zone's histogram.
   marks_in.create(gray_open.size(), CV_8UC1);
-  // (villum: the split pass reuses the first pass's image and histograms.)
-  for (int z = 0; z <= n_zones && !split_pass; ++z) zone_hist[static_cast<std::size_t>(z)].fill(0);
-  for (int y = 0; y < gray_open.rows && !split_pass; ++y) {
+  // (villum: the split pass reuses the first pass's image and histograms; vspeed4: so does the
+  // robust pass's bar form, which reads neither: it follows the paper's pass of the same attempt.)
+  const bool reuse = split_pass || bar_pass;
+  for (int z = 0; z <= n_zones && !reuse; ++z) zone_hist[static_cast<std::size_t>(z)].fill(0);
+  for (int y = 0; y < gray_open.rows && !reuse; ++y) {
     const uchar* g = gray_open.ptr<uchar>(y);
     const uchar* l = zone_labels.ptr<uchar>(y);
     uchar* mi = marks_in.ptr<uchar>(y);
