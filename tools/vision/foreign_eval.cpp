@@ -7,7 +7,8 @@
 // vignetting, colour cast, motion blur, noise, JPEG). Per condition and distance band: detection
 // rate, wrong poses (a corner off by > 5% of the square's side), position RMS (% of distance),
 // angle RMS, mean NEES of the reported covariance, and the reasons of the misses.
-//   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--dump DIR]
+//   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--dump DIR] [--no-square-bias]
+// (also the mean signed range error and the fitted square edge bias, Detection::square_edge_bias_px)
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -34,6 +35,8 @@ int main(int argc, char** argv) {
   std::string dump;
   app.add_option("--per-band", per_band, "frames per condition and distance band")->check(CLI::Range(1, 100000));
   app.add_option("--seed", seed, "seed of the poses, looks and cameras");
+  bool no_square_bias = false;
+  app.add_flag("--no-square-bias", no_square_bias, "square's sides fitted undilated (DetectorParams::estimate_square_edge_bias false)");
   app.add_option("--dump", dump, "write the missed and wrong frames (PNG) into this folder");
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
@@ -41,18 +44,20 @@ int main(int argc, char** argv) {
   const CameraModel camera = CameraModel::paper_default();
   const HelipadGeometry pad;
   foreign::ForeignRenderer renderer(camera, pad);
-  vision::Detector det(vision::DetectorParams{}, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
+  vision::DetectorParams params;
+  params.estimate_square_edge_bias = !no_square_bias;
+  vision::Detector det(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const std::vector<std::pair<double, double>> bands{{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};
   const double deg = std::numbers::pi / 180.0;
-  std::printf("| condition | distance (sizes) | frames | detected | wrong poses | position RMS (%% of distance) | angle RMS (deg) | mean NEES (6) | misses |\n"
-              "|---|---|---:|---:|---:|---:|---:|---:|---|\n");
+  std::printf("| condition | distance (sizes) | frames | detected | wrong poses | position RMS (%% of distance) | mean range error (%% of distance) | angle RMS (deg) | mean NEES (6) | square edge bias (px, mean) | misses |\n"
+              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
   cv::Mat img;
   int cond_index = 0;
   for (const char* cond : {"ideal", "look", "real"}) {
     for (std::size_t b = 0; b < bands.size(); ++b) {
       Rng rng(seed, 1000 * static_cast<std::uint64_t>(cond_index) + b);
       int found = 0, wrong = 0, n_nees = 0;
-      double pos2 = 0, ang2 = 0, nees = 0;
+      double pos2 = 0, ang2 = 0, nees = 0, range_err = 0, square_bias = 0;
       std::map<std::string, int> misses;
       for (int n = 0; n < per_band; ++n) {
         const Pose T = foreign::sample_pose(rng, camera, pad, bands[b].first, bands[b].second, 45.0, 0.5);
@@ -83,6 +88,8 @@ int main(int argc, char** argv) {
           const PoseDifference e = pose_difference(d.T_C_D, truth);
           pos2 += std::pow(e.translation_m / T.t.norm(), 2);
           ang2 += e.rotation_rad * e.rotation_rad;
+          range_err += (d.T_C_D.t.norm() - T.t.norm()) / T.t.norm();
+          square_bias += d.square_edge_bias_px;
           Eigen::Matrix<double, 6, 1> err;
           err.head<3>() = d.T_C_D.t - truth.t;
           const Eigen::AngleAxisd aa(d.T_C_D.R * truth.R.transpose());
@@ -97,9 +104,10 @@ int main(int argc, char** argv) {
       }
       std::string why;
       for (const auto& [k, v] : misses) why += (why.empty() ? "" : "; ") + k + ": " + std::to_string(v);
-      std::printf("| %s | %.0f-%.0f | %d | %.3f | %d | %.4f | %.3f | %.2f | %s |\n", cond, bands[b].first, bands[b].second, per_band,
+      std::printf("| %s | %.0f-%.0f | %d | %.3f | %d | %.4f | %+.4f | %.3f | %.2f | %+.3f | %s |\n", cond, bands[b].first, bands[b].second, per_band,
                   static_cast<double>(found) / per_band, wrong, found ? 100 * std::sqrt(pos2 / found) : std::nan(""),
-                  found ? std::sqrt(ang2 / found) / deg : std::nan(""), n_nees ? nees / n_nees : std::nan(""), why.c_str());
+                  found ? 100 * range_err / found : std::nan(""), found ? std::sqrt(ang2 / found) / deg : std::nan(""),
+                  n_nees ? nees / n_nees : std::nan(""), found ? square_bias / found : std::nan(""), why.c_str());
       std::fflush(stdout);
     }
     ++cond_index;

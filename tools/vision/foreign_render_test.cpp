@@ -24,10 +24,18 @@ struct Tally {
 
 // `n` frames at `min_sizes`-`max_sizes`; `real`: random look and camera, else the canonical look
 // and a linear camera without effects.
-Tally run(bool real, int n, double min_sizes, double max_sizes, std::uint64_t stream) {
+// texture_px: 2048 = 512 texels per S, as foreign_eval; 1024 (256 per S) for CI time where the
+// generator's own error does not matter. vbias: at 256 texels per S the bilinear sampling of the
+// H's and the ring's partly covered texels (their edges fall inside texels, the square's on texel
+// boundaries) makes the H and ring look 0.04% larger than the square (measured on the canonical
+// frames below: H + ring alone -0.044% range RMS, the square's fitted edge bias -0.03..-0.07 px;
+// at 512 per S 0.010%, the bias -0.01..+0.01 px). The painted masks themselves are exact to
+// 0.03 texel. With the square's edge bias fitted the pose no longer takes its scale from the
+// square alone, so the canonical accuracy test needs the finer texture.
+Tally run(bool real, int n, double min_sizes, double max_sizes, std::uint64_t stream, int texture_px = 1024) {
   const CameraModel camera = CameraModel::paper_default();
   const HelipadGeometry pad;
-  ForeignRenderer renderer(camera, pad, 1024);  // 256 texels per S (foreign_eval: 512); CI time
+  ForeignRenderer renderer(camera, pad, texture_px);
   vision::Detector det(vision::DetectorParams{}, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   Rng rng(17, stream);
   cv::Mat img;
@@ -96,7 +104,7 @@ TEST(ForeignRender, SameSeedSameImageAndTheSquareWhereThePoseSaysItIs) {
 }
 
 TEST(ForeignRender, CanonicalLookIsFoundAccuratelyWithoutTheRenderStage) {
-  const Tally t = run(false, 24, 2.0, 8.0, 1);
+  const Tally t = run(false, 24, 2.0, 8.0, 1, 2048);
   EXPECT_EQ(t.found, t.frames);
   EXPECT_EQ(t.wrong, 0);
   EXPECT_LT(t.pos_rms_pct(), 0.03);
