@@ -636,3 +636,43 @@ TEST(RangeBias, TheSquaresEdgeBiasTakesUpTheResponsesShiftAtTwiceTheLight) {
 
 }  // namespace
 }  // namespace shipland::vision
+
+// ---- vbias: the wrong pose of the contaminated stream Rng(21, 5) ----
+namespace shipland::vision {
+namespace {
+
+// partial_pose_test's contaminated render scenes (6 dirt blobs, 3-8 sizes, tilt 0-45 deg, any yaw)
+// at seed 21, where frame 49 gave a wrong pose on main 4a37f75 with and without the partial pose
+// (corners 22.6 px off on a 203 px square, range +3.8%): the ring fallback's pose had the H's
+// inner edges under dirt, and the ring's inner circle carried its dilation normal reversed, so a
+// dilation moved both ring circles outward like a larger scale; the LM slid along that direction
+// to a fitted dilation of 0.61 px (chi2/dof 14.9) where every edge and 5d sample still agreed.
+// With the inner circle's normal right (collect_ring_edges) the ring's width fixes the dilation
+// and its mean radius the scale.
+TEST(RangeBias, NoWrongPoseInTheContaminatedStreamOfSeed21) {
+  Fixture& f = fixture();
+  render::FrameRenderer renderer(f.camera);
+  DetectorParams without_partial;
+  without_partial.partial_pose = false;
+  without_partial.verify_dark_is_covered = false;
+  for (const DetectorParams& p : {DetectorParams{}, without_partial}) {
+    Detector det(p, f.camera, f.classifier);
+    Rng rng(21, 5);
+    cv::Mat img;
+    int correct = 0, wrong = 0;
+    for (int i = 0; i < 60; ++i) {
+      render::FrameSpec spec = testing::random_view_in(rng, 3.0, 8.0);
+      spec.scene.dirt_blobs = 6;
+      const auto r = renderer.render(spec, img);
+      const Detection d = det.detect(img);
+      if (!d.detected) continue;
+      if (corner_error_px(d, r.truth) <= 0.05 * testing::side_px(r.truth)) ++correct;
+      else ADD_FAILURE() << "wrong pose in frame " << i << " (partial pose " << p.partial_pose << ")", ++wrong;
+    }
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GE(correct, p.partial_pose ? 18 : 12);  // measured 22 and 15
+  }
+}
+
+}  // namespace
+}  // namespace shipland::vision
