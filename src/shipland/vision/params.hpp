@@ -276,6 +276,16 @@ struct DetectorParams {
   double square_covered_min_fraction = 0.4;
   double square_max_corner_rms_px = 3.0;
 
+  // --- vbias: the heliport square's edge bias (step 5c) ---
+  /// With estimate_dilation, the square's four sides share one more fitted parameter, an edge bias
+  /// (px, along each side's normal from its brighter region to its darker one; prior
+  /// PoseObservations::dilation_prior_px): a concave camera response moves an anti-aliased or
+  /// blurred step toward its dark side, so the pad looks larger against a darker deck (the render
+  /// at 2x illumination: 0.094 px per side, a -0.076% range bias before). The H and the ring fix
+  /// the scale; the sides then give the pose their position and direction, not their size.
+  /// false = the sides fitted undilated (the former model).
+  bool estimate_square_edge_bias = true;
+
   void check() const;
 };
 
