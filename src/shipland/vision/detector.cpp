@@ -44,7 +44,34 @@ constexpr const char* kReasonLevel[kLevelCount] = {
 using namespace detail;
 
 // One attempt of steps 1-5 on a region at a decimation. Returns true on a detection.
+// vspeed4: first the quick try (params.quick_first_try: one row per block, the paper's path
+// only); when it finds nothing, its traces (rejection counts, the furthest level, "finer may
+// help") are undone and the attempt runs as without it.
 bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detection& det) {
+  if (params.quick_first_try && params.mean_kernel_px == 3 && dec >= params.row_pair_min_decimation &&
+      (dec == 4 || dec == 8 || dec == 16) && !zone_pass) {
+    const Detection before = det;  // no heap members: a plain copy
+    const int furthest_before = furthest;
+    const bool finer_before = finer_may_help;
+    const bool box_before = box_pass;
+    quick_pass = true;
+    box_pass = true;  // the paper's path only
+    const bool found = attempt_once(bgr, region, dec, det);
+    quick_pass = false;
+    box_pass = box_before;
+    if (found && det.h_corners_refined == 12 && det.pose_outliers_dropped == 0 &&
+        det.reprojection_rms_px <= params.quick_max_corner_rms_px)
+      return det.quick_try = true;
+    const StageTimes times = det.times;  // what the quick try cost stays counted
+    det = before;
+    det.times = times;
+    furthest = furthest_before;
+    finer_may_help = finer_before;
+  }
+  return attempt_once(bgr, region, dec, det);
+}
+
+bool Detector::Impl::attempt_once(const cv::Mat& bgr, cv::Rect region, int dec, Detection& det) {
   roi = region;
   decimation = dec;
   marks_box_px = cv::Rect();

@@ -87,6 +87,8 @@ struct Detection {
   // vquad: the pose came from the partly measured helipad (partial_pose.cpp: H edges, square sides,
   // ring points, fewer than 6 refined H corners allowed).
   bool partial_pose = false;
+  // vspeed4: found by the quick first try of an attempt (DetectorParams::quick_first_try).
+  bool quick_try = false;
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };

@@ -346,6 +346,10 @@ struct Detector::Impl {
   bool any_split = false;                  // some zone of the last primary step 3 has a second threshold
   std::array<int, 256> zone_split_threshold{};
   bool find_in_blobs(const cv::Mat& bgr, Detection& det);  // steps 4-5 on the current blobs
+
+  // --- vspeed4: the quick first try of an attempt (params.quick_first_try; detector.cpp) ---
+  bool quick_pass = false;  // step 1 averages one row per block (decimation >= row_pair_min_decimation)
+  bool attempt_once(const cv::Mat& bgr, cv::Rect region, int dec, Detection& det);  // attempt() without the quick try
 };
 
 }  // namespace shipland::vision

@@ -562,3 +562,41 @@ TEST(DetectorLadder, AFarHelipadIsFoundInTheCoarseLevelsMarksBox) {
 
 }  // namespace
 }  // namespace shipland::vision
+
+// ---- vspeed4: the quick first try (one row per block, the paper's path, clean poses only) ----
+namespace shipland::vision {
+namespace {
+
+// Over the paper's range, most frames are found by the quick try, with corners as accurate as
+// without it; a frame the quick try does not keep gets exactly the result it gets without it.
+TEST(DetectorQuickTry, MostFramesAreFoundQuicklyTheRestAsWithoutIt) {
+  Fixture& f = fixture();
+  DetectorParams off;
+  off.quick_first_try = false;
+  Detector with(DetectorParams{}, f.camera, f.classifier), without(off, f.camera, f.classifier);
+  cv::Mat img;
+  int frames = 0, quick = 0;
+  for (int k = 0; k < 24; ++k) {
+    const double dist = 2.5 + 5.5 * std::fmod(k * 0.618, 1.0), tilt = 0.785 * std::fmod(k * 0.382, 1.0);
+    const Pose T = render::look_at_pad(dist * f.pad.size_m, tilt, 2 * std::numbers::pi * std::fmod(k * 0.271, 1.0), 1.3 * k);
+    const auto truth = f.renderer.render(T, f.pad, render::HelipadLook::paper(), img);
+    const Detection a = with.detect(img), b = without.detect(img);
+    ++frames;
+    ASSERT_TRUE(a.detected && b.detected) << "frame " << k << ": " << a.reason << " / " << b.reason;
+    EXPECT_FALSE(b.quick_try);
+    EXPECT_LT(corner_error_px(a, truth), 0.5) << "frame " << k;
+    if (a.quick_try) {
+      ++quick;
+      EXPECT_EQ(a.decimation, 4);
+      EXPECT_LE(a.reprojection_rms_px, DetectorParams{}.quick_max_corner_rms_px);
+    } else {
+      EXPECT_EQ(a.T_C_D.t, b.T_C_D.t) << "frame " << k;
+      EXPECT_EQ(a.decimation, b.decimation);
+    }
+  }
+  std::printf("quick try: %d of %d frames\n", quick, frames);
+  EXPECT_GE(4 * quick, 3 * frames);
+}
+
+}  // namespace
+}  // namespace shipland::vision

@@ -225,13 +225,22 @@ TEST(FastOps, FusedPreprocessEqualsSeparateSteps) {
     cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
     cv::add(bgr, noise, bgr);  // saturating: near-grey to strongly coloured pixels
     const cv::Rect roi(static_cast<int>(rng.uniform(0, 3)), static_cast<int>(rng.uniform(0, 3)), w - 3, h - 3);
-    for (const auto& [d, rows] : std::vector<std::pair<int, int>>{{1, 1}, {2, 2}, {4, 4}, {4, 2}, {8, 8}, {8, 2}, {16, 2}}) {
+    for (const auto& [d, rows] : std::vector<std::pair<int, int>>{{1, 1}, {2, 2}, {4, 4}, {4, 2}, {8, 8}, {8, 2}, {16, 2}, {4, 1}, {8, 1}, {16, 1}}) {
       const cv::Mat src = bgr(roi);
       if (src.cols / d < 2 || src.rows / d < 2) continue;
       const int ww = src.cols / d, hh = src.rows / d;
       cv::Mat small, mean;
       if (d == 1) small = src.clone();
-      else if (rows == d) box_decimate(src(cv::Rect(0, 0, ww * d, hh * d)), d, small);
+      else if (rows == 1) {  // vspeed4: the quick try's one central row (row (d - 1) / 2) per block
+        small.create(hh, ww, CV_8UC3);
+        for (int y = 0; y < hh; ++y)
+          for (int x = 0; x < ww; ++x)
+            for (int c = 0; c < 3; ++c) {
+              int sum = 0;
+              for (int i = 0; i < d; ++i) sum += src.at<cv::Vec3b>(y * d + (d - 1) / 2, x * d + i)[c];
+              small.at<cv::Vec3b>(y, x)[c] = static_cast<uchar>((sum + d / 2) / d);
+            }
+      } else if (rows == d) box_decimate(src(cv::Rect(0, 0, ww * d, hh * d)), d, small);
       else row_pair_decimate(src(cv::Rect(0, 0, ww * d, hh * d)), d, small);
       mean3x3_bgr(small, mean);
       for (const ZoneColourTest& t : tests)

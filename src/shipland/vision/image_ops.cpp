@@ -44,13 +44,24 @@ void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, b
   const std::size_t row = bgr.step[0];
   const auto luma = [](const uchar* p) { return static_cast<float>(p[0] * 1868 + p[1] * 9617 + p[2] * 4899); };
   constexpr float kScale = 1.0f / 16384.0f;
+  // vspeed4: at 0.5 px spacing consecutive samples often fall in the same 2 x 2 cell: its four
+  // lumas are kept from the previous sample (the same values, computed once).
+  int cx = -1, cy = -1;
+  float l00 = 0, l01 = 0, l10 = 0, l11 = 0;
   for (int i = 0; i < n; ++i) {
     const double x = p0.x() + i * dp.x(), y = p0.y() + i * dp.y();
     const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
     const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
-    const uchar* a = data + static_cast<std::size_t>(y0) * row + 3 * static_cast<std::size_t>(x0);
-    const uchar* b = a + row;
-    const float l00 = luma(a), l01 = luma(a + 3), l10 = luma(b), l11 = luma(b + 3);
+    if (x0 != cx || y0 != cy) {
+      const uchar* a = data + static_cast<std::size_t>(y0) * row + 3 * static_cast<std::size_t>(x0);
+      const uchar* b = a + row;
+      l00 = luma(a);
+      l01 = luma(a + 3);
+      l10 = luma(b);
+      l11 = luma(b + 3);
+      cx = x0;
+      cy = y0;
+    }
     const float top = l00 + ax * (l01 - l00), bottom = l10 + ax * (l11 - l10);
     const double v = static_cast<double>((top + ay * (bottom - top)) * kScale);
     out[i] = dark_marks ? 255.0 - v : v;
@@ -64,7 +75,10 @@ void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, b
 void prefetch_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n) {
   const double xmax = bgr.cols - 1.001, ymax = bgr.rows - 1.001;
   const std::size_t row = bgr.step[0];
-  for (int i = 0; i < n; ++i) {
+  // vspeed4: with at most 0.5 px between samples, every other sample (and the last) meets every
+  // row the profile reads (a 64-byte line holds 21 pixels of a row).
+  const int stride = std::abs(dp.y()) <= 0.5 && std::abs(dp.x()) <= 0.5 ? 2 : 1;
+  for (int i = 0; i < n; i = (i + stride < n || i == n - 1) ? i + stride : n - 1) {
     const double x = p0.x() + i * dp.x(), y = p0.y() + i * dp.y();
     if (!(x >= 0.0 && y >= 0.0 && x <= xmax && y <= ymax)) continue;
     const uchar* a = bgr.data + static_cast<std::size_t>(y) * row + 3 * static_cast<std::size_t>(x);
@@ -302,6 +316,9 @@ bool fused_preprocess(const cv::Mat& src, int d, int rows, bool dark_marks, cons
   if (d == 8 && rows == 8) return run(fused_preprocess_fixed<8, 8>);
   if (d == 8 && rows == 2) return run(fused_preprocess_fixed<8, 2>);
   if (d == 16 && rows == 2) return run(fused_preprocess_fixed<16, 2>);
+  if (d == 4 && rows == 1) return run(fused_preprocess_fixed<4, 1>);  // vspeed4: rows_per_block 1
+  if (d == 8 && rows == 1) return run(fused_preprocess_fixed<8, 1>);
+  if (d == 16 && rows == 1) return run(fused_preprocess_fixed<16, 1>);
   return false;
 }
 

@@ -122,6 +122,9 @@ void DetectorParams::check() const {
           mirror_abandon_after_iterations, "0..15");
   require(std::isfinite(mirror_merge_px) && mirror_merge_px >= 0 && mirror_merge_px <= 1, "mirror_merge_px",
           mirror_merge_px, "0..1 pixels (0 = off)");
+  // vspeed4 block.
+  require(std::isfinite(quick_max_corner_rms_px) && quick_max_corner_rms_px > 0, "quick_max_corner_rms_px",
+          quick_max_corner_rms_px, "> 0 pixels");
 }
 
 }  // namespace shipland::vision

@@ -248,6 +248,18 @@ struct DetectorParams {
   /// Fraction of the H's contrast, in [0, 1]; 0.5 = the H's own threshold (the former rule).
   double verify_ring_contrast_ratio = 0.25;
 
+  // --- vspeed4: speed of steps 1-3 ---
+  /// Each attempt at a decimation from row_pair_min_decimation on first runs the paper's path
+  /// (steps 1-5, no robust pass) on a step 1 that reads ONE central row of each block (a quarter
+  /// of the frame's lines at decimation 4: half the memory traffic of the two rows); only when that
+  /// finds no helipad does the attempt run as without it (two rows, the same steps, the robust
+  /// pass), its rejection counts and "finer may help" taken from that run alone. Frames found by
+  /// the quick try cost ~0.1 ms less at 640 x 480; frames it misses pay for it (~0.1 ms). The
+  /// quick try keeps only a clean pose: all 12 H corners refined, no outlier dropped, a corner RMS
+  /// of at most quick_max_corner_rms_px (px); any other pose is left to the full attempt.
+  bool quick_first_try = true;
+  double quick_max_corner_rms_px = 0.5;
+
   void check() const;
 };
 

@@ -39,8 +39,9 @@ void Detector::Impl::preprocess(const cv::Mat& bgr) {
   // vspeed3: decimation, mean, intensity and zone test in one pass (the same numbers); the
   // separate steps below remain for the cases it does not handle (other mean kernels, widths).
   const bool row_pair = decimation >= params.row_pair_min_decimation && (decimation == 4 || decimation == 8 || decimation == 16);
+  const int rows = quick_pass ? 1 : 2;  // vspeed4: the quick first try reads one row per block
   if (params.mean_kernel_px == 3 &&
-      fused_preprocess(src, decimation, row_pair ? 2 : decimation, dark, test, gray, zone)) {
+      fused_preprocess(src, decimation, row_pair ? rows : decimation, dark, test, gray, zone)) {
     if (!zone_pass) open_mask(gray, gray_open);  // the zone-first pass needs no intensity
     return;
   }
