@@ -90,6 +90,8 @@ struct Detection {
   bool partial_pose = false;
   // vsquare: the pose started from the heliport square's outline (robust.cpp square_hypothesis).
   bool square_outline = false;
+  // vspeed4: found by the quick first try of an attempt (DetectorParams::quick_first_try).
+  bool quick_try = false;
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };
