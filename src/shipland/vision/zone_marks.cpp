@@ -144,14 +144,18 @@ int Detector::Impl::extract_marks(int n_zones) {
   // robust pass's bar form, which reads neither: it follows the paper's pass of the same attempt.)
   const bool reuse = split_pass || bar_pass;
   for (int z = 0; z <= n_zones && !reuse; ++z) zone_hist[static_cast<std::size_t>(z)].fill(0);
-  for (int y = 0; y < gray_open.rows && !reuse; ++y) {
+  // vspeed4: the sizes in locals (the stores could alias the members: they were reloaded per
+  // pixel), and marks_in (figure 14) only for the debug images, its only reader.
+  const int work_rows = gray_open.rows, work_cols = gray_open.cols;
+  for (int y = 0; y < work_rows && !reuse; ++y) {
     const uchar* g = gray_open.ptr<uchar>(y);
     const uchar* l = zone_labels.ptr<uchar>(y);
-    uchar* mi = marks_in.ptr<uchar>(y);
-    for (int x = 0; x < gray_open.cols; ++x) {
-      mi[x] = l[x] ? g[x] : 0;
-      ++zone_hist[l[x]][g[x]];
+    if (keep_debug) {
+      uchar* mi = marks_in.ptr<uchar>(y);
+      for (int x = 0; x < work_cols; ++x) mi[x] = l[x] ? g[x] : 0;
     }
+    std::array<int, 256>* hist = zone_hist.data();
+    for (int x = 0; x < work_cols; ++x) ++hist[l[x]][g[x]];
   }
   if (bar_pass) {
     threshold_marks_bar();  // the robust pass (robust.cpp): a bar test instead of a threshold
@@ -171,11 +175,12 @@ int Detector::Impl::extract_marks(int n_zones) {
     }
     const std::array<int, 256>& thr = split_pass ? zone_split_threshold : zone_threshold;
     marks.create(gray_open.size(), CV_8UC1);
-    for (int y = 0; y < gray_open.rows; ++y) {
+    const std::array<int, 256> t = thr;  // vspeed4: a local copy, which the uchar stores cannot alias
+    for (int y = 0; y < work_rows; ++y) {
       const uchar* g = gray_open.ptr<uchar>(y);
       const uchar* l = zone_labels.ptr<uchar>(y);
       uchar* m = marks.ptr<uchar>(y);
-      for (int x = 0; x < gray_open.cols; ++x) m[x] = g[x] > thr[l[x]] ? 255 : 0;
+      for (int x = 0; x < work_cols; ++x) m[x] = g[x] > t[l[x]] ? 255 : 0;
     }
   }
   const int raw_mark_pixels = cv::countNonZero(marks);
