@@ -596,6 +596,10 @@ TEST(DetectorQuickTry, MostFramesAreFoundQuicklyTheRestAsWithoutIt) {
   }
   std::printf("quick try: %d of %d frames\n", quick, frames);
   EXPECT_GE(4 * quick, 3 * frames);
+}
+
+}  // namespace
+}  // namespace shipland::vision
 
 // ---- vbias: range bias under a non-linear camera response (the ring's dilation sign, the
 // square's edge bias) ----
