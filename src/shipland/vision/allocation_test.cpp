@@ -50,7 +50,8 @@ std::vector<cv::Mat> frames(const CameraModel& camera, bool negative, bool seque
 
 // The paper's path (steps 1-5 with the refined pose). The robust pass of robust.cpp (bar-test
 // marks, ring fallback), which runs whenever the paper's path finds nothing, is switched off here:
-// it still allocates per frame (its OpenCV calls in ring_fallback, setTo in compute_bar_bits).
+// it still allocates per frame (cv::fitEllipse in ring_fallback; vspeed4: compute_bar_bits no
+// longer does, see the bar-marks test below).
 Detector make_detector(const CameraModel& camera) {
   DetectorParams p;
   p.bar_marks_fallback = false;
@@ -70,6 +71,28 @@ TEST(DetectorAllocation, FramesWithoutHelipadAllocateNothingAfterWarmUp) {
   for (const cv::Mat& img : images) found += det.detect(img).detected;
   EXPECT_EQ(allocations() - before, 0);
   EXPECT_EQ(found, 0);
+}
+
+// vspeed4: the robust pass's bar-test marks (three bands, each with steps 4-5) on frames without
+// a helipad, the ring fallback (cv::fitEllipse, which allocates inside OpenCV) still off.
+TEST(DetectorAllocation, TheRobustPassBarMarksOnFramesWithoutHelipadAllocateNothingAfterWarmUp) {
+  const CameraModel camera = CameraModel::paper_default();
+  const std::vector<cv::Mat> images = frames(camera, true, false);
+  DetectorParams p;
+  p.ring_fallback = false;
+  Detector det(p, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  for (int pass = 0; pass < 2; ++pass)
+    for (const cv::Mat& img : images) det.detect(img);  // warm-up
+  int found = 0, robust = 0;
+  const long before = allocations();
+  for (const cv::Mat& img : images) {
+    const Detection d = det.detect(img);
+    found += d.detected;
+    robust += d.times.fallback_ms > 0;  // the robust pass ran on this frame
+  }
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_EQ(found, 0);
+  EXPECT_GE(2 * robust, static_cast<int>(images.size()));
 }
 
 // Steps 1-3 on helipad frames (real mark blobs, with holes) at every decimation, the level the
