@@ -95,6 +95,27 @@ TEST(DetectorAllocation, TheRobustPassBarMarksOnFramesWithoutHelipadAllocateNoth
   EXPECT_GE(2 * robust, static_cast<int>(images.size()));
 }
 
+// lead: the default detector (the whole robust pass: bar-test marks, the ring fallback with its
+// direct ellipse fit, the square-outline hypothesis, the second marks threshold) on frames without
+// a helipad. With cv::fitEllipse (ring_fit_direct false) the same frames allocated ~110 times each.
+TEST(DetectorAllocation, TheDefaultDetectorOnFramesWithoutHelipadAllocatesNothingAfterWarmUp) {
+  const CameraModel camera = CameraModel::paper_default();
+  const std::vector<cv::Mat> images = frames(camera, true, false);
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  for (int pass = 0; pass < 2; ++pass)
+    for (const cv::Mat& img : images) det.detect(img);  // warm-up
+  int found = 0, robust = 0;
+  const long before = allocations();
+  for (const cv::Mat& img : images) {
+    const Detection d = det.detect(img);
+    found += d.detected;
+    robust += d.times.fallback_ms > 0;
+  }
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_EQ(found, 0);
+  EXPECT_GE(2 * robust, static_cast<int>(images.size()));
+}
+
 // Steps 1-3 on helipad frames (real mark blobs, with holes) at every decimation, the level the
 // classifier trainer uses.
 TEST(DetectorAllocation, StepsOneToThreeOnHelipadFramesAllocateNothingAfterWarmUp) {

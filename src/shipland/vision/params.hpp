@@ -276,6 +276,13 @@ struct DetectorParams {
   double square_covered_min_fraction = 0.4;
   double square_max_corner_rms_px = 3.0;
 
+  // --- lead: the ring fallback's ellipse fit ---
+  /// The ring fallback fits its ellipses with our allocation-free direct least-squares fit
+  /// (ellipse_fit.cpp: Fitzgibbon/Halir-Flusser, always an ellipse) instead of cv::fitEllipse
+  /// (a general conic fit that allocates in OpenCV's SVD on every call: ~110 allocations per frame
+  /// without a helipad). false = cv::fitEllipse, the former behaviour.
+  bool ring_fit_direct = true;
+
   // --- vspeed4: speed of steps 1-3 ---
   /// Each attempt at a decimation from row_pair_min_decimation on first runs the paper's path
   /// (steps 1-5, no robust pass) on a step 1 that reads ONE central row of each block (a quarter

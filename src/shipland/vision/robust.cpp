@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "shipland/vision/detector_impl.hpp"
+#include "shipland/vision/ellipse_fit.hpp"
 #include "shipland/vision/reconstruction.hpp"
 
 #include <cstdio>
@@ -447,7 +448,11 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
       ring_pts.insert(ring_pts.end(), ct.begin(), ct.end());
     }
     if (ring_pts.size() < 6) return false;
-    e = cv::fitEllipse(ring_pts);
+    if (params.ring_fit_direct) {  // lead: no allocation (ellipse_fit.hpp)
+      if (!fit_ellipse_direct(ring_pts, e)) return false;
+    } else {
+      e = cv::fitEllipse(ring_pts);
+    }
     const double a = 0.5 * static_cast<double>(std::max(e.size.width, e.size.height));
     const double b = 0.5 * static_cast<double>(std::min(e.size.width, e.size.height));
     return std::isfinite(a) && std::isfinite(b) && b >= 4.0 && b >= 0.3 * a && a < 2.0 * (gray_open.cols + gray_open.rows);
