@@ -97,7 +97,7 @@ std::vector<std::string> split(const std::string& s) {
 int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
-  bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, opencv_ellipse = false;
+  bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, direct_ellipse = false;
   double sq_bad = -1, sq_cov = -1, sq_rms = -1, sq_yaw_all = -1;
   std::string negative_effect;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
@@ -116,8 +116,8 @@ int main(int argc, char** argv) {
       no_incomplete = true;
       continue;
     }
-    if (a == "--opencv-ellipse") {  // lead: the ring fallback with cv::fitEllipse (the detector before ellipse_fit.cpp)
-      opencv_ellipse = true;
+    if (a == "--direct-ellipse") {  // lead: the ring fallback with our allocation-free direct ellipse fit
+      direct_ellipse = true;
       continue;
     }
     if (a == "--no-square") {  // vsquare: without the square-outline hypothesis (the detector before vsquare)
@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--opencv-ellipse] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--direct-ellipse] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
   }
   if (no_incomplete) params.verify_lines_when_incomplete = false;
   if (no_square) params.square_outline = false;
-  if (opencv_ellipse) params.ring_fit_direct = false;
+  if (direct_ellipse) params.ring_fit_direct = true;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
   if (sq_rms > 0) params.square_max_corner_rms_px = sq_rms;

@@ -95,13 +95,16 @@ TEST(DetectorAllocation, TheRobustPassBarMarksOnFramesWithoutHelipadAllocateNoth
   EXPECT_GE(2 * robust, static_cast<int>(images.size()));
 }
 
-// lead: the default detector (the whole robust pass: bar-test marks, the ring fallback with its
-// direct ellipse fit, the square-outline hypothesis, the second marks threshold) on frames without
-// a helipad. With cv::fitEllipse (ring_fit_direct false) the same frames allocated ~110 times each.
-TEST(DetectorAllocation, TheDefaultDetectorOnFramesWithoutHelipadAllocatesNothingAfterWarmUp) {
+// lead: the whole robust pass (bar-test marks, the ring fallback with the direct ellipse fit
+// ring_fit_direct, the square-outline hypothesis, the second marks threshold) on frames without a
+// helipad. With cv::fitEllipse (ring_fit_direct false, the default) the same frames allocate 3053
+// times in all (checked).
+TEST(DetectorAllocation, TheWholeRobustPassWithTheDirectEllipseFitAllocatesNothingAfterWarmUp) {
   const CameraModel camera = CameraModel::paper_default();
   const std::vector<cv::Mat> images = frames(camera, true, false);
-  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  DetectorParams p;
+  p.ring_fit_direct = true;
+  Detector det(p, camera, MlpClassifier::load(MlpClassifier::default_path()));
   for (int pass = 0; pass < 2; ++pass)
     for (const cv::Mat& img : images) det.detect(img);  // warm-up
   int found = 0, robust = 0;

@@ -277,11 +277,15 @@ struct DetectorParams {
   double square_max_corner_rms_px = 3.0;
 
   // --- lead: the ring fallback's ellipse fit ---
-  /// The ring fallback fits its ellipses with our allocation-free direct least-squares fit
-  /// (ellipse_fit.cpp: Fitzgibbon/Halir-Flusser, always an ellipse) instead of cv::fitEllipse
-  /// (a general conic fit that allocates in OpenCV's SVD on every call: ~110 allocations per frame
-  /// without a helipad). false = cv::fitEllipse, the former behaviour.
-  bool ring_fit_direct = true;
+  /// true: the ring fallback fits its ellipses with our allocation-free direct least-squares fit
+  /// (ellipse_fit.cpp: Fitzgibbon/Halir-Flusser, always an ellipse); false (default):
+  /// cv::fitEllipse, which allocates in OpenCV's SVD on every call (~110 allocations per frame
+  /// without a helipad). Measured (robust_eval --per-case 100 --seed 7 --negatives 1000, with and
+  /// without --direct-ellipse): direct makes frames without a helipad allocation-free and their
+  /// median CPU time 6.29 -> 4.89 ms, but finds 61 instead of 64 of 100 occluded frames (the
+  /// direct fit's shrinking bias on the arcs an occluder leaves) and 81 instead of 80 contaminated
+  /// ones; so it is not the default until the occluded frames are recovered.
+  bool ring_fit_direct = false;
 
   // --- vspeed4: speed of steps 1-3 ---
   /// Each attempt at a decimation from row_pair_min_decimation on first runs the paper's path
