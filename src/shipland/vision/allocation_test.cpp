@@ -73,13 +73,11 @@ TEST(DetectorAllocation, FramesWithoutHelipadAllocateNothingAfterWarmUp) {
   EXPECT_EQ(found, 0);
 }
 
-// vspeed4: the robust pass's bar-test marks (three bands, each with steps 4-5) on frames without
-// a helipad, the ring fallback (cv::fitEllipse, which allocates inside OpenCV) still off.
-TEST(DetectorAllocation, TheRobustPassBarMarksOnFramesWithoutHelipadAllocateNothingAfterWarmUp) {
+// The robust pass on frames without a helipad, after two warm-up passes: its allocations, the
+// frames detected (none may be) and the frames where the robust pass ran (at least half must).
+void expect_robust_pass_allocates_nothing(const DetectorParams& p) {
   const CameraModel camera = CameraModel::paper_default();
   const std::vector<cv::Mat> images = frames(camera, true, false);
-  DetectorParams p;
-  p.ring_fallback = false;
   Detector det(p, camera, MlpClassifier::load(MlpClassifier::default_path()));
   for (int pass = 0; pass < 2; ++pass)
     for (const cv::Mat& img : images) det.detect(img);  // warm-up
@@ -95,28 +93,22 @@ TEST(DetectorAllocation, TheRobustPassBarMarksOnFramesWithoutHelipadAllocateNoth
   EXPECT_GE(2 * robust, static_cast<int>(images.size()));
 }
 
+// vspeed4: the robust pass's bar-test marks (three bands, each with steps 4-5) on frames without
+// a helipad, the ring fallback (cv::fitEllipse, which allocates inside OpenCV) still off.
+TEST(DetectorAllocation, TheRobustPassBarMarksOnFramesWithoutHelipadAllocateNothingAfterWarmUp) {
+  DetectorParams p;
+  p.ring_fallback = false;
+  expect_robust_pass_allocates_nothing(p);
+}
+
 // lead: the whole robust pass (bar-test marks, the ring fallback with the direct ellipse fit
 // ring_fit_direct, the square-outline hypothesis, the second marks threshold) on frames without a
 // helipad. With cv::fitEllipse (ring_fit_direct false, the default) the same frames allocate 3053
 // times in all (checked).
 TEST(DetectorAllocation, TheWholeRobustPassWithTheDirectEllipseFitAllocatesNothingAfterWarmUp) {
-  const CameraModel camera = CameraModel::paper_default();
-  const std::vector<cv::Mat> images = frames(camera, true, false);
   DetectorParams p;
   p.ring_fit_direct = true;
-  Detector det(p, camera, MlpClassifier::load(MlpClassifier::default_path()));
-  for (int pass = 0; pass < 2; ++pass)
-    for (const cv::Mat& img : images) det.detect(img);  // warm-up
-  int found = 0, robust = 0;
-  const long before = allocations();
-  for (const cv::Mat& img : images) {
-    const Detection d = det.detect(img);
-    found += d.detected;
-    robust += d.times.fallback_ms > 0;
-  }
-  EXPECT_EQ(allocations() - before, 0);
-  EXPECT_EQ(found, 0);
-  EXPECT_GE(2 * robust, static_cast<int>(images.size()));
+  expect_robust_pass_allocates_nothing(p);
 }
 
 // Steps 1-3 on helipad frames (real mark blobs, with holes) at every decimation, the level the
