@@ -97,8 +97,7 @@ bool Detector::Impl::attempt_once(const cv::Mat& bgr, cv::Rect region, int dec, 
   }
   furthest = std::max(furthest, -1);
   // vspeed3: the box of this attempt's mark blobs (full-resolution px), where the ladder's next
-  // finer level looks first.
-  marks_box_px = cv::Rect();
+  // finer level looks first (reset at the top of the attempt).
   for (const Blob& b : blobs) {
     const cv::Rect bb = cv::boundingRect(contours[static_cast<std::size_t>(b.contour)]);
     marks_box_px = marks_box_px.empty() ? bb : (marks_box_px | bb);

@@ -13,6 +13,7 @@
 #include "shipland/render/scene_builder.hpp"
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
+#include "shipland/vision/testing/scene_counts.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 namespace shipland::vision {
@@ -29,40 +30,12 @@ DetectorParams without_partial() {
   return p;
 }
 
-struct Counts {
-  int frames = 0, correct = 0, wrong = 0, partial = 0;
-};
-
-// Seeded render scenes at 3-8 sizes, tilt 0-45 deg, any yaw (robust_eval's views), `effect` applied.
-template <class Effect>
-Counts run_scenes(const DetectorParams& params, std::uint64_t seed, int n, Effect&& effect) {
-  const CameraModel camera = CameraModel::paper_default();
-  render::FrameRenderer renderer(camera);
-  Detector det(params, camera, MlpClassifier::load(MlpClassifier::default_path()));
-  Rng rng(seed, 5);
-  cv::Mat img;
-  Counts c;
-  for (int i = 0; i < n; ++i) {
-    render::FrameSpec spec = random_view_in(rng, 3.0, 8.0);
-    effect(spec);
-    const auto r = renderer.render(spec, img);
-    const Detection d = det.detect(img);
-    ++c.frames;
-    if (!d.detected) continue;
-    if (corner_error_px(d, r.truth) <= 0.05 * side_px(r.truth)) {
-      ++c.correct;
-      c.partial += d.partial_pose;
-    } else {
-      ++c.wrong;
-    }
-  }
-  return c;
-}
+using Counts = testing::SceneCounts;
 
 TEST(PartialPose, ContaminatedHelipadsAreFoundFromTheRingTheSquareAndWhatRemainsOfTheH) {
   const auto dirt = [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; };
-  const Counts before = run_scenes(without_partial(), 23, 60, dirt);
-  const Counts after = run_scenes(DetectorParams{}, 23, 60, dirt);
+  const Counts before = testing::count_scenes(without_partial(), 23, 60, dirt);
+  const Counts after = testing::count_scenes(DetectorParams{}, 23, 60, dirt);
   // Dirt over the H leaves fewer than the 6 refined corners the 12-corner pose needs; the ring's
   // and the square's edges and the H's remaining edges still fix the pose.
   EXPECT_GE(after.partial, 4) << "of " << after.frames;
@@ -73,8 +46,8 @@ TEST(PartialPose, ContaminatedHelipadsAreFoundFromTheRingTheSquareAndWhatRemains
 
 TEST(PartialPose, OccludedHelipadsWithHiddenHCornersAreFound) {
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
-  const Counts before = run_scenes(without_partial(), 22, 60, occluder);
-  const Counts after = run_scenes(DetectorParams{}, 22, 60, occluder);
+  const Counts before = testing::count_scenes(without_partial(), 22, 60, occluder);
+  const Counts after = testing::count_scenes(DetectorParams{}, 22, 60, occluder);
   EXPECT_GE(after.partial, 2) << "of " << after.frames;
   EXPECT_GE(after.correct, before.correct + 2) << "before " << before.correct;
   EXPECT_EQ(after.wrong, 0);

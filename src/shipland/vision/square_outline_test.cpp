@@ -17,6 +17,7 @@
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/square_outline.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
+#include "shipland/vision/testing/scene_counts.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 namespace shipland::vision {
@@ -110,34 +111,7 @@ TEST(SquareOutline, ASideBrokenByABrightBarAndNonQuadsAreHandled) {
   EXPECT_EQ(detail::quads_from_outline({cv::Point(1, 1), cv::Point(5, 1), cv::Point(5, 5)}, d.size(), lim, sc, quads), 0);
 }
 
-struct Counts {
-  int frames = 0, correct = 0, wrong = 0, square = 0;
-};
-
-template <class Effect>
-Counts run_scenes(const DetectorParams& params, std::uint64_t seed, int n, Effect&& effect) {
-  const CameraModel camera = CameraModel::paper_default();
-  render::FrameRenderer renderer(camera);
-  Detector det(params, camera, MlpClassifier::load(MlpClassifier::default_path()));
-  Rng rng(seed, 5);
-  cv::Mat img;
-  Counts c;
-  for (int i = 0; i < n; ++i) {
-    render::FrameSpec spec = random_view_in(rng, 3.0, 8.0);
-    effect(spec);
-    const auto r = renderer.render(spec, img);
-    const Detection d = det.detect(img);
-    ++c.frames;
-    if (!d.detected) continue;
-    if (corner_error_px(d, r.truth) <= 0.05 * side_px(r.truth)) {
-      ++c.correct;
-      c.square += d.square_outline;
-    } else {
-      ++c.wrong;
-    }
-  }
-  return c;
-}
+using Counts = testing::SceneCounts;
 
 DetectorParams without_square() {
   DetectorParams p;
@@ -147,8 +121,8 @@ DetectorParams without_square() {
 
 TEST(SquareOutline, ContaminatedHelipadsAreFoundFromTheSquaresOutline) {
   const auto dirt = [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; };
-  const Counts before = run_scenes(without_square(), 41, 40, dirt);
-  const Counts after = run_scenes(DetectorParams{}, 41, 40, dirt);
+  const Counts before = testing::count_scenes(without_square(), 41, 40, dirt);
+  const Counts after = testing::count_scenes(DetectorParams{}, 41, 40, dirt);
   EXPECT_GE(after.square, 10) << "of " << after.frames;
   EXPECT_GE(after.correct, before.correct + 10) << "before " << before.correct;
   EXPECT_EQ(after.wrong, 0);
@@ -157,8 +131,8 @@ TEST(SquareOutline, ContaminatedHelipadsAreFoundFromTheSquaresOutline) {
 
 TEST(SquareOutline, OccludedHelipadsAreFoundFromTheSquaresOutline) {
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
-  const Counts before = run_scenes(without_square(), 42, 40, occluder);
-  const Counts after = run_scenes(DetectorParams{}, 42, 40, occluder);
+  const Counts before = testing::count_scenes(without_square(), 42, 40, occluder);
+  const Counts after = testing::count_scenes(DetectorParams{}, 42, 40, occluder);
   EXPECT_GE(after.square, 2) << "of " << after.frames;
   EXPECT_GE(after.correct, before.correct + 2) << "before " << before.correct;
   EXPECT_EQ(after.wrong, 0);
