@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -97,9 +98,10 @@ std::vector<std::string> split(const std::string& s) {
 int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
-  bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, direct_ellipse = false;
+  bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, no_square_bias = false;
   double sq_bad = -1, sq_cov = -1, sq_rms = -1, sq_yaw_all = -1;
   std::string negative_effect;
+  std::optional<vision::RingEllipseFit> ring_fit;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
@@ -116,8 +118,8 @@ int main(int argc, char** argv) {
       no_incomplete = true;
       continue;
     }
-    if (a == "--direct-ellipse") {  // lead: the ring fallback with our allocation-free direct ellipse fit
-      direct_ellipse = true;
+    if (a == "--no-square-bias") {  // lead: the square's sides fitted undilated (estimate_square_edge_bias false)
+      no_square_bias = true;
       continue;
     }
     if (a == "--no-square") {  // vsquare: without the square-outline hypothesis (the detector before vsquare)
@@ -129,7 +131,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--direct-ellipse] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--ring-fit conic|direct|opencv] [--no-square-bias] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -149,7 +151,14 @@ int main(int argc, char** argv) {
       else if (a == "--square-covered-min") sq_cov = std::stod(argv[++i]);    // square_covered_min_fraction
       else if (a == "--square-corner-rms") sq_rms = std::stod(argv[++i]);     // square_max_corner_rms_px
       else if (a == "--square-yaw-all") sq_yaw_all = std::stod(argv[++i]);    // square_min_h_fraction_all
-      else if (a == "--negative-effect") negative_effect = argv[++i];         // contamination | occlusion: decoys under dirt / an occluder
+      else if (a == "--negative-effect") negative_effect = argv[++i];
+      else if (a == "--ring-fit") {  // lead: the ring fallback's ellipse fit
+        const std::string v = argv[++i];
+        if (v == "conic") ring_fit = vision::RingEllipseFit::kConic;
+        else if (v == "direct") ring_fit = vision::RingEllipseFit::kDirect;
+        else if (v == "opencv") ring_fit = vision::RingEllipseFit::kOpenCv;
+        else return std::fprintf(stderr, "robust_eval: --ring-fit conic|direct|opencv, got '%s'\n", v.c_str()), 2;
+      }         // contamination | occlusion: decoys under dirt / an occluder
       else if (a == "--sizes") {
         const auto v = split(argv[++i]);
         if (v.size() != 2) return std::fprintf(stderr, "robust_eval: --sizes MIN,MAX\n"), 2;
@@ -173,7 +182,8 @@ int main(int argc, char** argv) {
   }
   if (no_incomplete) params.verify_lines_when_incomplete = false;
   if (no_square) params.square_outline = false;
-  if (direct_ellipse) params.ring_fit_direct = true;
+  if (ring_fit) params.ring_ellipse_fit = *ring_fit;
+  if (no_square_bias) params.estimate_square_edge_bias = false;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
   if (sq_rms > 0) params.square_max_corner_rms_px = sq_rms;
@@ -256,6 +266,7 @@ int main(int argc, char** argv) {
                      name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, d.decimation, d.bar_marks,
                      d.ring_fallback, d.partial_pose, d.square_outline, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
                      d.h_lines_measured, d.h_lines_inconsistent, rej.c_str());
+        std::fprintf(stderr, "    square bias %.3f px, mark dilation %.3f (anisotropy %.3f) px\n", d.square_edge_bias_px, d.mark_dilation_px, d.mark_dilation_anisotropy_px);
       }
       if (d.detected && !ok) {
         ++t.reasons["WRONG POSE"];
@@ -304,11 +315,16 @@ int main(int argc, char** argv) {
       // helipad is in the contamination and occlusion cases.
       if (negative_effect == "contamination") spec.scene.dirt_blobs = 6;
       if (negative_effect == "occlusion") spec.effects.occlusion_fraction = 0.25;
-      renderer.render(spec, img);
+      const auto rr = renderer.render(spec, img);
       const double c0 = cpu_ms();
       const vision::Detection d = detector.detect(img);
       times.push_back(cpu_ms() - c0);
       fp += d.detected;
+      if (d.detected && verbose) {  // lead: which decoys the frame holds
+        std::string kinds;
+        for (const std::string& k : rr.decoys) kinds += " " + k;
+        std::fprintf(stderr, "negative %05d: decoys%s, mark dilation %.3f (anisotropy %.3f) px, square bias %.3f px\n", n, kinds.c_str(), d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.square_edge_bias_px);
+      }
       if (d.detected && verbose)
         std::fprintf(stderr, "negative %05d: FALSE POSITIVE (dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d)\n", n,
                      d.decimation, d.bar_marks, d.ring_fallback, d.partial_pose, d.square_outline, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined,

@@ -101,13 +101,18 @@ TEST(DetectorAllocation, TheRobustPassBarMarksOnFramesWithoutHelipadAllocateNoth
   expect_robust_pass_allocates_nothing(p);
 }
 
-// lead: the whole robust pass (bar-test marks, the ring fallback with the direct ellipse fit
-// ring_fit_direct, the square-outline hypothesis, the second marks threshold) on frames without a
-// helipad. With cv::fitEllipse (ring_fit_direct false, the default) the same frames allocate 3053
-// times in all (checked).
+// lead: the whole robust pass (bar-test marks, the ring fallback with our own ellipse fits, the
+// square-outline hypothesis, the second marks threshold) on frames without a helipad. With
+// cv::fitEllipse (RingEllipseFit::kOpenCv) the same frames allocate 3053 times in all (checked).
+TEST(DetectorAllocation, TheWholeRobustPassWithTheConicEllipseFitAllocatesNothingAfterWarmUp) {
+  DetectorParams p;
+  p.ring_ellipse_fit = RingEllipseFit::kConic;
+  expect_robust_pass_allocates_nothing(p);
+}
+
 TEST(DetectorAllocation, TheWholeRobustPassWithTheDirectEllipseFitAllocatesNothingAfterWarmUp) {
   DetectorParams p;
-  p.ring_fit_direct = true;
+  p.ring_ellipse_fit = RingEllipseFit::kDirect;
   expect_robust_pass_allocates_nothing(p);
 }
 

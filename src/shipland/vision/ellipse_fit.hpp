@@ -23,4 +23,13 @@ namespace shipland::vision::detail {
 /// degenerate input, or a non-finite result. No heap allocation.
 bool fit_ellipse_direct(const std::vector<cv::Point>& pts, cv::RotatedRect& e);
 
+/// The general-conic least-squares fit, the method cv::fitEllipse uses, without heap allocation:
+/// (1) on centred points scaled to unit RMS radius, the conic a x^2 + b xy + c y^2 + d x + e y = 1
+/// minimising the algebraic residual (5 linear unknowns, no ellipse constraint); (2) its centre,
+/// where the conic's gradient vanishes; (3) with that centre fixed, a (x-x0)^2 + b (x-x0)(y-y0) +
+/// c (y-y0)^2 = 1 fitted again. Unlike the direct fit it has no built-in shrinking on arcs (it is
+/// free to follow an arc's curvature), but it may return a hyperbola or a parabola on poorly spread
+/// points: then it returns false. Same output convention and refusals as fit_ellipse_direct.
+bool fit_ellipse_conic(const std::vector<cv::Point>& pts, cv::RotatedRect& e);
+
 }  // namespace shipland::vision::detail

@@ -31,6 +31,13 @@ enum class PoseMethod {
   kRefined,  ///< beyond the paper: 12 sub-pixel H corners + ring edges, IPPE (both solutions) + LM
 };
 
+/// Which least-squares ellipse fit the robust pass's ring fallback uses (ellipse_fit.hpp).
+enum class RingEllipseFit {
+  kConic,   ///< general conic fit, cv::fitEllipse's method, our allocation-free code
+  kDirect,  ///< Fitzgibbon's direct fit (always an ellipse; shrinks on short arcs)
+  kOpenCv,  ///< cv::fitEllipse itself (allocates in OpenCV's SVD on every call): the reference
+};
+
 struct DetectorParams {
   // --- What to look for (from the helipad YAML) ---
   HelipadGeometry helipad;              ///< geometry; size_m sets the scale of the pose
@@ -277,15 +284,11 @@ struct DetectorParams {
   double square_max_corner_rms_px = 3.0;
 
   // --- lead: the ring fallback's ellipse fit ---
-  /// true: the ring fallback fits its ellipses with our allocation-free direct least-squares fit
-  /// (ellipse_fit.cpp: Fitzgibbon/Halir-Flusser, always an ellipse); false (default):
-  /// cv::fitEllipse, which allocates in OpenCV's SVD on every call (~110 allocations per frame
-  /// without a helipad). Measured (robust_eval --per-case 100 --seed 7 --negatives 1000, with and
-  /// without --direct-ellipse): direct makes frames without a helipad allocation-free and their
-  /// median CPU time 6.29 -> 4.89 ms, but finds 61 instead of 64 of 100 occluded frames (the
-  /// direct fit's shrinking bias on the arcs an occluder leaves) and 81 instead of 80 contaminated
-  /// ones; so it is not the default until the occluded frames are recovered.
-  bool ring_fit_direct = false;
+  /// The ring fallback fits up to 22 ellipses per bar band. kOpenCv allocates on every call
+  /// (~110 allocations per frame without a helipad); kConic is the same method without
+  /// allocation; kDirect loses occluded frames to its shrinking on arcs (61 instead of 64 of 100,
+  /// robust_eval --per-case 100 --seed 7). Figures: docs/vision.md "Allocations".
+  RingEllipseFit ring_ellipse_fit = RingEllipseFit::kConic;
 
   // --- vspeed4: speed of steps 1-3 ---
   /// Each attempt at a decimation from row_pair_min_decimation on first runs the paper's path

@@ -448,10 +448,16 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
       ring_pts.insert(ring_pts.end(), ct.begin(), ct.end());
     }
     if (ring_pts.size() < 6) return false;
-    if (params.ring_fit_direct) {  // lead: no allocation (ellipse_fit.hpp)
-      if (!fit_ellipse_direct(ring_pts, e)) return false;
-    } else {
-      e = cv::fitEllipse(ring_pts);
+    switch (params.ring_ellipse_fit) {  // lead: kConic and kDirect allocate nothing (ellipse_fit.hpp)
+      case RingEllipseFit::kConic:
+        if (!fit_ellipse_conic(ring_pts, e)) return false;
+        break;
+      case RingEllipseFit::kDirect:
+        if (!fit_ellipse_direct(ring_pts, e)) return false;
+        break;
+      case RingEllipseFit::kOpenCv:
+        e = cv::fitEllipse(ring_pts);
+        break;
     }
     const double a = 0.5 * static_cast<double>(std::max(e.size.width, e.size.height));
     const double b = 0.5 * static_cast<double>(std::min(e.size.width, e.size.height));
