@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
   bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, direct_ellipse = false;
+  bool no_complete = false, no_band = false;  // vocc
   double sq_bad = -1, sq_cov = -1, sq_rms = -1, sq_yaw_all = -1;
   std::string negative_effect;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
@@ -124,12 +125,20 @@ int main(int argc, char** argv) {
       no_square = true;
       continue;
     }
+    if (a == "--no-complete") {  // vocc: without the squares completed from three sides
+      no_complete = true;
+      continue;
+    }
+    if (a == "--no-band") {  // vocc: without the pad-band mask
+      no_band = true;
+      continue;
+    }
     if (a == "--no-partial") {  // vquad: without the partial-helipad pose and the dark-covered rule (the detector before vquad)
       no_partial = true;
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--direct-ellipse] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--direct-ellipse] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -173,6 +182,8 @@ int main(int argc, char** argv) {
   }
   if (no_incomplete) params.verify_lines_when_incomplete = false;
   if (no_square) params.square_outline = false;
+  if (no_complete) params.square_complete_sides = false;
+  if (no_band) params.square_pad_band = false;
   if (direct_ellipse) params.ring_fit_direct = true;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;

@@ -105,6 +105,12 @@ void DetectorParams::check() const {
   fraction(square_max_bad_line_fraction, "square_max_bad_line_fraction");
   fraction(square_covered_min_fraction, "square_covered_min_fraction");
   require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
+  // vocc
+  require(std::isfinite(square_complete_min_frac) && square_complete_min_frac >= 0 && square_complete_min_frac < square_complete_max_frac,
+          "square_complete_min_frac", square_complete_min_frac, "0 .. square_complete_max_frac");
+  require(std::isfinite(square_complete_max_frac) && square_complete_max_frac <= 2.0, "square_complete_max_frac", square_complete_max_frac, "<= 2");
+  require(std::isfinite(square_band_above_pad) && square_band_above_pad > 0 && square_band_above_pad <= 4.0, "square_band_above_pad",
+          square_band_above_pad, "(0, 4]");
   // Robustness block (vrobust).
   require(std::isfinite(bar_mark_ratio) && bar_mark_ratio >= 0 && bar_mark_ratio <= 4, "bar_mark_ratio",
           bar_mark_ratio, "0..4");

@@ -276,6 +276,21 @@ struct DetectorParams {
   double square_covered_min_fraction = 0.4;
   double square_max_corner_rms_px = 3.0;
 
+  // --- vocc: more square-outline hypotheses, tried only when the quads above gave no pose ---
+  /// Each side of a quad is also taken for an occluder's edge (a strip of the pad hidden along it,
+  /// or the pad cut in two by a bar): the square is completed from the other three sides, all
+  /// measured on the full-resolution image, with the camera matrix and the known size (robust.cpp
+  /// complete_square_from_three_sides), if that side moves out by more than
+  /// square_complete_min_frac and less than square_complete_max_frac of the quad's mean side.
+  bool square_complete_sides = true;
+  double square_complete_min_frac = 0.04;
+  double square_complete_max_frac = 0.9;
+  /// The pad's mask is also taken as a band of levels: zone pixels from Otsu's deck/pad split up to
+  /// the pad's mean + square_band_above_pad x (pad mean - deck mean) (at least the marks' contrast),
+  /// so that a light occluder (or a light object beside the pad) does not merge with the pad.
+  bool square_pad_band = true;
+  double square_band_above_pad = 0.5;
+
   // --- lead: the ring fallback's ellipse fit ---
   /// true: the ring fallback fits its ellipses with our allocation-free direct least-squares fit
   /// (ellipse_fit.cpp: Fitzgibbon/Halir-Flusser, always an ellipse); false (default):

@@ -602,161 +602,253 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   const auto& g = params.helipad;
   const int rows = gray_open.rows, cols = gray_open.cols;
   // The pad's level split from the deck's in each zone, below the zone's marks threshold; a zone
-  // with one level there (the deck not of the zone's colour) is the pad as it is.
-  std::array<int, 256> t_pad{};
+  // with one level there (the deck not of the zone's colour) is the pad as it is. vocc: t_band is
+  // the upper end of the pad's own band (its mean + half the pad-deck step, >= the contrast): a
+  // light occluder (or the marks) above it is not pad.
+  std::array<int, 256> t_pad{}, t_band{};
   const double contrast = params.min_mark_contrast * 255.0;
+  bool any_band = false;
   for (int z = 1; z <= n_zones; ++z) {
     const int hi = std::clamp(zone_threshold[static_cast<std::size_t>(z)], 2, 256);
     int t = 0;
     double m0 = 0, m1 = 0;
-    t_pad[static_cast<std::size_t>(z)] = otsu_below(zone_hist[static_cast<std::size_t>(z)].data(), hi, t, m0, m1) && m1 - m0 >= contrast ? t : 0;
-  }
-  sq_mask.create(rows, cols, CV_8UC1);
-  for (int y = 0; y < rows; ++y) {
-    const uchar* gr = gray_open.ptr<uchar>(y);
-    const uchar* l = zone_labels.ptr<uchar>(y);
-    uchar* m = sq_mask.ptr<uchar>(y);
-    for (int x = 0; x < cols; ++x) m[x] = l[x] && gr[x] >= t_pad[l[x]] ? 255 : 0;
-  }
-  median3x3_binary(sq_mask, sq_mask_clean);
-  const int n = tracer.trace(sq_mask_clean, sq_contours, sq_info);
-  // The largest outer borders.
-  constexpr int kMaxOutlines = 16;
-  std::array<std::pair<double, int>, kMaxOutlines> outl{};
-  int n_out = 0;
-  const int max_out = std::min(params.square_max_outlines, kMaxOutlines);
-  const double min_area = params.min_zone_area_px / (decimation * decimation);
-  for (int i = 0; i < n && max_out > 0; ++i) {
-    if (sq_info[static_cast<std::size_t>(i)].is_hole) continue;
-    const double a = cv::contourArea(sq_contours[static_cast<std::size_t>(i)]);
-    if (a < min_area) continue;
-    if (n_out < max_out) {
-      outl[static_cast<std::size_t>(n_out++)] = {a, i};
-    } else {
-      auto* smallest = std::min_element(outl.begin(), outl.begin() + n_out);
-      if (a > smallest->first) *smallest = {a, i};
+    const bool split = otsu_below(zone_hist[static_cast<std::size_t>(z)].data(), hi, t, m0, m1) && m1 - m0 >= contrast;
+    t_pad[static_cast<std::size_t>(z)] = split ? t : 0;
+    t_band[static_cast<std::size_t>(z)] = 256;
+    if (split) {
+      t_band[static_cast<std::size_t>(z)] =
+          std::clamp(static_cast<int>(std::lround(m1 + std::max(contrast, params.square_band_above_pad * (m1 - m0)))), t + 1, 256);
+      any_band = any_band || t_band[static_cast<std::size_t>(z)] < hi;
     }
   }
-  std::sort(outl.begin(), outl.begin() + n_out, [](const auto& a, const auto& b) { return a.first > b.first; });
+  constexpr int kMaxOutlines = 16;
+  std::array<std::pair<double, int>, kMaxOutlines> outl{};
+  const int max_out = std::min(params.square_max_outlines, kMaxOutlines);
+  const double min_area = params.min_zone_area_px / (decimation * decimation);
+  // The pad's mask (zone pixels at or above t_pad; with `band`, also below t_band), cleaned by a
+  // 3 x 3 median and traced; its largest outer borders in outl. Returns how many.
+  const auto trace_outlines = [&](bool band) {
+    sq_mask.create(rows, cols, CV_8UC1);
+    for (int y = 0; y < rows; ++y) {
+      const uchar* gr = gray_open.ptr<uchar>(y);
+      const uchar* l = zone_labels.ptr<uchar>(y);
+      uchar* m = sq_mask.ptr<uchar>(y);
+      if (band)
+        for (int x = 0; x < cols; ++x) m[x] = l[x] && gr[x] >= t_pad[l[x]] && gr[x] < t_band[l[x]] ? 255 : 0;
+      else
+        for (int x = 0; x < cols; ++x) m[x] = l[x] && gr[x] >= t_pad[l[x]] ? 255 : 0;
+    }
+    median3x3_binary(sq_mask, sq_mask_clean);
+    const int n = tracer.trace(sq_mask_clean, sq_contours, sq_info);
+    int n_out = 0;
+    for (int i = 0; i < n && max_out > 0; ++i) {
+      if (sq_info[static_cast<std::size_t>(i)].is_hole) continue;
+      const double a = cv::contourArea(sq_contours[static_cast<std::size_t>(i)]);
+      if (a < min_area) continue;
+      if (n_out < max_out) {
+        outl[static_cast<std::size_t>(n_out++)] = {a, i};
+      } else {
+        auto* smallest = std::min_element(outl.begin(), outl.begin() + n_out);
+        if (a > smallest->first) *smallest = {a, i};
+      }
+    }
+    std::sort(outl.begin(), outl.begin() + n_out, [](const auto& a, const auto& b) { return a.first > b.first; });
+    return n_out;
+  };
   detail::OutlineLimits lim;
   lim.min_support_frac = params.square_min_support;
   const auto sq = g.square_corners_D();
   const auto deck = g.h_corners_D();
   const bool dark = params.polarity == Polarity::kDarkMarks;
-  // Every (outline, quad, yaw) whose H samples support it, the best supported tried first.
+  // A quad of the outline (working px) -> its corners on the full-resolution image: undistorted
+  // px, in the deck square's orientation (the deck's x, y seen from the camera keep their
+  // handedness in the image's u, v), the four sides measured (the outline is at working
+  // resolution), each within the outline's uncertainty; a side not measured keeps the outline's
+  // line. `measured`: bit k set if side k (corner k -> k + 1) was measured.
+  const auto refine_quad = [&](const std::array<Vec2, 4>& qw, std::array<Vec2, 4>& cr, unsigned& measured) {
+    std::array<Vec2, 4> c;
+    for (int k = 0; k < 4; ++k)
+      c[static_cast<std::size_t>(k)] = undistorted_px(full_from_working(
+          cv::Point2f(static_cast<float>(qw[static_cast<std::size_t>(k)].x()), static_cast<float>(qw[static_cast<std::size_t>(k)].y()))));
+    double a_deck = 0, a_img = 0;
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 &p = sq[static_cast<std::size_t>(k)], &p1 = sq[static_cast<std::size_t>((k + 1) % 4)];
+      const Vec2 &u = c[static_cast<std::size_t>(k)], &u1 = c[static_cast<std::size_t>((k + 1) % 4)];
+      a_deck += p.x() * p1.y() - p1.x() * p.y();
+      a_img += u.x() * u1.y() - u1.x() * u.y();
+    }
+    if (a_deck * a_img < 0) std::swap(c[1], c[3]);
+    Vec2 centre = Vec2::Zero();
+    for (const Vec2& p : c) centre += 0.25 * p;
+    double side_px = 0;
+    for (int k = 0; k < 4; ++k) side_px += 0.25 * (c[static_cast<std::size_t>((k + 1) % 4)] - c[static_cast<std::size_t>(k)]).norm();
+    const double gap_px = (0.5 - g.ring_outer_frac) * side_px;
+    const double window = std::clamp(0.35 * gap_px, 1.5, 4.0);
+    const double half = std::clamp(1.5 * decimation + 1.0, 2.0, 8.0);
+    std::array<Vec2, 4> lc, ld;
+    measured = 0;
+    for (int k = 0; k < 4; ++k) {
+      const Vec2 a = c[static_cast<std::size_t>(k)], b = c[static_cast<std::size_t>((k + 1) % 4)];
+      const double len = (b - a).norm();
+      const Vec2 t = (b - a) / std::max(1e-9, len);
+      Vec2 nout(t.y(), -t.x());
+      if (nout.dot(0.5 * (a + b) - centre) < 0) nout = -nout;
+      lc[static_cast<std::size_t>(k)] = 0.5 * (a + b);
+      ld[static_cast<std::size_t>(k)] = t;
+      EdgeFit& ef = square_edges[static_cast<std::size_t>(k)];
+      const double margin = std::min(0.45 * len, 0.1 * len + half);
+      if (len >= 8.0 && measure_edge(bgr, a, b, nout, half, window, margin, params.max_square_edge_samples, false, ef)) {
+        const int n_expected = std::clamp(static_cast<int>((len - 2 * margin) / params.edge_sample_spacing_px) + 1, 3,
+                                          params.max_square_edge_samples);
+        if (2 * ef.line.count >= n_expected) {
+          lc[static_cast<std::size_t>(k)] = ef.c;
+          ld[static_cast<std::size_t>(k)] = ef.d;
+          measured |= 1u << k;
+        }
+      }
+    }
+    bool ok = true;
+    for (int k = 0; k < 4 && ok; ++k)  // corner k joins side k - 1 and side k
+      ok = intersect_lines(lc[static_cast<std::size_t>((k + 3) % 4)], ld[static_cast<std::size_t>((k + 3) % 4)], lc[static_cast<std::size_t>(k)],
+                           ld[static_cast<std::size_t>(k)], cr[static_cast<std::size_t>(k)]);
+    for (int k = 0; k < 4 && ok; ++k) ok = (cr[static_cast<std::size_t>(k)] - c[static_cast<std::size_t>(k)]).norm() <= 0.1 * side_px + 2.0 * decimation;
+    return ok;
+  };
+  // Every (quad, yaw) whose H samples support it, the best supported tried first.
   struct Hypothesis {
     Mat3 Hu;
     int h_ok = 0;
   };
-  constexpr int kMaxHyp = kMaxOutlines * detail::kMaxOutlineQuads * 2;
+  constexpr int kMaxHyp = 256;
   std::array<Hypothesis, kMaxHyp> hyp;
   int n_hyp = 0;
+  // The two yaws of a square's image (deck corner k at image corner k + r), each kept if the H's
+  // local evidence supports it. `variant`: -1 the quad itself, j its completion from the three
+  // sides other than j (for the trace).
+  const auto add_yaws = [&](const std::array<Vec2, 4>& cq, [[maybe_unused]] int o, [[maybe_unused]] int qi, [[maybe_unused]] int variant,
+                            [[maybe_unused]] unsigned measured) {
+    for (int r = 0; r < 2 && n_hyp < kMaxHyp; ++r) {
+      std::array<Vec2, 4> xy, uv;
+      for (int k = 0; k < 4; ++k) {
+        xy[static_cast<std::size_t>(k)] = sq[static_cast<std::size_t>(k)].head<2>();
+        uv[static_cast<std::size_t>(k)] = cq[static_cast<std::size_t>((k + r) % 4)];
+      }
+      Hypothesis& h = hyp[static_cast<std::size_t>(n_hyp)];
+      if (!homography_dlt(xy.data(), uv.data(), 4, h.Hu)) continue;
+      const Mat3& Hu = h.Hu;
+      const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
+                                              params.verify_covered_not_bare, params.verify_dark_is_covered, false,
+                                              [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); });
+      VQ_LOG("  SQ: outline %d quad %d/%d sides %x yaw %d: h %d/%d cov %d\n", o, qi, variant, measured, r, ev.h_ok, ev.h_n, ev.h_covered);
+      if (ev.h_n < 10 || ev.h_ok < params.square_min_h_fraction_seen * (ev.h_n - ev.h_covered) ||
+          ev.h_ok < params.square_min_h_fraction_all * ev.h_n)
+        continue;
+      h.h_ok = ev.h_ok;
+      ++n_hyp;
+    }
+  };
+  // vocc: the quad's completions, each side in turn taken for an occluder's edge (the other
+  // three measured on the full-resolution image), kept where that side moves out by more than
+  // square_complete_min_frac of the side (else the quad is the square already) and less than
+  // square_complete_max_frac.
+  const Mat3 K = camera.K(), K_inv = K.inverse();
+  const auto add_completions = [&](const std::array<Vec2, 4>& cr, int o, int qi, unsigned measured) {
+    double side_px = 0;
+    for (int k = 0; k < 4; ++k) side_px += 0.25 * (cr[static_cast<std::size_t>((k + 1) % 4)] - cr[static_cast<std::size_t>(k)]).norm();
+    for (int j = 0; j < 4; ++j) {
+      const unsigned others = 0xFu & ~(1u << j);
+      if ((measured & others) != others) continue;
+      std::array<Vec2, 4> v;
+      if (!detail::complete_square_from_three_sides(K, K_inv, g.size_m, cr, j, v)) continue;
+      // How far side j's corners moved out along their neighbours.
+      const std::size_t j0 = static_cast<std::size_t>(j), j1 = static_cast<std::size_t>((j + 1) % 4);
+      const std::size_t j2 = static_cast<std::size_t>((j + 2) % 4), j3 = static_cast<std::size_t>((j + 3) % 4);
+      const double out1 = (v[j1] - cr[j1]).dot((cr[j1] - cr[j2]).normalized());
+      const double out0 = (v[j0] - cr[j0]).dot((cr[j0] - cr[j3]).normalized());
+      const double lo = std::min(out0, out1), hi = std::max(out0, out1);
+      VQ_LOG("  SQ: outline %d quad %d side %d completed: moved out %.1f %.1f px of %.1f\n", o, qi, j, out0, out1, side_px);
+      if (hi < std::max(2.0, params.square_complete_min_frac * side_px) || lo < -std::max(2.0, params.square_complete_min_frac * side_px) ||
+          hi > params.square_complete_max_frac * side_px)
+        continue;
+      add_yaws(v, o, qi, j, measured);
+    }
+  };
+  // The best square_max_poses hypotheses start the partial pose.
+  const auto try_poses = [&]() {
+    std::sort(hyp.begin(), hyp.begin() + n_hyp, [](const Hypothesis& a, const Hypothesis& b) { return a.h_ok > b.h_ok; });
+    for (int i = 0; i < std::min(n_hyp, params.square_max_poses); ++i) {
+      const Mat3& Hu = hyp[static_cast<std::size_t>(i)].Hu;
+      std::array<Vec2, 4> hq;
+      for (int k = 0; k < 4; ++k)
+        hq[static_cast<std::size_t>(k)] =
+            apply_homography(Hu, deck[static_cast<std::size_t>(HelipadGeometry::kHOuterCornerIndices[static_cast<std::size_t>(k)])].head<2>());
+      const double diag_full = 0.5 * ((hq[0] - hq[2]).norm() + (hq[1] - hq[3]).norm());
+      reach(kLevelPose);
+      square_check = true;
+      const int status = partial_pose(bgr, Hu, diag_full, true, det);
+      square_check = square_relaxed = false;
+      if (status == kLevelCount) {
+        det.square_outline = true;
+        return true;
+      }
+      VQ_LOG("  SQ: hypothesis %d (h %d): pose status %d\n", i, hyp[static_cast<std::size_t>(i)].h_ok, status);
+      reach(status);
+      ++det.rejections[static_cast<std::size_t>(status)];
+    }
+    return false;
+  };
+  // First the quads of the pad's outline as they are (vsquare); the refined ones are kept for the
+  // completions.
+  constexpr int kMaxQuads = kMaxOutlines * detail::kMaxOutlineQuads;
+  struct RefinedQuad {
+    std::array<Vec2, 4> cr;
+    unsigned measured = 0;
+    int o = 0, qi = 0;
+  };
+  std::array<RefinedQuad, kMaxQuads> done;
+  int n_done = 0;
   std::array<detail::OutlineQuad, detail::kMaxOutlineQuads> quads;
+  int n_out = trace_outlines(false);
   for (int o = 0; o < n_out; ++o) {
     const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
                                               lim, sq_scratch, quads);
     if (nq == 0) VQ_LOG("  SQ: outline %d area %.0f: no quad\n", o, outl[static_cast<std::size_t>(o)].first);
     for (int qi = 0; qi < nq; ++qi) {
-      const auto& qw = quads[static_cast<std::size_t>(qi)].corners;
-      // Undistorted full-resolution px, in the deck square's orientation (the deck's x, y seen
-      // from the camera keep their handedness in the image's u, v).
-      std::array<Vec2, 4> c;
-      for (int k = 0; k < 4; ++k)
-        c[static_cast<std::size_t>(k)] = undistorted_px(full_from_working(
-            cv::Point2f(static_cast<float>(qw[static_cast<std::size_t>(k)].x()), static_cast<float>(qw[static_cast<std::size_t>(k)].y()))));
-      double a_deck = 0, a_img = 0;
-      for (int k = 0; k < 4; ++k) {
-        const Vec3 &p = sq[static_cast<std::size_t>(k)], &p1 = sq[static_cast<std::size_t>((k + 1) % 4)];
-        const Vec2 &u = c[static_cast<std::size_t>(k)], &u1 = c[static_cast<std::size_t>((k + 1) % 4)];
-        a_deck += p.x() * p1.y() - p1.x() * p.y();
-        a_img += u.x() * u1.y() - u1.x() * u.y();
-      }
-      if (a_deck * a_img < 0) std::swap(c[1], c[3]);
-      // The four sides measured on the full-resolution image (the outline is at working
-      // resolution), each within the outline's uncertainty; a side not measured keeps the outline's line.
-      Vec2 centre = Vec2::Zero();
-      for (const Vec2& p : c) centre += 0.25 * p;
-      double side_px = 0;
-      for (int k = 0; k < 4; ++k) side_px += 0.25 * (c[static_cast<std::size_t>((k + 1) % 4)] - c[static_cast<std::size_t>(k)]).norm();
-      const double gap_px = (0.5 - g.ring_outer_frac) * side_px;
-      const double window = std::clamp(0.35 * gap_px, 1.5, 4.0);
-      const double half = std::clamp(1.5 * decimation + 1.0, 2.0, 8.0);
-      std::array<Vec2, 4> lc, ld;
-      int n_measured = 0;
-      for (int k = 0; k < 4; ++k) {
-        const Vec2 a = c[static_cast<std::size_t>(k)], b = c[static_cast<std::size_t>((k + 1) % 4)];
-        const double len = (b - a).norm();
-        const Vec2 t = (b - a) / std::max(1e-9, len);
-        Vec2 nout(t.y(), -t.x());
-        if (nout.dot(0.5 * (a + b) - centre) < 0) nout = -nout;
-        lc[static_cast<std::size_t>(k)] = 0.5 * (a + b);
-        ld[static_cast<std::size_t>(k)] = t;
-        EdgeFit& ef = square_edges[static_cast<std::size_t>(k)];
-        const double margin = std::min(0.45 * len, 0.1 * len + half);
-        if (len >= 8.0 && measure_edge(bgr, a, b, nout, half, window, margin, params.max_square_edge_samples, false, ef)) {
-          const int n_expected = std::clamp(static_cast<int>((len - 2 * margin) / params.edge_sample_spacing_px) + 1, 3,
-                                            params.max_square_edge_samples);
-          if (2 * ef.line.count >= n_expected) {
-            lc[static_cast<std::size_t>(k)] = ef.c;
-            ld[static_cast<std::size_t>(k)] = ef.d;
-            ++n_measured;
-          }
-        }
-      }
-      std::array<Vec2, 4> cr;
-      bool ok = true;
-      for (int k = 0; k < 4 && ok; ++k)  // corner k joins side k - 1 and side k
-        ok = intersect_lines(lc[static_cast<std::size_t>((k + 3) % 4)], ld[static_cast<std::size_t>((k + 3) % 4)], lc[static_cast<std::size_t>(k)],
-                             ld[static_cast<std::size_t>(k)], cr[static_cast<std::size_t>(k)]);
-      for (int k = 0; k < 4 && ok; ++k) ok = (cr[static_cast<std::size_t>(k)] - c[static_cast<std::size_t>(k)]).norm() <= 0.1 * side_px + 2.0 * decimation;
-      if (!ok) {
+      RefinedQuad& rq = done[static_cast<std::size_t>(n_done)];
+      if (!refine_quad(quads[static_cast<std::size_t>(qi)].corners, rq.cr, rq.measured)) {
         VQ_LOG("  SQ: outline %d quad %d: refined corners moved too far\n", o, qi);
         continue;
       }
-      // The two yaws: deck corner k at image corner k + r.
-      for (int r = 0; r < 2 && n_hyp < kMaxHyp; ++r) {
-        std::array<Vec2, 4> xy, uv;
-        for (int k = 0; k < 4; ++k) {
-          xy[static_cast<std::size_t>(k)] = sq[static_cast<std::size_t>(k)].head<2>();
-          uv[static_cast<std::size_t>(k)] = cr[static_cast<std::size_t>((k + r) % 4)];
-        }
-        Hypothesis& h = hyp[static_cast<std::size_t>(n_hyp)];
-        if (!homography_dlt(xy.data(), uv.data(), 4, h.Hu)) continue;
-        const Mat3& Hu = h.Hu;
-        const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
-                                                params.verify_covered_not_bare, params.verify_dark_is_covered, false,
-                                                [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); });
-        VQ_LOG("  SQ: outline %d quad %d support %.2f sides %d yaw %d: h %d/%d cov %d\n", o, qi, quads[static_cast<std::size_t>(qi)].support,
-               n_measured, r, ev.h_ok, ev.h_n, ev.h_covered);
-        if (ev.h_n < 10 || ev.h_ok < params.square_min_h_fraction_seen * (ev.h_n - ev.h_covered) ||
-            ev.h_ok < params.square_min_h_fraction_all * ev.h_n)
-          continue;
-        h.h_ok = ev.h_ok;
-        ++n_hyp;
+      rq.o = o;
+      rq.qi = qi;
+      ++n_done;
+      add_yaws(rq.cr, o, qi, -1, rq.measured);
+    }
+  }
+  if (try_poses()) return true;
+  // vocc: then, on the same frame only if those failed (so every pose found before is found the
+  // same way), the completions of those quads and the quads of the pad's band (light occluders
+  // left out of the mask) with theirs.
+  n_hyp = 0;
+  if (params.square_complete_sides)
+    for (int i = 0; i < n_done; ++i) add_completions(done[static_cast<std::size_t>(i)].cr, done[static_cast<std::size_t>(i)].o, done[static_cast<std::size_t>(i)].qi,
+                                                     done[static_cast<std::size_t>(i)].measured);
+  if (params.square_pad_band && any_band) {
+    n_out = trace_outlines(true);
+    for (int o = 0; o < n_out; ++o) {
+      const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
+                                                lim, sq_scratch, quads);
+      if (nq == 0) VQ_LOG("  SQ: band outline %d area %.0f: no quad\n", o, outl[static_cast<std::size_t>(o)].first);
+      for (int qi = 0; qi < nq; ++qi) {
+        std::array<Vec2, 4> cr;
+        unsigned measured = 0;
+        if (!refine_quad(quads[static_cast<std::size_t>(qi)].corners, cr, measured)) continue;
+        add_yaws(cr, 100 + o, qi, -1, measured);
+        if (params.square_complete_sides) add_completions(cr, 100 + o, qi, measured);
       }
     }
   }
-  std::sort(hyp.begin(), hyp.begin() + n_hyp, [](const Hypothesis& a, const Hypothesis& b) { return a.h_ok > b.h_ok; });
-  for (int i = 0; i < std::min(n_hyp, params.square_max_poses); ++i) {
-    const Mat3& Hu = hyp[static_cast<std::size_t>(i)].Hu;
-    std::array<Vec2, 4> hq;
-    for (int k = 0; k < 4; ++k)
-      hq[static_cast<std::size_t>(k)] =
-          apply_homography(Hu, deck[static_cast<std::size_t>(HelipadGeometry::kHOuterCornerIndices[static_cast<std::size_t>(k)])].head<2>());
-    const double diag_full = 0.5 * ((hq[0] - hq[2]).norm() + (hq[1] - hq[3]).norm());
-    reach(kLevelPose);
-    square_check = true;
-    const int status = partial_pose(bgr, Hu, diag_full, true, det);
-    square_check = square_relaxed = false;
-    if (status == kLevelCount) {
-      det.square_outline = true;
-      return true;
-    }
-    VQ_LOG("  SQ: hypothesis %d (h %d): pose status %d\n", i, hyp[static_cast<std::size_t>(i)].h_ok, status);
-    reach(status);
-    ++det.rejections[static_cast<std::size_t>(status)];
-  }
-  return false;
+  return n_hyp > 0 && try_poses();
 }
 
 }  // namespace shipland::vision

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include <Eigen/Dense>
+
 namespace shipland::vision::detail {
 
 namespace {
@@ -230,6 +232,42 @@ int quads_from_outline(const std::vector<cv::Point>& poly, cv::Size image, const
       std::swap(quads[static_cast<std::size_t>(j)], quads[static_cast<std::size_t>(j - 1)]);
     }
   return n_quads;
+}
+
+// vocc: the square from three of its sides (square_outline.hpp).
+bool complete_square_from_three_sides(const Mat3& K, const Mat3& K_inv, double side_m, const std::array<Vec2, 4>& cr, int j,
+                                      std::array<Vec2, 4>& out) {
+  const auto C = [&](int k) { return cr[static_cast<std::size_t>((j + k) % 4)]; };
+  const auto h = [](const Vec2& p) { return Vec3(p.x(), p.y(), 1.0); };
+  // The neighbours: side j + 1 (corner j + 1 -> j + 2) and side j + 3 (corner j + 3 -> j).
+  Vec3 dn = K_inv * h(C(1)).cross(h(C(2))).cross(h(C(3)).cross(h(C(0))));
+  if (!(dn.norm() > 1e-12)) return false;
+  dn.normalize();
+  Vec3 da = (K.transpose() * h(C(2)).cross(h(C(3)))).cross(dn);
+  if (!(da.norm() > 1e-12)) return false;
+  da.normalize();
+  const Vec3 ra = K_inv * h(C(2)), rb = K_inv * h(C(3));
+  Eigen::Matrix<double, 3, 2> M;
+  M.col(0) = ra;
+  M.col(1) = -rb;
+  const Eigen::Matrix2d MtM = M.transpose() * M;
+  if (!(std::abs(MtM.determinant()) > 1e-18)) return false;
+  Eigen::Vector2d depth = MtM.inverse() * (M.transpose() * (side_m * da));
+  if (depth.x() < 0 && depth.y() < 0) depth = -depth;
+  if (!(depth.x() > 0 && depth.y() > 0)) return false;
+  const Vec3 pa = depth.x() * ra, pb = depth.y() * rb;
+  const auto project = [&](const Vec3& P, Vec2& uv) {
+    if (!(P.z() > 1e-9)) return false;
+    const Vec3 q = K * P;
+    uv = q.head<2>() / q.z();
+    return true;
+  };
+  // The neighbours' direction toward side j: the one whose image leaves corner j + 2 toward j + 1.
+  Vec2 probe;
+  if (!project(pa + 0.01 * side_m * dn, probe)) return false;
+  if ((probe - C(2)).dot(C(1) - C(2)) < 0) dn = -dn;
+  out = cr;
+  return project(pa + side_m * dn, out[static_cast<std::size_t>((j + 1) % 4)]) && project(pb + side_m * dn, out[static_cast<std::size_t>(j)]);
 }
 
 }  // namespace shipland::vision::detail

@@ -52,4 +52,18 @@ constexpr int kMaxOutlineQuads = 4;
 int quads_from_outline(const std::vector<cv::Point>& poly, cv::Size image, const OutlineLimits& lim, OutlineScratch& scratch,
                        std::array<OutlineQuad, kMaxOutlineQuads>& quads);
 
+/// vocc: the square from three of its sides (robust.cpp square_hypothesis). An occluder's straight
+/// edge (a half-plane or a bar along a side) or a bar that cuts the pad in two leaves an outline
+/// whose fourth side is the occluder's edge. With the camera matrix K (K_inv its inverse) and the
+/// square's side `side_m` known, three sides fix the square: the images of the two neighbours of
+/// the doubtful side j meet at a vanishing point v, and K^-1 v is their direction in the camera
+/// frame; the opposite side's direction is orthogonal to it and lies in the plane through the
+/// camera centre and its image line (normal K^T l); the depths of its two corners follow from its
+/// length. `cr`: the quad's corners in undistorted px, corner k joining sides k - 1 and k (side k
+/// runs from corner k to corner k + 1). `out`: `cr` with side j's corners (j, j + 1) replaced by
+/// the completed square's. False if the geometry degenerates (parallel rays, a corner behind the
+/// camera).
+bool complete_square_from_three_sides(const Mat3& K, const Mat3& K_inv, double side_m, const std::array<Vec2, 4>& cr, int j,
+                                      std::array<Vec2, 4>& out);
+
 }  // namespace shipland::vision::detail

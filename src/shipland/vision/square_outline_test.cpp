@@ -160,6 +160,58 @@ TEST(SquareOutline, GreySquaresWithoutAnHAreRefused) {
   EXPECT_EQ(found, 0);
 }
 
+// vocc: the square completed from three of its sides: for views at 3-8 sizes, tilt 0-45 deg, any
+// yaw, the projected square with one side pulled in along its neighbours (a strip hidden by an
+// occluder) gives the true corners back from the other three sides and the camera matrix.
+TEST(SquareOutline, ASquareIsCompletedFromThreeOfItsSides) {
+  const CameraModel camera = CameraModel::paper_default();
+  const Mat3 K = camera.K(), K_inv = K.inverse();
+  const HelipadGeometry g;
+  const auto sq = g.square_corners_D();
+  Rng rng(45, 1);
+  int checked = 0;
+  for (int n = 0; n < 20; ++n) {
+    const render::FrameSpec spec = random_view_in(rng, 3.0, 8.0);
+    std::array<Vec2, 4> cr;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const Vec3 q = K * (spec.T_C_D * sq[k]);
+      cr[k] = q.head<2>() / q.z();
+    }
+    for (int j = 0; j < 4; ++j) {
+      const auto J = [&](int k) { return static_cast<std::size_t>((j + k) % 4); };
+      std::array<Vec2, 4> cut = cr;
+      cut[J(0)] = cr[J(0)] + 0.35 * (cr[J(3)] - cr[J(0)]);
+      cut[J(1)] = cr[J(1)] + 0.2 * (cr[J(2)] - cr[J(1)]);
+      std::array<Vec2, 4> out;
+      ASSERT_TRUE(detail::complete_square_from_three_sides(K, K_inv, g.size_m, cut, j, out)) << n << " " << j;
+      for (std::size_t k = 0; k < 4; ++k) EXPECT_LT((out[k] - cr[k]).norm(), 1e-6) << n << " side " << j << " corner " << k;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 80);
+  // Degenerate: the opposite side of zero length.
+  std::array<Vec2, 4> bad = {Vec2(100, 100), Vec2(200, 100), Vec2(200, 200), Vec2(200, 200)};
+  std::array<Vec2, 4> out;
+  EXPECT_FALSE(detail::complete_square_from_three_sides(K, K_inv, g.size_m, bad, 0, out));
+}
+
+DetectorParams square_as_vsquare() {
+  DetectorParams p;
+  p.square_complete_sides = false;
+  p.square_pad_band = false;
+  return p;
+}
+
+// vocc: an occluded stream: the completed squares and the pad's band find more, none wrong
+// (measured: 86 -> 91 of 120).
+TEST(SquareOutline, OccludedHelipadsAreFoundFromThreeSidesAndThePadsBand) {
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  const Counts before = testing::count_scenes(square_as_vsquare(), 44, 120, occluder);
+  const Counts after = testing::count_scenes(DetectorParams{}, 44, 120, occluder);
+  EXPECT_GE(after.correct, before.correct + 4) << "before " << before.correct;
+  EXPECT_EQ(after.wrong, 0);
+}
+
 TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   DetectorParams p;
   p.square_max_outlines = -1;
@@ -172,6 +224,12 @@ TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   EXPECT_THROW(p.check(), InputError);
   p = DetectorParams{};
   p.square_covered_min_fraction = -0.1;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};  // vocc
+  p.square_complete_min_frac = 0.95;  // above square_complete_max_frac
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_band_above_pad = 0;
   EXPECT_THROW(p.check(), InputError);
 }
 
