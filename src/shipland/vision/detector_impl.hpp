@@ -125,6 +125,17 @@ bool fused_preprocess(const cv::Mat& src, int d, int rows, bool dark_marks, cons
                       cv::Mat& zone);
 // ---- end vspeed3 ----
 
+// ---- vspeed5: runtime-dispatched AVX2 (image_ops.cpp; the build itself targets SSE2 only) ----
+/// Whether this CPU has AVX2.
+bool simd_avx2_available();
+/// Whether the image operations use their AVX2 paths (the default when the CPU has AVX2). Both
+/// paths give the same numbers bit for bit (fast_ops_test compares them).
+bool simd_avx2_enabled();
+/// Switches the AVX2 paths off (or back on where available): for the tests. Not thread-safe
+/// against detections running at the same time.
+void set_simd_avx2_enabled(bool on);
+// ---- end vspeed5 ----
+
 /// One border found by ContourTracer.
 struct ContourInfo {
   bool is_hole = false;  ///< a hole's border (inside a component) or a component's outer border

@@ -244,9 +244,14 @@ TEST(FastOps, FusedPreprocessEqualsSeparateSteps) {
       else row_pair_decimate(src(cv::Rect(0, 0, ww * d, hh * d)), d, small);
       mean3x3_bgr(small, mean);
       for (const ZoneColourTest& t : tests)
-        for (bool dark : {false, true}) {
+        for (bool dark : {false, true})
+          for (bool avx2 : {false, true}) {  // vspeed5: the SSE2 and (where the CPU has it) the AVX2 path
+          if (avx2 && !simd_avx2_available()) continue;
+          set_simd_avx2_enabled(avx2);
           cv::Mat gray(hh, ww, CV_8UC1), zone(hh, ww, CV_8UC1);
-          ASSERT_TRUE(fused_preprocess(src, d, rows, dark, t, gray, zone));
+          const bool handled = fused_preprocess(src, d, rows, dark, t, gray, zone);
+          set_simd_avx2_enabled(true);
+          ASSERT_TRUE(handled);
           int bad_gray = 0, bad_zone = 0;
           for (int y = 0; y < hh; ++y)
             for (int x = 0; x < ww; ++x) {
@@ -270,8 +275,8 @@ TEST(FastOps, FusedPreprocessEqualsSeparateSteps) {
               zone_pixels += in;
               ++pixels;
             }
-          ASSERT_EQ(bad_gray, 0) << "intensity, d " << d << " rows " << rows << " " << ww << " x " << hh;
-          ASSERT_EQ(bad_zone, 0) << "zone, d " << d << " rows " << rows << " " << ww << " x " << hh;
+          ASSERT_EQ(bad_gray, 0) << "intensity, d " << d << " rows " << rows << " " << ww << " x " << hh << " avx2 " << avx2;
+          ASSERT_EQ(bad_zone, 0) << "zone, d " << d << " rows " << rows << " " << ww << " x " << hh << " avx2 " << avx2;
         }
     }
   }

@@ -6,6 +6,10 @@
 
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define SHIPLAND_X86_SIMD 1
+#endif
 
 #include "shipland/vision/detector_impl.hpp"
 
@@ -180,6 +184,108 @@ void mean3x3_bgr(const cv::Mat& src, cv::Mat& dst) {
 // vectorised). Only three decimated rows exist at a time, in the L1 cache.
 namespace {
 
+// vspeed5: the AVX2 path of step 1 (runtime-dispatched: the build targets SSE2 only). Whether the
+// CPU has AVX2 (asked once), and whether the detector uses it (the default when it has; tests
+// switch it off to compare both paths bit for bit).
+bool cpu_has_avx2() {
+#ifdef SHIPLAND_X86_SIMD
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+#else
+  return false;
+#endif
+}
+bool g_use_avx2 = cpu_has_avx2();
+
+}  // namespace
+
+bool simd_avx2_available() { return cpu_has_avx2(); }
+bool simd_avx2_enabled() { return g_use_avx2; }
+void set_simd_avx2_enabled(bool on) { g_use_avx2 = on && cpu_has_avx2(); }
+
+namespace {
+
+#ifdef SHIPLAND_X86_SIMD
+// vspeed5: one working row of the decimation by 4 (the block's R = 1 or 2 central rows), as
+// decimate_row_planar<4, R>, 16 blocks (64 source pixels, 192 bytes per row) per iteration:
+// the B, G, R bytes of 16 pixels gathered by byte shuffles (two 48-byte groups per 256-bit
+// register, one per 128-bit lane), adjacent pairs summed (maddubs), then pairs of pairs (madd):
+// each block's sum of 4 R samples per channel, rounded and shifted as the scalar code does.
+// Returns the number of blocks done (a multiple of 16); the caller does the rest.
+struct Deinterleave3 {
+  alignas(16) std::array<std::array<std::array<std::uint8_t, 16>, 3>, 3> mask{};  // [channel][source vector][byte]
+  constexpr Deinterleave3() {
+    for (int ch = 0; ch < 3; ++ch)
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 16; ++k) {
+          const int src = 3 * k + ch - 16 * j;  // byte of pixel k, channel ch, in source vector j
+          mask[static_cast<std::size_t>(ch)][static_cast<std::size_t>(j)][static_cast<std::size_t>(k)] =
+              src >= 0 && src < 16 ? static_cast<std::uint8_t>(src) : std::uint8_t{0x80};
+        }
+  }
+};
+constexpr Deinterleave3 kDeinterleave3{};
+
+// The 96 bytes at p (8 blocks: 4 per 128-bit lane) as three registers.
+struct Avx2Group {
+  __m256i v0, v1, v2;
+};
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256i load2_avx2(const uchar* lo, const uchar* hi) {
+  return _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(lo))),
+                                 _mm_loadu_si128(reinterpret_cast<const __m128i*>(hi)), 1);
+}
+[[gnu::target("avx2"), gnu::always_inline]] inline Avx2Group load_group_avx2(const uchar* p) {
+  return Avx2Group{load2_avx2(p, p + 48), load2_avx2(p + 16, p + 64), load2_avx2(p + 32, p + 80)};
+}
+// Channel ch's 16 bytes per lane (pixel order; masks m[0..2] of that channel), their adjacent
+// pairs summed: 16 x u16 <= 510.
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256i pairs_avx2(const Avx2Group& q, const __m256i* m, __m256i ones8) {
+  const __m256i c = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(q.v0, m[0]), _mm256_shuffle_epi8(q.v1, m[1])),
+                                    _mm256_shuffle_epi8(q.v2, m[2]));
+  return _mm256_maddubs_epi16(c, ones8);
+}
+
+template <int R>
+[[gnu::target("avx2")]] int decimate_row4_avx2(const uchar* r0, const uchar* r1, int w, uchar* b, uchar* g, uchar* r) {
+  static_assert(R == 1 || R == 2, "one or two rows per block");
+  constexpr int kShift = R == 1 ? 2 : 3;
+  const __m256i half = _mm256_set1_epi32(R == 1 ? 2 : 4);
+  const __m256i ones8 = _mm256_set1_epi8(1), ones16 = _mm256_set1_epi16(1);
+  __m256i m[3][3];
+  for (int ch = 0; ch < 3; ++ch)
+    for (int j = 0; j < 3; ++j)
+      m[ch][j] = _mm256_broadcastsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(kDeinterleave3.mask[static_cast<std::size_t>(ch)][static_cast<std::size_t>(j)].data())));
+  uchar* const out[3] = {b, g, r};
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    const std::size_t off = 12 * static_cast<std::size_t>(x);
+    const Avx2Group a0 = load_group_avx2(r0 + off), a1 = load_group_avx2(r0 + off + 96);  // blocks 0-7, 8-15
+    Avx2Group b0 = a0, b1 = a1;
+    if constexpr (R == 2) {
+      b0 = load_group_avx2(r1 + off);
+      b1 = load_group_avx2(r1 + off + 96);
+    }
+    for (int ch = 0; ch < 3; ++ch) {
+      __m256i s0 = pairs_avx2(a0, m[ch], ones8), s1 = pairs_avx2(a1, m[ch], ones8);
+      if constexpr (R == 2) {
+        s0 = _mm256_add_epi16(s0, pairs_avx2(b0, m[ch], ones8));
+        s1 = _mm256_add_epi16(s1, pairs_avx2(b1, m[ch], ones8));
+      }
+      const __m256i q0 = _mm256_srli_epi32(_mm256_add_epi32(_mm256_madd_epi16(s0, ones16), half), kShift);
+      const __m256i q1 = _mm256_srli_epi32(_mm256_add_epi32(_mm256_madd_epi16(s1, ones16), half), kShift);
+      // packs works per lane: [0-3, 8-11 | 4-7, 12-15] -> the 64-bit quarters reordered to 0-15.
+      const __m256i p16 = _mm256_permute4x64_epi64(_mm256_packs_epi32(q0, q1), 0xD8);
+      const __m128i p8 = _mm_packus_epi16(_mm256_castsi256_si128(p16), _mm256_extracti128_si256(p16, 1));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out[ch] + x), p8);
+    }
+  }
+  return x;
+}
+#endif
+
 constexpr int kFusedMaxWidth = 4096;  // source pixels per row handled by fused_preprocess
 
 template <int S>
@@ -188,11 +294,29 @@ inline void fold(std::uint16_t* c, int n) {
 }
 
 // One working row (block row y) of the decimation, as box_decimate_fixed<D, R>, into planes b, g, r.
-template <int D, int R>
+template <int D, int R, bool kSimd>
 void decimate_row_planar(const cv::Mat& src, int y, int w, std::uint16_t* col, uchar* b, uchar* g, uchar* r) {
   constexpr int kN = D * R, kHalf = kN / 2, kFirst = (D - R) / 2;
   static_assert((kN & (kN - 1)) == 0, "the block's sample count is a power of two");
   constexpr int kShift = kN == 1 ? 0 : kN == 2 ? 1 : kN == 4 ? 2 : kN == 8 ? 3 : kN == 16 ? 4 : kN == 32 ? 5 : kN == 64 ? 6 : 7;
+#ifdef SHIPLAND_X86_SIMD
+  if constexpr (kSimd && D == 4 && (R == 1 || R == 2)) {  // vspeed5: the AVX2 path, then the rest
+    const uchar* r0 = src.ptr<uchar>(y * D + kFirst);
+    const uchar* r1 = src.ptr<uchar>(y * D + kFirst + R - 1);
+    for (int x = decimate_row4_avx2<R>(r0, r1, w, b, g, r); x < w; ++x) {
+      int s[3] = {0, 0, 0};
+      for (int j = 0; j < R; ++j) {
+        const uchar* p = (j == 0 ? r0 : r1) + 12 * x;
+        for (int i = 0; i < 4; ++i)
+          for (int ch = 0; ch < 3; ++ch) s[ch] += p[3 * i + ch];
+      }
+      b[x] = static_cast<uchar>((s[0] + kHalf) >> kShift);
+      g[x] = static_cast<uchar>((s[1] + kHalf) >> kShift);
+      r[x] = static_cast<uchar>((s[2] + kHalf) >> kShift);
+    }
+    return;
+  }
+#endif
   const int n = 3 * w * D;
   const uchar* r0 = src.ptr<uchar>(y * D + kFirst);
   for (int k = 0; k < n; ++k) col[k] = r0[k];
@@ -224,8 +348,11 @@ void prefetch_block(const cv::Mat& src, int y, int w) {
   }
 }
 
-template <int D, int R>
-void fused_preprocess_fixed(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat& gray, cv::Mat& zone) {
+// (vspeed5: always inlined into its two dispatch wrappers below, so that its loops are compiled for
+// the wrapper's instruction set: SSE2, or AVX2 with kSimd.)
+template <int D, int R, bool kSimd>
+[[gnu::always_inline]] inline void fused_preprocess_fixed(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat& gray,
+                                                          cv::Mat& zone) {
   const int w = src.cols / D, h = src.rows / D;
   std::array<std::uint16_t, 3 * kFusedMaxWidth> col;  // column sums of one block row (no init needed)
   std::array<std::array<uchar, 3 * kFusedMaxWidth / D>, 3> ring;  // three decimated rows, planes B | G | R
@@ -234,7 +361,7 @@ void fused_preprocess_fixed(const cv::Mat& src, bool dark, const ZoneColourTest&
   const auto plane = [&](int row, int ch) { return ring[static_cast<std::size_t>(row % 3)].data() + ch * w; };
   const auto produce = [&](int row) {
     if (row + 2 < h) prefetch_block<D, R>(src, row + 2, w);
-    decimate_row_planar<D, R>(src, row, w, col.data(), plane(row, 0), plane(row, 1), plane(row, 2));
+    decimate_row_planar<D, R, kSimd>(src, row, w, col.data(), plane(row, 0), plane(row, 1), plane(row, 2));
   };
   prefetch_block<D, R>(src, 0, w);
   prefetch_block<D, R>(src, 1, w);
@@ -300,6 +427,26 @@ void fused_preprocess_fixed(const cv::Mat& src, bool dark, const ZoneColourTest&
   }
 }
 
+template <int D, int R>
+void fused_sse2(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat& gray, cv::Mat& zone) {
+  fused_preprocess_fixed<D, R, false>(src, dark, t, gray, zone);
+}
+
+template <int D, int R>
+#ifdef SHIPLAND_X86_SIMD
+[[gnu::target("avx2")]]
+#endif
+void fused_avx2(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat& gray, cv::Mat& zone) {
+  fused_preprocess_fixed<D, R, true>(src, dark, t, gray, zone);
+}
+
+// The wrapper of one (D, R): AVX2 when enabled.
+template <int D, int R>
+void fused_dispatch(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat& gray, cv::Mat& zone) {
+  if (g_use_avx2) fused_avx2<D, R>(src, dark, t, gray, zone);
+  else fused_sse2<D, R>(src, dark, t, gray, zone);
+}
+
 }  // namespace
 
 bool fused_preprocess(const cv::Mat& src, int d, int rows, bool dark_marks, const ZoneColourTest& test, cv::Mat& gray,
@@ -309,16 +456,16 @@ bool fused_preprocess(const cv::Mat& src, int d, int rows, bool dark_marks, cons
     fn(src, dark_marks, test, gray, zone);
     return true;
   };
-  if (d == 1 && rows == 1) return run(fused_preprocess_fixed<1, 1>);
-  if (d == 2 && rows == 2) return run(fused_preprocess_fixed<2, 2>);
-  if (d == 4 && rows == 4) return run(fused_preprocess_fixed<4, 4>);
-  if (d == 4 && rows == 2) return run(fused_preprocess_fixed<4, 2>);
-  if (d == 8 && rows == 8) return run(fused_preprocess_fixed<8, 8>);
-  if (d == 8 && rows == 2) return run(fused_preprocess_fixed<8, 2>);
-  if (d == 16 && rows == 2) return run(fused_preprocess_fixed<16, 2>);
-  if (d == 4 && rows == 1) return run(fused_preprocess_fixed<4, 1>);  // vspeed4: rows_per_block 1
-  if (d == 8 && rows == 1) return run(fused_preprocess_fixed<8, 1>);
-  if (d == 16 && rows == 1) return run(fused_preprocess_fixed<16, 1>);
+  if (d == 1 && rows == 1) return run(fused_dispatch<1, 1>);
+  if (d == 2 && rows == 2) return run(fused_dispatch<2, 2>);
+  if (d == 4 && rows == 4) return run(fused_dispatch<4, 4>);
+  if (d == 4 && rows == 2) return run(fused_dispatch<4, 2>);
+  if (d == 8 && rows == 8) return run(fused_dispatch<8, 8>);
+  if (d == 8 && rows == 2) return run(fused_dispatch<8, 2>);
+  if (d == 16 && rows == 2) return run(fused_dispatch<16, 2>);
+  if (d == 4 && rows == 1) return run(fused_dispatch<4, 1>);  // vspeed4: rows_per_block 1
+  if (d == 8 && rows == 1) return run(fused_dispatch<8, 1>);
+  if (d == 16 && rows == 1) return run(fused_dispatch<16, 1>);
   return false;
 }
 
