@@ -58,6 +58,11 @@ double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks);
 
 // vspeed: out[i] = sample_intensity(bgr, p0 + i dp, dark_marks) for i < n, one bounds test per segment.
 void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark_marks, double* out);
+// vspeed5: whether both ends of the profile p0 + i dp, i < n, are inside the image (then every
+// sample is, and sample_profile_part may sample any part of it).
+bool profile_inside(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n);
+// vspeed5: out[i] for i0 <= i < i1 as sample_profile computes them (profile_inside must hold).
+void sample_profile_part(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int i0, int i1, bool dark_marks, double* out);
 // vspeed: prefetches the cache lines that sample_profile(bgr, p0, dp, n) will read.
 void prefetch_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n);
 

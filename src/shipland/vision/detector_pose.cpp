@@ -38,13 +38,14 @@ namespace {
 // blurred by any symmetric kernel and area-sampled pixels this is unbiased (no "pixel locking" of a
 // parabola through differences). Returns false if the contrast is below min_step or a sample lies
 // outside the image (P < 0 there).
-bool locate_step(const double* P, int n, double step, int w, double min_step, double& offset, double& contrast) {
+// (vspeed5: in two parts, so that a profile can be sampled only where they read it.)
+// The steepest descent's sample within the search range (-1: none); reads P[c - reach - 1 ..
+// c + reach + 1] (clipped to the profile), reach = n / 2 - w.
+int steepest_sample(const double* P, int n, int w) {
   const int c = n / 2;
   const int reach = c - w;  // the search range in samples on each side of the centre
   int best = -1;
   double best_g = 0;
-  for (int i = 0; i < n; ++i)
-    if (P[i] < 0) return false;
   for (int i = std::max(1, c - reach); i <= std::min(n - 2, c + reach); ++i) {
     const double g = P[i - 1] - P[i + 1];
     if (g > best_g) {
@@ -52,9 +53,15 @@ bool locate_step(const double* P, int n, double step, int w, double min_step, do
       best = i;
     }
   }
-  if (best < 0) return false;
-  const int ww = std::min({w, best, n - 1 - best});
-  if (ww < 2) return false;
+  return best;
+}
+
+// The half-width of the area window around sample `best`: reads P[best - ww .. best + ww].
+int window_half(int n, int w, int best) { return std::min({w, best, n - 1 - best}); }
+
+// The area method over +-ww samples around `best` (ww = window_half >= 2).
+bool area_step(const double* P, int n, double step, int ww, int best, double min_step, double& offset, double& contrast) {
+  const int c = n / 2;
   const int i0 = best - ww, i1 = best + ww;
   const double hi = 0.5 * (P[i0] + P[i0 + 1]), lo = 0.5 * (P[i1] + P[i1 - 1]);
   contrast = hi - lo;
@@ -65,6 +72,42 @@ bool locate_step(const double* P, int n, double step, int w, double min_step, do
   const double x0 = (i0 - c) * step;
   offset = std::clamp(x0 + area, x0, (i1 - c) * step);
   return true;
+}
+
+bool locate_step(const double* P, int n, double step, int w, double min_step, double& offset, double& contrast) {
+  for (int i = 0; i < n; ++i)
+    if (P[i] < 0) return false;
+  const int best = steepest_sample(P, n, w);
+  if (best < 0) return false;
+  const int ww = window_half(n, w, best);
+  if (ww < 2) return false;
+  return area_step(P, n, step, ww, best, min_step, offset, contrast);
+}
+
+// vspeed5: locate_step on the profile p0 + i dp (i < n, inside the image: profile_inside), sampled
+// only where it reads: the search range (and one sample each side), then the rest of the window
+// around the steepest descent: the same samples, the same result, for about 1/4 (the dense H
+// pass) to 2/5 (the coarse pass) fewer samples. `flip`: the profile as 255 - value (the darker
+// side first). P holds n entries; those not read are left unset.
+bool locate_step_sampled(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark, bool flip, double step, int w,
+                         double min_step, double* P, double& offset, double& contrast) {
+  const auto fill = [&](int i0, int i1) {  // P[i0 .. i1), then flipped if asked
+    if (i1 <= i0) return;
+    sample_profile_part(bgr, p0, dp, i0, i1, dark, P);
+    if (flip)
+      for (int i = i0; i < i1; ++i) P[i] = 255.0 - P[i];
+  };
+  const int c = n / 2, reach = c - w;
+  const int s0 = std::max(1, c - reach) - 1, s1 = std::min(n - 2, c + reach) + 1;  // what steepest_sample reads
+  if (s1 - s0 < 2) return false;
+  fill(s0, s1 + 1);
+  const int best = steepest_sample(P, n, w);
+  if (best < 0) return false;
+  const int ww = window_half(n, w, best);
+  if (ww < 2) return false;
+  fill(best - ww, s0);
+  fill(s1 + 1, best + ww + 1);
+  return area_step(P, n, step, ww, best, min_step, offset, contrast);
 }
 
 // Total-least-squares line of pts (centre c, unit direction d) and the inliers' squared distances.
@@ -119,6 +162,23 @@ bool Detector::Impl::measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2&
     const Vec2 base = base_of(s);
     if (!camera.has_distortion() && s + kAhead < n_s)
       prefetch_profile(bgr, base_of(s + kAhead) - nout * ((np / 2) * step), nout * step, np);
+    const Vec2 p0 = base - nout * ((np / 2) * step), dp = nout * step;
+    if (!camera.has_distortion() && profile_inside(bgr, p0, dp, np)) {
+      // vspeed5: sampled only where locate_step reads (and the two ends for the heliport's edge):
+      // the same result as the whole profile below.
+      bool flip = false;
+      if (!bright_inside) {
+        sample_profile_part(bgr, p0, dp, 0, 1, dark, profile.data());
+        sample_profile_part(bgr, p0, dp, np - 1, np, dark, profile.data());
+        const double in = profile[0], outside = profile[static_cast<std::size_t>(np - 1)];
+        out.brighter_inside_votes += in < outside ? -1 : 1;
+        flip = in < outside;
+      }
+      double off = 0, contrast = 0;
+      if (!locate_step_sampled(bgr, p0, dp, np, dark, flip, step, w, min_step, profile.data(), off, contrast)) continue;
+      edge_pts.push_back(base + nout * off);
+      continue;
+    }
     if (!camera.has_distortion())  // the profile is a straight segment in the image
       sample_profile(bgr, base - nout * ((np / 2) * step), nout * step, np, dark, profile.data());
     else
@@ -298,13 +358,19 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
     for (int j = 0; j < n_probes; ++j) {
       const auto& [p, nrm] = ring_probes[static_cast<std::size_t>(j)];
       if (!camera.has_distortion() && j + kAhead < n_probes) prefetch(j + kAhead);
-      if (!camera.has_distortion())
-        sample_profile(bgr, p - nrm * ((np / 2) * step), nrm * step, np, dark, profile.data());
-      else
-        for (int i = 0; i < np; ++i)
-          profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(p + nrm * ((i - np / 2) * step)), dark);
+      const Vec2 p0 = p - nrm * ((np / 2) * step), dp = nrm * step;
       double off = 0, contrast = 0;
-      if (!locate_step(profile.data(), np, step, w, min_step, off, contrast)) continue;
+      if (!camera.has_distortion() && profile_inside(bgr, p0, dp, np)) {
+        // vspeed5: sampled only where locate_step reads (the same result).
+        if (!locate_step_sampled(bgr, p0, dp, np, dark, false, step, w, min_step, profile.data(), off, contrast)) continue;
+      } else {
+        if (!camera.has_distortion())
+          sample_profile(bgr, p0, dp, np, dark, profile.data());
+        else
+          for (int i = 0; i < np; ++i)
+            profile[static_cast<std::size_t>(i)] = sample_intensity(bgr, image_px(p + nrm * ((i - np / 2) * step)), dark);
+        if (!locate_step(profile.data(), np, step, w, min_step, off, contrast)) continue;
+      }
       obs.edge_px.push_back(image_px(p + nrm * off));
       // vbias: nrm already runs from the mark toward the ground on both circles (the profile's
       // bright side first), which is the direction the marks' dilation moves the edge. It was

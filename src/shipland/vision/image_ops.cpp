@@ -33,15 +33,26 @@ double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks) {
 // vspeed: the intensity profile along a segment, p_i = p0 + i dp for i < n (full-resolution
 // pixels), as sample_intensity at each p_i. The image is convex, so when both ends are inside every
 // sample is, and the per-sample bounds test and function call go.
-void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark_marks, double* out) {
-  if (n <= 0) return;
+bool profile_inside(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n) {
+  if (n <= 0) return false;
   const Vec2 p1 = p0 + static_cast<double>(n - 1) * dp;
   const double xmax = bgr.cols - 1.001, ymax = bgr.rows - 1.001;
   const auto inside = [&](const Vec2& p) { return p.x() >= 0.0 && p.y() >= 0.0 && p.x() <= xmax && p.y() <= ymax; };
-  if (!inside(p0) || !inside(p1)) {
+  return inside(p0) && inside(p1);
+}
+
+void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark_marks, double* out) {
+  if (n <= 0) return;
+  if (!profile_inside(bgr, p0, dp, n)) {
     for (int i = 0; i < n; ++i) out[i] = sample_intensity(bgr, p0 + static_cast<double>(i) * dp, dark_marks);
     return;
   }
+  sample_profile_part(bgr, p0, dp, 0, n, dark_marks, out);
+}
+
+// vspeed5: samples i0 <= i < i1 of a profile that profile_inside() accepted (sample_profile's
+// inner loop: the same numbers for any part).
+void sample_profile_part(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int i0, int i1, bool dark_marks, double* out) {
   // The luma in 14-bit fixed point (the Rec. 601 weights 0.114, 0.587, 0.299 as 1868, 9617, 4899
   // / 16384, COLOR_BGR2GRAY's), the bilinear weights in float: exact to ~1e-4 DN of the double form.
   const uchar* data = bgr.data;
@@ -52,7 +63,7 @@ void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, b
   // lumas are kept from the previous sample (the same values, computed once).
   int cx = -1, cy = -1;
   float l00 = 0, l01 = 0, l10 = 0, l11 = 0;
-  for (int i = 0; i < n; ++i) {
+  for (int i = i0; i < i1; ++i) {
     const double x = p0.x() + i * dp.x(), y = p0.y() + i * dp.y();
     const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
     const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
