@@ -445,8 +445,24 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
     const double w = (kr > 0 && u > kr) ? kr / u : 1.0;
     double ss = 0;
     for (int i = 0; i < rows; ++i) {
-      ne.H.noalias() += w * J[i].transpose() * J[i];  // the full 10 x 10 outer product (vspeed), weighted
-      ne.g += w * J[i].transpose() * r[i];
+      // vspeed5: only the upper triangle, which is all that is read (refine_pose's selfadjointView),
+      // and no products with the row's zero entries (adding a zero leaves the sums as they were):
+      // the same sums, bit for bit, as the weighted outer product w J^T J and w J^T r, whose
+      // entries are (w J_a) J_b and (w J_a) r.
+      // Every row has the pose's 6 columns; the dilation tensor's 3 and the square bias' 1 only
+      // for some kinds of row: their blocks are skipped where those columns are zero.
+      const Row8& Ji = J[i];
+      const Row8 wJ = w * Ji;
+      ne.H.topLeftCorner<6, 6>().noalias() += wJ.head<6>().transpose() * Ji.head<6>();
+      if (Ji(6) != 0.0 || Ji(7) != 0.0 || Ji(8) != 0.0) {
+        ne.H.block<6, 3>(0, 6).noalias() += wJ.head<6>().transpose() * Ji.segment<3>(6);
+        ne.H.block<3, 3>(6, 6).noalias() += wJ.segment<3>(6).transpose() * Ji.segment<3>(6);
+      }
+      if (Ji(9) != 0.0) {
+        ne.H.block<9, 1>(0, 9).noalias() += wJ.head<9>().transpose() * Ji(9);
+        ne.H(9, 9) += wJ(9) * Ji(9);
+      }
+      ne.g.noalias() += wJ.transpose() * r[i];
       ss += r[i] * r[i];
     }
     const double c = (kr > 0 && u > kr) ? n * (2.0 * kr * u - kr * kr) : ss;
