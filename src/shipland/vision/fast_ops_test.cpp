@@ -162,13 +162,18 @@ TEST(FastOps, FiltersEqualOpenCv) {
     mean3x3_bgr(bgr, a);
     cv::blur(bgr, b, cv::Size(3, 3));
     EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "mean " << w << " x " << h;
-    open3x3(grey, a, t1, t2);
-    cv::morphologyEx(grey, b, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "open " << w << " x " << h;
     const cv::Mat mask = random_mask(rng, w, h);
-    median3x3_binary(mask, a);
-    cv::medianBlur(mask, b, 3);
-    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "median " << w << " x " << h;
+    for (bool avx2 : {false, true}) {  // vspeed5: the SSE2 and (where the CPU has it) the AVX2 path
+      if (avx2 && !simd_avx2_available()) continue;
+      set_simd_avx2_enabled(avx2);
+      open3x3(grey, a, t1, t2);
+      cv::morphologyEx(grey, b, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+      EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "open " << w << " x " << h << " avx2 " << avx2;
+      median3x3_binary(mask, a);
+      cv::medianBlur(mask, b, 3);
+      EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "median " << w << " x " << h << " avx2 " << avx2;
+      set_simd_avx2_enabled(true);
+    }
     for (int d : {2, 4, 8}) {
       if (w < d || h < d) continue;
       const cv::Mat src = bgr(cv::Rect(0, 0, w - w % d, h - h % d));

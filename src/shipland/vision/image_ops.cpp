@@ -491,7 +491,7 @@ inline uchar pick(uchar a, uchar b) {
 }
 
 template <bool kMax>
-void morph3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp) {
+[[gnu::always_inline]] inline void morph3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp) {
   const int w = src.cols, h = src.rows;
   tmp.create(src.size(), CV_8UC1);
   for (int y = 0; y < h; ++y) {
@@ -515,16 +515,33 @@ void morph3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp) {
   }
 }
 
-}  // namespace
-
-void open3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
+void open3x3_sse2(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
   morph3x3<false>(src, tmp2, tmp);
   morph3x3<true>(tmp2, dst, tmp);
 }
 
+#ifdef SHIPLAND_X86_SIMD
+[[gnu::target("avx2")]]
+#endif
+void open3x3_avx2(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
+  morph3x3<false>(src, tmp2, tmp);
+  morph3x3<true>(tmp2, dst, tmp);
+}
+
+}  // namespace
+
+// (vspeed5: the same loops compiled for SSE2 and for AVX2, chosen at run time.)
+void open3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
+  if (g_use_avx2) open3x3_avx2(src, dst, tmp, tmp2);
+  else open3x3_sse2(src, dst, tmp, tmp2);
+}
+
 // 3 x 3 median of a binary (0 / 255) mask: 255 where at least 5 of the 9 neighbours are set,
 // borders replicated (cv::medianBlur's border). Column counts of three rows, then three columns.
-void median3x3_binary(const cv::Mat& src, cv::Mat& dst) {
+// (vspeed5: compiled for SSE2 and for AVX2, chosen at run time.)
+namespace {
+
+[[gnu::always_inline]] inline void median3x3_binary_impl(const cv::Mat& src, cv::Mat& dst) {
   const int w = src.cols, h = src.rows;
   dst.create(src.size(), CV_8UC1);
   if (w > 4094) {
@@ -543,6 +560,22 @@ void median3x3_binary(const cv::Mat& src, cv::Mat& dst) {
     uchar* d = dst.ptr<uchar>(y);
     for (int x = 0; x < w; ++x) d[x] = c[x - 1] + c[x] + c[x + 1] >= 5 ? 255 : 0;
   }
+}
+
+void median3x3_sse2(const cv::Mat& src, cv::Mat& dst) { median3x3_binary_impl(src, dst); }
+
+#ifdef SHIPLAND_X86_SIMD
+[[gnu::target("avx2")]]
+#endif
+void median3x3_avx2(const cv::Mat& src, cv::Mat& dst) {
+  median3x3_binary_impl(src, dst);
+}
+
+}  // namespace
+
+void median3x3_binary(const cv::Mat& src, cv::Mat& dst) {
+  if (g_use_avx2) median3x3_avx2(src, dst);
+  else median3x3_sse2(src, dst);
 }
 
 // The marks' threshold of one zone's 256-bin intensity histogram. A zone may hold two grey

@@ -147,6 +147,14 @@ int Detector::Impl::extract_marks(int n_zones) {
   // vspeed4: the sizes in locals (the stores could alias the members: they were reloaded per
   // pixel), and marks_in (figure 14) only for the debug images, its only reader.
   const int work_rows = gray_open.rows, work_cols = gray_open.cols;
+  // vspeed5: with up to kSplitZones zones, four sub-histograms per zone (pixels x mod 4), summed
+  // after: neighbouring pixels mostly fall in the same bin, and one histogram's increments then
+  // wait on each other (store to load). The same counts.
+  constexpr int kSplitZones = 7;
+  const bool split_hist = n_zones <= kSplitZones;
+  std::array<std::array<int, 256>, 4 * (kSplitZones + 1)> sub;
+  if (split_hist && !reuse)
+    for (int k = 0; k < 4 * (n_zones + 1); ++k) sub[static_cast<std::size_t>(k)].fill(0);
   for (int y = 0; y < work_rows && !reuse; ++y) {
     const uchar* g = gray_open.ptr<uchar>(y);
     const uchar* l = zone_labels.ptr<uchar>(y);
@@ -154,9 +162,29 @@ int Detector::Impl::extract_marks(int n_zones) {
       uchar* mi = marks_in.ptr<uchar>(y);
       for (int x = 0; x < work_cols; ++x) mi[x] = l[x] ? g[x] : 0;
     }
+    if (split_hist) {
+      std::array<int, 256>* h = sub.data();
+      int x = 0;
+      for (; x + 4 <= work_cols; x += 4) {
+        ++h[4 * l[x]][g[x]];
+        ++h[4 * l[x + 1] + 1][g[x + 1]];
+        ++h[4 * l[x + 2] + 2][g[x + 2]];
+        ++h[4 * l[x + 3] + 3][g[x + 3]];
+      }
+      for (; x < work_cols; ++x) ++h[4 * l[x]][g[x]];
+      continue;
+    }
     std::array<int, 256>* hist = zone_hist.data();
     for (int x = 0; x < work_cols; ++x) ++hist[l[x]][g[x]];
   }
+  if (split_hist && !reuse)
+    for (int z = 0; z <= n_zones; ++z) {
+      const std::size_t k = 4 * static_cast<std::size_t>(z);
+      for (int v = 0; v < 256; ++v) {
+        const std::size_t i = static_cast<std::size_t>(v);
+        zone_hist[static_cast<std::size_t>(z)][i] = sub[k][i] + sub[k + 1][i] + sub[k + 2][i] + sub[k + 3][i];
+      }
+    }
   if (bar_pass) {
     threshold_marks_bar();  // the robust pass (robust.cpp): a bar test instead of a threshold
   } else {
@@ -176,11 +204,28 @@ int Detector::Impl::extract_marks(int n_zones) {
     const std::array<int, 256>& thr = split_pass ? zone_split_threshold : zone_threshold;
     marks.create(gray_open.size(), CV_8UC1);
     const std::array<int, 256> t = thr;  // vspeed4: a local copy, which the uchar stores cannot alias
-    for (int y = 0; y < work_rows; ++y) {
-      const uchar* g = gray_open.ptr<uchar>(y);
-      const uchar* l = zone_labels.ptr<uchar>(y);
-      uchar* m = marks.ptr<uchar>(y);
-      for (int x = 0; x < work_cols; ++x) m[x] = g[x] > t[l[x]] ? 255 : 0;
+    if (n_zones <= 3) {
+      // vspeed5: the zone's threshold by selects instead of a table look-up (vectorised); a
+      // threshold >= 255 (or 256: no marks) as 255, which no intensity exceeds: the same marks.
+      const auto th8 = [&](int z) { return static_cast<uchar>(std::clamp(t[static_cast<std::size_t>(z)], 0, 255)); };
+      const uchar t0 = th8(0), t1 = th8(1), t2 = n_zones >= 2 ? th8(2) : 255, t3 = n_zones >= 3 ? th8(3) : 255;
+      for (int y = 0; y < work_rows; ++y) {
+        const uchar* g = gray_open.ptr<uchar>(y);
+        const uchar* l = zone_labels.ptr<uchar>(y);
+        uchar* m = marks.ptr<uchar>(y);
+        for (int x = 0; x < work_cols; ++x) {
+          const uchar z = l[x];
+          const uchar tz = z == 0 ? t0 : z == 1 ? t1 : z == 2 ? t2 : t3;
+          m[x] = g[x] > tz ? 255 : 0;
+        }
+      }
+    } else {
+      for (int y = 0; y < work_rows; ++y) {
+        const uchar* g = gray_open.ptr<uchar>(y);
+        const uchar* l = zone_labels.ptr<uchar>(y);
+        uchar* m = marks.ptr<uchar>(y);
+        for (int x = 0; x < work_cols; ++x) m[x] = g[x] > t[l[x]] ? 255 : 0;
+      }
     }
   }
   const int raw_mark_pixels = cv::countNonZero(marks);
