@@ -655,6 +655,8 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     }
     det.reprojection_rms_px = std::sqrt(css / (2.0 * std::max(1, n_corners)));
     if (det.reprojection_rms_px > params.max_reprojection_rms_px) return kLevelPose;
+    // lead: an implausible square edge bias (params.hpp) means a wrong scale, not a camera response.
+    if (std::abs(det.square_edge_bias_px) > params.max_square_edge_bias_px) return kLevelPose;
   }
   return kLevelCount;
 }

@@ -713,5 +713,28 @@ TEST(RangeBias, NoWrongPoseInTheContaminatedStreamOfSeed21) {
   }
 }
 
+// lead: robust_eval --per-case 100 --seed 3, occlusion frame 5 (the case's stream Rng(3, 106)):
+// a dark bar across the H's leg and two square sides; the LM fitted the square's sides a 2.1 px
+// edge bias and the pose 7% of the pad off (corners 13 px of 177). The bias gate refuses it; with
+// the gate off (checked here) the same frame is the wrong pose.
+TEST(SquareBiasGate, TheOccludedFrameOfSeed3IsNoWrongPose) {
+  Fixture& f = fixture();
+  render::FrameRenderer renderer(f.camera);
+  DetectorParams no_gate;
+  no_gate.max_square_edge_bias_px = 1e9;
+  for (const DetectorParams& p : {DetectorParams{}, no_gate}) {
+    Detector det(p, f.camera, f.classifier);
+    Rng rng(3, 106);
+    render::FrameSpec spec;
+    for (int i = 0; i <= 5; ++i) spec = testing::random_view_in(rng, 3.0, 8.0);
+    spec.effects.occlusion_fraction = 0.25;
+    cv::Mat img;
+    const auto r = renderer.render(spec, img);
+    const Detection d = det.detect(img);
+    const bool wrong = d.detected && corner_error_px(d, r.truth) > 0.05 * testing::side_px(r.truth);
+    EXPECT_EQ(wrong, p.max_square_edge_bias_px > 1e8) << "square bias " << d.square_edge_bias_px << " px";
+  }
+}
+
 }  // namespace
 }  // namespace shipland::vision

@@ -140,6 +140,9 @@ void DetectorParams::check() const {
   // vspeed4 block.
   require(std::isfinite(quick_max_corner_rms_px) && quick_max_corner_rms_px > 0, "quick_max_corner_rms_px",
           quick_max_corner_rms_px, "> 0 pixels");
+  // lead
+  require(std::isfinite(max_square_edge_bias_px) && max_square_edge_bias_px > 0, "max_square_edge_bias_px",
+          max_square_edge_bias_px, "> 0 pixels");
 }
 
 }  // namespace shipland::vision

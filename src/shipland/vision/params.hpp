@@ -326,6 +326,12 @@ struct DetectorParams {
   /// the scale; the sides then give the pose their position and direction, not their size.
   /// false = the sides fitted undilated (the former model).
   bool estimate_square_edge_bias = true;
+  /// lead: a pose whose fitted square edge bias exceeds this (px; 5 sigma of the bias' prior
+  /// PoseObservations::dilation_prior_px = 0.2 px) is refused (level "pose"): a bias that large is no
+  /// camera response but the LM trading the square's size against a wrong scale. Measured
+  /// (robust_eval --per-case 100 --verbose, seeds 7, 3, 11, 2223 correct detections): |bias| <= 0.30 px
+  /// but for one shadowed frame at 0.87 px; the one wrong pose (seed 3, occlusion frame 5) had 2.13 px.
+  double max_square_edge_bias_px = 1.0;
 
   void check() const;
 };
