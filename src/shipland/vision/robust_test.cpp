@@ -184,6 +184,7 @@ TEST(Robust, DecoysOfOtherHProportionsFailTheEdgeConsistencyTest) {
   DetectorParams loose;
   loose.verify_max_rms_px = loose.max_reprojection_rms_px;
   loose.verify_max_bad_line_fraction = 1.0;
+  loose.max_square_edge_bias_px = 1e9;  // lead: the square-bias gate alone refuses frame 219 (bias > 1 px)
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_loose(loose, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Rng rng(7, 99);  // robust_eval's negatives stream
