@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
       else if (a == "--incomplete-lines") params.verify_lines_when_incomplete = std::stoi(argv[++i]) != 0;  // vquad: 0 = off
       else if (a == "--square-outline") params.square_outline = std::stoi(argv[++i]) != 0;  // vsquare: 0 = off (the detector before vsquare)
       else if (a == "--max-square-bias") params.max_square_edge_bias_px = std::stod(argv[++i]);  // lead: px; 1e9 = no gate
+      else if (a == "--max-anisotropy") params.max_mark_dilation_anisotropy_px = std::stod(argv[++i]);  // lead: px; 1e9 = no gate
       else return std::fprintf(stderr, "detect_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {
       return std::fprintf(stderr, "detect_eval: bad value for %s\n", a.c_str()), 2;

@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
   double sq_bad = -1, sq_cov = -1, sq_rms = -1, sq_yaw_all = -1;
   std::string negative_effect;
   std::optional<vision::RingEllipseFit> ring_fit;
+  double max_aniso = -1, max_bias = -1;  // lead
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
@@ -140,7 +141,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--ring-fit conic|direct|opencv] [--no-square-bias] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -161,6 +162,8 @@ int main(int argc, char** argv) {
       else if (a == "--square-corner-rms") sq_rms = std::stod(argv[++i]);     // square_max_corner_rms_px
       else if (a == "--square-yaw-all") sq_yaw_all = std::stod(argv[++i]);    // square_min_h_fraction_all
       else if (a == "--negative-effect") negative_effect = argv[++i];
+      else if (a == "--max-anisotropy") max_aniso = std::stod(argv[++i]);  // lead: max_mark_dilation_anisotropy_px
+      else if (a == "--max-square-bias") max_bias = std::stod(argv[++i]);  // lead: max_square_edge_bias_px
       else if (a == "--ring-fit") {  // lead: the ring fallback's ellipse fit
         const std::string v = argv[++i];
         if (v == "conic") ring_fit = vision::RingEllipseFit::kConic;
@@ -195,6 +198,8 @@ int main(int argc, char** argv) {
   if (no_band) params.square_pad_band = false;
   if (ring_fit) params.ring_ellipse_fit = *ring_fit;
   if (no_square_bias) params.estimate_square_edge_bias = false;
+  if (max_aniso > 0) params.max_mark_dilation_anisotropy_px = max_aniso;
+  if (max_bias > 0) params.max_square_edge_bias_px = max_bias;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
   if (sq_rms > 0) params.square_max_corner_rms_px = sq_rms;

@@ -657,6 +657,8 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     if (det.reprojection_rms_px > params.max_reprojection_rms_px) return kLevelPose;
     // lead: an implausible square edge bias (params.hpp) means a wrong scale, not a camera response.
     if (std::abs(det.square_edge_bias_px) > params.max_square_edge_bias_px) return kLevelPose;
+    // lead: strokes of other widths in one direction than in another: an H of other proportions.
+    if (det.mark_dilation_anisotropy_px > params.max_mark_dilation_anisotropy_px) return kLevelPose;
   }
   return kLevelCount;
 }

@@ -143,6 +143,8 @@ void DetectorParams::check() const {
   // lead
   require(std::isfinite(max_square_edge_bias_px) && max_square_edge_bias_px > 0, "max_square_edge_bias_px",
           max_square_edge_bias_px, "> 0 pixels");
+  require(std::isfinite(max_mark_dilation_anisotropy_px) && max_mark_dilation_anisotropy_px > 0,
+          "max_mark_dilation_anisotropy_px", max_mark_dilation_anisotropy_px, "> 0 pixels");
 }
 
 }  // namespace shipland::vision

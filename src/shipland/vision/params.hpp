@@ -332,6 +332,15 @@ struct DetectorParams {
   /// (robust_eval --per-case 100 --verbose, seeds 7, 3, 11, 2223 correct detections): |bias| <= 0.30 px
   /// but for one shadowed frame at 0.87 px; the one wrong pose (seed 3, occlusion frame 5) had 2.13 px.
   double max_square_edge_bias_px = 1.0;
+  /// lead: a pose whose fitted marks' dilation is anisotropic by more than this (px: half the
+  /// spread of the outward shift between edge directions, Detection::mark_dilation_anisotropy_px)
+  /// is refused (level "pose"): the H's strokes would differ in width between directions by twice
+  /// that, which is an H of other proportions (render's odd-H decoys), not a camera. Measured
+  /// (robust_eval --per-case 100 --verbose, seeds 7, 3, 11): <= 0.249 px on the 1666 correct
+  /// detections of the paper's path (the largest under the 3 px motion blur), 0.49 px on one
+  /// shadowed frame of the robust pass; 0.642 px on the odd-H decoy taken for the helipad
+  /// (robust_eval --negatives 1000 --seed 11, negative 903).
+  double max_mark_dilation_anisotropy_px = 0.5;
 
   void check() const;
 };

@@ -2,6 +2,8 @@
 // renderer's ground truth, and negatives with the same effects.
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -184,7 +186,9 @@ TEST(Robust, DecoysOfOtherHProportionsFailTheEdgeConsistencyTest) {
   DetectorParams loose;
   loose.verify_max_rms_px = loose.max_reprojection_rms_px;
   loose.verify_max_bad_line_fraction = 1.0;
-  loose.max_square_edge_bias_px = 1e9;  // lead: the square-bias gate alone refuses frame 219 (bias > 1 px)
+  // lead: the square-bias gate alone refuses frame 219 (bias > 1 px), the anisotropy gate alone both.
+  loose.max_square_edge_bias_px = 1e9;
+  loose.max_mark_dilation_anisotropy_px = 1e9;
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_loose(loose, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Rng rng(7, 99);  // robust_eval's negatives stream
@@ -201,6 +205,33 @@ TEST(Robust, DecoysOfOtherHProportionsFailTheEdgeConsistencyTest) {
   }
   EXPECT_EQ(found_loose, 2);  // the frames are the decoys meant (the test would see a change of the stream)
   EXPECT_EQ(found, 0);
+}
+
+// lead: an odd-H decoy in a ring on a grey square (robust_eval's negative 903 at seed 11) passed
+// every check on the paper's path: corner RMS 0.765 px, 12 of 12 H edges on the pose, because the
+// LM gave the marks an anisotropic dilation (0.64 px) that made its strokes the canonical H's.
+// The anisotropy gate refuses it; with the gate off (checked here) it is detected.
+TEST(Robust, AnOddHDecoyIsRefusedByTheMarksDilationAnisotropy) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams no_gate;
+  no_gate.max_mark_dilation_anisotropy_px = 1e9;
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Detector det_no_gate(no_gate, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(11, 99);  // robust_eval's negatives stream
+  render::FrameSpec spec;
+  for (int n = 0; n <= 903; ++n) {
+    spec = random_view_in(rng, 2.0, 10.0);
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+  }
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  ASSERT_EQ(r.decoys, std::vector<std::string>{"odd_h"});
+  const Detection without = det_no_gate.detect(img);
+  EXPECT_TRUE(without.detected);
+  EXPECT_GT(without.mark_dilation_anisotropy_px, DetectorParams{}.max_mark_dilation_anisotropy_px);
+  EXPECT_FALSE(det.detect(img).detected);
 }
 
 // A ring around another letter (render's letter_in_ring decoy: detect_eval's negative 794 at seed 1,
