@@ -285,9 +285,11 @@ struct DetectorParams {
   bool square_complete_sides = true;
   double square_complete_min_frac = 0.04;
   double square_complete_max_frac = 0.9;
-  /// The pad's mask is also taken as a band of levels: zone pixels from Otsu's deck/pad split up to
-  /// the pad's mean + square_band_above_pad x (pad mean - deck mean) (at least the marks' contrast),
-  /// so that a light occluder (or a light object beside the pad) does not merge with the pad.
+  /// The pad's mask is also taken as a band of levels, so that a light occluder (or a light object
+  /// beside the pad) does not merge with the pad, in two readings: Otsu's three classes of the
+  /// zone's levels (deck, pad, marks and anything as light: the middle one; a large light occluder
+  /// moves the marks threshold itself), and the deck/pad split up to the pad's mean +
+  /// square_band_above_pad x (pad mean - deck mean) (at least the marks' contrast).
   bool square_pad_band = true;
   double square_band_above_pad = 0.5;
 

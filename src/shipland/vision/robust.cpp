@@ -13,6 +13,11 @@
 #include "shipland/vision/reconstruction.hpp"
 
 #include <cstdio>
+#ifdef SHIPLAND_VQ_DEBUG
+#include <cstdlib>
+#include <string>
+#include <opencv2/imgcodecs.hpp>
+#endif
 
 namespace shipland::vision {
 
@@ -595,6 +600,36 @@ bool otsu_below(const int* hist, int hi, int& t, double& m0, double& m1) {
   return best >= 0;
 }
 
+// vocc: Otsu's split of the histogram's 256 bins into three classes (the deck, the pad, and the
+// marks with anything as light): the thresholds t1 < t2 (class 0 below t1, class 2 from t2) and
+// the class means; false when a class is empty.
+bool otsu3(const int* hist, int& t1, int& t2, std::array<double, 3>& mean) {
+  std::array<double, 257> P{}, S{};
+  for (int i = 0; i < 256; ++i) {
+    P[static_cast<std::size_t>(i + 1)] = P[static_cast<std::size_t>(i)] + hist[i];
+    S[static_cast<std::size_t>(i + 1)] = S[static_cast<std::size_t>(i)] + static_cast<double>(i) * hist[i];
+  }
+  const double n = P[256], s = S[256];
+  double best = -1;
+  for (int a = 1; a < 255; ++a) {
+    const double w0 = P[static_cast<std::size_t>(a)], s0 = S[static_cast<std::size_t>(a)];
+    if (w0 <= 0) continue;
+    for (int b = a + 1; b < 256; ++b) {
+      const double w1 = P[static_cast<std::size_t>(b)] - w0, s1 = S[static_cast<std::size_t>(b)] - s0;
+      const double w2 = n - w0 - w1, s2 = s - s0 - s1;
+      if (w1 <= 0 || w2 <= 0) continue;
+      const double v = s0 * s0 / w0 + s1 * s1 / w1 + s2 * s2 / w2;  // the between-class variance up to constants
+      if (v > best) {
+        best = v;
+        t1 = a;
+        t2 = b;
+        mean = {s0 / w0, s1 / w1, s2 / w2};
+      }
+    }
+  }
+  return best >= 0;
+}
+
 }  // namespace
 
 bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detection& det) {
@@ -602,10 +637,9 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   const auto& g = params.helipad;
   const int rows = gray_open.rows, cols = gray_open.cols;
   // The pad's level split from the deck's in each zone, below the zone's marks threshold; a zone
-  // with one level there (the deck not of the zone's colour) is the pad as it is. vocc: t_band is
-  // the upper end of the pad's own band (its mean + half the pad-deck step, >= the contrast): a
-  // light occluder (or the marks) above it is not pad.
-  std::array<int, 256> t_pad{}, t_band{};
+  // with one level there (the deck not of the zone's colour) is the pad as it is.
+  std::array<int, 256> t_pad{};
+  std::array<std::array<int, 256>, 2> band_lo{}, band_hi{};  // vocc: [lo, hi) per zone, two readings
   const double contrast = params.min_mark_contrast * 255.0;
   bool any_band = false;
   for (int z = 1; z <= n_zones; ++z) {
@@ -614,31 +648,55 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     double m0 = 0, m1 = 0;
     const bool split = otsu_below(zone_hist[static_cast<std::size_t>(z)].data(), hi, t, m0, m1) && m1 - m0 >= contrast;
     t_pad[static_cast<std::size_t>(z)] = split ? t : 0;
-    t_band[static_cast<std::size_t>(z)] = 256;
-    if (split) {
-      t_band[static_cast<std::size_t>(z)] =
-          std::clamp(static_cast<int>(std::lround(m1 + std::max(contrast, params.square_band_above_pad * (m1 - m0)))), t + 1, 256);
-      any_band = any_band || t_band[static_cast<std::size_t>(z)] < hi;
+    // vocc: the pad's band, two readings: (0) Otsu's three classes over all levels (deck, pad,
+    // marks and anything as light: a large light occluder moves the marks threshold itself); (1)
+    // the split above, up to the pad's mean + square_band_above_pad x (pad - deck).
+    const std::size_t zi = static_cast<std::size_t>(z);
+    band_lo[0][zi] = band_lo[1][zi] = 256;
+    band_hi[0][zi] = band_hi[1][zi] = 256;
+    int a = 0, b = 0;
+    std::array<double, 3> mean{};
+    if (otsu3(zone_hist[zi].data(), a, b, mean) && mean[1] - mean[0] >= contrast && mean[2] - mean[1] >= contrast) {
+      band_lo[0][zi] = a;
+      band_hi[0][zi] = b;
+      any_band = true;
     }
+    if (split) {
+      band_lo[1][zi] = t;
+      band_hi[1][zi] = std::clamp(static_cast<int>(std::lround(m1 + std::max(contrast, params.square_band_above_pad * (m1 - m0)))), t + 1, 256);
+      any_band = any_band || band_hi[1][zi] < hi;
+    }
+    VQ_LOG("  SQ: zone %d: marks threshold %d, pad from %d (deck %.0f, pad %.0f); bands [%d, %d) [%d, %d)\n", z, hi, t, m0, m1, band_lo[0][zi],
+           band_hi[0][zi], band_lo[1][zi], band_hi[1][zi]);
   }
   constexpr int kMaxOutlines = 16;
   std::array<std::pair<double, int>, kMaxOutlines> outl{};
   const int max_out = std::min(params.square_max_outlines, kMaxOutlines);
   const double min_area = params.min_zone_area_px / (decimation * decimation);
-  // The pad's mask (zone pixels at or above t_pad; with `band`, also below t_band), cleaned by a
-  // 3 x 3 median and traced; its largest outer borders in outl. Returns how many.
-  const auto trace_outlines = [&](bool band) {
+  // The pad's mask (zone pixels at or above t_pad; with `band` >= 0, that reading of the pad's
+  // band instead), cleaned by a 3 x 3 median and traced; its largest outer borders in outl.
+  // Returns how many.
+  const auto trace_outlines = [&](int band) {
     sq_mask.create(rows, cols, CV_8UC1);
     for (int y = 0; y < rows; ++y) {
       const uchar* gr = gray_open.ptr<uchar>(y);
       const uchar* l = zone_labels.ptr<uchar>(y);
       uchar* m = sq_mask.ptr<uchar>(y);
-      if (band)
-        for (int x = 0; x < cols; ++x) m[x] = l[x] && gr[x] >= t_pad[l[x]] && gr[x] < t_band[l[x]] ? 255 : 0;
-      else
+      if (band >= 0) {
+        const auto& lo = band_lo[static_cast<std::size_t>(band)];
+        const auto& up = band_hi[static_cast<std::size_t>(band)];
+        for (int x = 0; x < cols; ++x) m[x] = l[x] && gr[x] >= lo[l[x]] && gr[x] < up[l[x]] ? 255 : 0;
+      } else {
         for (int x = 0; x < cols; ++x) m[x] = l[x] && gr[x] >= t_pad[l[x]] ? 255 : 0;
+      }
     }
     median3x3_binary(sq_mask, sq_mask_clean);
+#ifdef SHIPLAND_VQ_DEBUG  // the development trace also writes the masks to $VQ_MASK_DIR if set
+    if (const char* dir = std::getenv("VQ_MASK_DIR")) {
+      static int k = 0;
+      cv::imwrite(std::string(dir) + "/mask_" + std::to_string(k++) + (band >= 0 ? "_band" + std::to_string(band) : std::string()) + ".png", sq_mask_clean);
+    }
+#endif
     const int n = tracer.trace(sq_mask_clean, sq_contours, sq_info);
     int n_out = 0;
     for (int i = 0; i < n && max_out > 0; ++i) {
@@ -808,7 +866,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   std::array<RefinedQuad, kMaxQuads> done;
   int n_done = 0;
   std::array<detail::OutlineQuad, detail::kMaxOutlineQuads> quads;
-  int n_out = trace_outlines(false);
+  int n_out = trace_outlines(-1);
   for (int o = 0; o < n_out; ++o) {
     const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
                                               lim, sq_scratch, quads);
@@ -833,8 +891,8 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   if (params.square_complete_sides)
     for (int i = 0; i < n_done; ++i) add_completions(done[static_cast<std::size_t>(i)].cr, done[static_cast<std::size_t>(i)].o, done[static_cast<std::size_t>(i)].qi,
                                                      done[static_cast<std::size_t>(i)].measured);
-  if (params.square_pad_band && any_band) {
-    n_out = trace_outlines(true);
+  for (int band = 0; band < 2 && params.square_pad_band && any_band; ++band) {
+    n_out = trace_outlines(band);
     for (int o = 0; o < n_out; ++o) {
       const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
                                                 lim, sq_scratch, quads);
@@ -843,8 +901,8 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
         std::array<Vec2, 4> cr;
         unsigned measured = 0;
         if (!refine_quad(quads[static_cast<std::size_t>(qi)].corners, cr, measured)) continue;
-        add_yaws(cr, 100 + o, qi, -1, measured);
-        if (params.square_complete_sides) add_completions(cr, 100 + o, qi, measured);
+        add_yaws(cr, 100 * (band + 1) + o, qi, -1, measured);
+        if (params.square_complete_sides) add_completions(cr, 100 * (band + 1) + o, qi, measured);
       }
     }
   }
