@@ -33,15 +33,26 @@ double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks) {
 // vspeed: the intensity profile along a segment, p_i = p0 + i dp for i < n (full-resolution
 // pixels), as sample_intensity at each p_i. The image is convex, so when both ends are inside every
 // sample is, and the per-sample bounds test and function call go.
-void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark_marks, double* out) {
-  if (n <= 0) return;
+bool profile_inside(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n) {
+  if (n <= 0) return false;
   const Vec2 p1 = p0 + static_cast<double>(n - 1) * dp;
   const double xmax = bgr.cols - 1.001, ymax = bgr.rows - 1.001;
   const auto inside = [&](const Vec2& p) { return p.x() >= 0.0 && p.y() >= 0.0 && p.x() <= xmax && p.y() <= ymax; };
-  if (!inside(p0) || !inside(p1)) {
+  return inside(p0) && inside(p1);
+}
+
+void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark_marks, double* out) {
+  if (n <= 0) return;
+  if (!profile_inside(bgr, p0, dp, n)) {
     for (int i = 0; i < n; ++i) out[i] = sample_intensity(bgr, p0 + static_cast<double>(i) * dp, dark_marks);
     return;
   }
+  sample_profile_part(bgr, p0, dp, 0, n, dark_marks, out);
+}
+
+// vspeed5: samples i0 <= i < i1 of a profile that profile_inside() accepted (sample_profile's
+// inner loop: the same numbers for any part).
+void sample_profile_part(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int i0, int i1, bool dark_marks, double* out) {
   // The luma in 14-bit fixed point (the Rec. 601 weights 0.114, 0.587, 0.299 as 1868, 9617, 4899
   // / 16384, COLOR_BGR2GRAY's), the bilinear weights in float: exact to ~1e-4 DN of the double form.
   const uchar* data = bgr.data;
@@ -52,7 +63,7 @@ void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, b
   // lumas are kept from the previous sample (the same values, computed once).
   int cx = -1, cy = -1;
   float l00 = 0, l01 = 0, l10 = 0, l11 = 0;
-  for (int i = 0; i < n; ++i) {
+  for (int i = i0; i < i1; ++i) {
     const double x = p0.x() + i * dp.x(), y = p0.y() + i * dp.y();
     const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
     const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
@@ -480,7 +491,7 @@ inline uchar pick(uchar a, uchar b) {
 }
 
 template <bool kMax>
-void morph3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp) {
+[[gnu::always_inline]] inline void morph3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp) {
   const int w = src.cols, h = src.rows;
   tmp.create(src.size(), CV_8UC1);
   for (int y = 0; y < h; ++y) {
@@ -504,16 +515,33 @@ void morph3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp) {
   }
 }
 
-}  // namespace
-
-void open3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
+void open3x3_sse2(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
   morph3x3<false>(src, tmp2, tmp);
   morph3x3<true>(tmp2, dst, tmp);
 }
 
+#ifdef SHIPLAND_X86_SIMD
+[[gnu::target("avx2")]]
+#endif
+void open3x3_avx2(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
+  morph3x3<false>(src, tmp2, tmp);
+  morph3x3<true>(tmp2, dst, tmp);
+}
+
+}  // namespace
+
+// (vspeed5: the same loops compiled for SSE2 and for AVX2, chosen at run time.)
+void open3x3(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
+  if (g_use_avx2) open3x3_avx2(src, dst, tmp, tmp2);
+  else open3x3_sse2(src, dst, tmp, tmp2);
+}
+
 // 3 x 3 median of a binary (0 / 255) mask: 255 where at least 5 of the 9 neighbours are set,
 // borders replicated (cv::medianBlur's border). Column counts of three rows, then three columns.
-void median3x3_binary(const cv::Mat& src, cv::Mat& dst) {
+// (vspeed5: compiled for SSE2 and for AVX2, chosen at run time.)
+namespace {
+
+[[gnu::always_inline]] inline void median3x3_binary_impl(const cv::Mat& src, cv::Mat& dst) {
   const int w = src.cols, h = src.rows;
   dst.create(src.size(), CV_8UC1);
   if (w > 4094) {
@@ -532,6 +560,22 @@ void median3x3_binary(const cv::Mat& src, cv::Mat& dst) {
     uchar* d = dst.ptr<uchar>(y);
     for (int x = 0; x < w; ++x) d[x] = c[x - 1] + c[x] + c[x + 1] >= 5 ? 255 : 0;
   }
+}
+
+void median3x3_sse2(const cv::Mat& src, cv::Mat& dst) { median3x3_binary_impl(src, dst); }
+
+#ifdef SHIPLAND_X86_SIMD
+[[gnu::target("avx2")]]
+#endif
+void median3x3_avx2(const cv::Mat& src, cv::Mat& dst) {
+  median3x3_binary_impl(src, dst);
+}
+
+}  // namespace
+
+void median3x3_binary(const cv::Mat& src, cv::Mat& dst) {
+  if (g_use_avx2) median3x3_avx2(src, dst);
+  else median3x3_sse2(src, dst);
 }
 
 // The marks' threshold of one zone's 256-bin intensity histogram. A zone may hold two grey
