@@ -451,10 +451,12 @@ void fused_avx2(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat&
   fused_preprocess_fixed<D, R, true>(src, dark, t, gray, zone);
 }
 
-// The wrapper of one (D, R): AVX2 when enabled.
+// The wrapper of one (D, R): AVX2 when enabled, at decimation 4 only (640 x 480 frames: step 1
+// 0.149 -> 0.068 ms; at decimation 8, 1920 x 1080, the AVX2 instance measured ~20% slower than
+// the SSE2 one, bench_vision BM_Detect1920x1080SquarePixels 0.82-0.87 -> 1.00-1.05 ms CPU).
 template <int D, int R>
 void fused_dispatch(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat& gray, cv::Mat& zone) {
-  if (g_use_avx2) fused_avx2<D, R>(src, dark, t, gray, zone);
+  if (D == 4 && g_use_avx2) fused_avx2<D, R>(src, dark, t, gray, zone);
   else fused_sse2<D, R>(src, dark, t, gray, zone);
 }
 
