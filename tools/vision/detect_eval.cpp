@@ -41,6 +41,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 struct Tally {
   int frames = 0, detected = 0, wrong = 0;
   double sum_pos_rel2 = 0, sum_rot2 = 0, sum_corner = 0;
+  double max_chi2 = 0;  // vcont: the largest chi2/dof of the pose fit over the correct detections
   nlohmann::json json() const {
     const int ok = std::max(1, detected - wrong);
     return {{"frames", frames},
@@ -49,7 +50,8 @@ struct Tally {
             {"wrong_poses", wrong},
             {"position_rms_percent_of_distance", 100 * std::sqrt(sum_pos_rel2 / ok)},
             {"angle_rms_deg", std::sqrt(sum_rot2 / ok) / kDeg},
-            {"mean_corner_error_px", sum_corner / ok}};
+            {"mean_corner_error_px", sum_corner / ok},
+            {"max_chi2_per_dof_correct", max_chi2}};
   }
 };
 
@@ -71,6 +73,7 @@ void score(Tally& t, const vision::Detection& d, const render::GroundTruth& trut
   t.sum_pos_rel2 += std::pow(e.translation_m / truth.T_C_D.t.norm(), 2);
   t.sum_rot2 += e.rotation_rad * e.rotation_rad;
   t.sum_corner += ce;
+  t.max_chi2 = std::max(t.max_chi2, d.pose_chi2_per_dof);
 }
 
 }  // namespace

@@ -49,15 +49,15 @@ int main(int argc, char** argv) {
   vision::Detector det(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const std::vector<std::pair<double, double>> bands{{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};
   const double deg = std::numbers::pi / 180.0;
-  std::printf("| condition | distance (sizes) | frames | detected | wrong poses | position RMS (%% of distance) | mean range error (%% of distance) | angle RMS (deg) | mean NEES (6) | square edge bias (px, mean) | misses |\n"
-              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  std::printf("| condition | distance (sizes) | frames | detected | wrong poses | position RMS (%% of distance) | mean range error (%% of distance) | angle RMS (deg) | mean NEES (6) | square edge bias (px, mean) | max chi2/dof | misses |\n"
+              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
   cv::Mat img;
   int cond_index = 0;
   for (const char* cond : {"ideal", "look", "real"}) {
     for (std::size_t b = 0; b < bands.size(); ++b) {
       Rng rng(seed, 1000 * static_cast<std::uint64_t>(cond_index) + b);
       int found = 0, wrong = 0, n_nees = 0;
-      double pos2 = 0, ang2 = 0, nees = 0, range_err = 0, square_bias = 0;
+      double pos2 = 0, ang2 = 0, nees = 0, range_err = 0, square_bias = 0, max_chi2 = 0;
       std::map<std::string, int> misses;
       for (int n = 0; n < per_band; ++n) {
         const Pose T = foreign::sample_pose(rng, camera, pad, bands[b].first, bands[b].second, 45.0, 0.5);
@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
           ang2 += e.rotation_rad * e.rotation_rad;
           range_err += (d.T_C_D.t.norm() - T.t.norm()) / T.t.norm();
           square_bias += d.square_edge_bias_px;
+          max_chi2 = std::max(max_chi2, d.pose_chi2_per_dof);
           Eigen::Matrix<double, 6, 1> err;
           err.head<3>() = d.T_C_D.t - truth.t;
           const Eigen::AngleAxisd aa(d.T_C_D.R * truth.R.transpose());
@@ -104,10 +105,10 @@ int main(int argc, char** argv) {
       }
       std::string why;
       for (const auto& [k, v] : misses) why += (why.empty() ? "" : "; ") + k + ": " + std::to_string(v);
-      std::printf("| %s | %.0f-%.0f | %d | %.3f | %d | %.4f | %+.4f | %.3f | %.2f | %+.3f | %s |\n", cond, bands[b].first, bands[b].second, per_band,
+      std::printf("| %s | %.0f-%.0f | %d | %.3f | %d | %.4f | %+.4f | %.3f | %.2f | %+.3f | %.2f | %s |\n", cond, bands[b].first, bands[b].second, per_band,
                   static_cast<double>(found) / per_band, wrong, found ? 100 * std::sqrt(pos2 / found) : std::nan(""),
                   found ? 100 * range_err / found : std::nan(""), found ? std::sqrt(ang2 / found) / deg : std::nan(""),
-                  n_nees ? nees / n_nees : std::nan(""), found ? square_bias / found : std::nan(""), why.c_str());
+                  n_nees ? nees / n_nees : std::nan(""), found ? square_bias / found : std::nan(""), max_chi2, why.c_str());
       std::fflush(stdout);
     }
     ++cond_index;

@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 #include <vector>
@@ -352,6 +353,24 @@ struct Detector::Impl {
   detail::OutlineScratch sq_scratch;
   bool square_check = false;    // partial_pose runs from the square's outline
   bool square_relaxed = false;  // ... and measured the 4 sides: the square_* limits apply (params.hpp)
+
+  // --- vcont (partial_pose.cpp, robust.cpp's verification): evidence under dirt ---
+  // The H-edge pairs of a pose (h_edge_pairs): per pair its inside and outside intensity, its edge
+  // (0..11) and its verdict (+1 supports, 0 covered, -1 contradicts). Fixed size: no allocation.
+  struct EdgePairs {
+    static constexpr int kMaxPerEdge = 8;
+    static constexpr int kMax = 12 * kMaxPerEdge;
+    int n = 0;
+    std::array<double, kMax> in{}, out{};
+    std::array<std::int8_t, kMax> edge{}, verdict{};
+  };
+  bool h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edge, EdgePairs& ep) const;
+  // Set by partial_pose for its final pose: H edges whose pairs show dirt and no contradiction
+  // (h_edge_covered[e]); the H-edge test (edge_consistency_ok) sets them aside when their line is off.
+  bool h_edge_covered_valid = false;
+  std::array<bool, 12> h_edge_covered{};
+  std::array<int, 12> h_edge_pairs_ok{}, h_edge_pairs_covered{}, h_edge_pairs_bad{};
+  int last_h_lines_covered = 0;  // the last edge_consistency_ok's edges set aside as covered
 
   // --- villum: the marks' second threshold (params.marks_upper_split; zone_marks.cpp, detector.cpp) ---
   bool split_pass = false;                 // step 3 uses zone_split_threshold instead of zone_threshold

@@ -601,6 +601,10 @@ int Detector::Impl::finish_pose(const cv::Mat& bgr, const Pose& T, int n_refined
   const auto deck = g.h_corners_D();
   // 5d. The model check, against false positives.
   if (params.pose_method == PoseMethod::kRefined && !model_check(bgr, T, ring_found, det.reprojection_rms_px)) return kLevelModelCheck;
+  // vcont: the fit's chi2/dof against its own edge noise (params.verify_max_chi2_per_dof).
+  if (params.pose_method == PoseMethod::kRefined && params.verify_max_chi2_per_dof > 0 &&
+      det.pose_chi2_per_dof > params.verify_max_chi2_per_dof && local_check_applies(T))
+    return kLevelModelCheck;
   // The 180-degree branch, then the outputs in the chosen frame.
   const Pose chosen = choose_yaw_branch(T);
   const bool turned = !chosen.R.isApprox(T.R, 1e-12);

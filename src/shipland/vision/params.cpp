@@ -104,6 +104,14 @@ void DetectorParams::check() const {
   fraction(square_min_h_fraction_all, "square_min_h_fraction_all");
   fraction(square_max_bad_line_fraction, "square_max_bad_line_fraction");
   fraction(square_covered_min_fraction, "square_covered_min_fraction");
+  fraction(partial_dirty_edge_scatter_frac, "partial_dirty_edge_scatter_frac");  // vcont
+  require(std::isfinite(verify_max_chi2_per_dof) && verify_max_chi2_per_dof >= 0, "verify_max_chi2_per_dof",
+          verify_max_chi2_per_dof, ">= 0 (0: no limit)");
+  require(sparse_h_min_support >= 3 && sparse_h_min_support <= 21, "sparse_h_min_support", sparse_h_min_support, "3..21 samples");
+  require(sparse_pairs_min_support >= 4 && sparse_pairs_min_support <= 48, "sparse_pairs_min_support", sparse_pairs_min_support,
+          "4..48 pairs");
+  require(sparse_max_contradictions >= 0 && sparse_max_contradictions <= 4, "sparse_max_contradictions", sparse_max_contradictions,
+          "0..4");
   require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
   // Robustness block (vrobust).
   require(std::isfinite(bar_mark_ratio) && bar_mark_ratio >= 0 && bar_mark_ratio <= 4, "bar_mark_ratio",

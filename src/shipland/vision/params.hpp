@@ -276,6 +276,35 @@ struct DetectorParams {
   double square_covered_min_fraction = 0.4;
   double square_max_corner_rms_px = 3.0;
 
+  // --- vcont: the verification under dirt (partial_pose.cpp, robust.cpp's checks) ---
+  /// The partial pose's H-edge test: an H edge whose line lies off the pose (verify_line_max_px)
+  /// but whose pairs at the pose (8 along it, as in the H-edge pair test) show dirt over it and
+  /// none against the pose is set aside as covered instead of counted bad (measure_edge fitted
+  /// part of it along a dirt blob's border).
+  bool partial_dirty_edges_covered = true;
+  /// ... and only if its samples' scatter about their own line is at least this fraction of its
+  /// RMS distance to the pose's edge (a mix of mark and dirt borders; an H of other proportions
+  /// gives a clean line, shifted or turned).
+  double partial_dirty_edge_scatter_frac = 0.5;
+  /// Every refined pose whose H stroke is at least verify_local_min_stroke_px: the pose fit's
+  /// chi2 per degree of freedom (its edge residuals against the pooled H-edge noise) must not
+  /// exceed this (0 = no limit). Measured: correct poses <= 2.6 (robust_eval, 3 seeds x 8 cases x
+  /// 200 frames), <= 4.9 (vbias, 2400 hard frames), <= 2.1 (foreign_eval); the wrong poses seen
+  /// had 6.6 (an occluder along the square's sides, the paper's path) and 14.9.
+  double verify_max_chi2_per_dof = 5.0;
+  /// Sparse H evidence, for the square-outline poses whose 4 sides are measured (the square and
+  /// the ring fix the pose; the H only decides between the two yaws): where fewer than
+  /// square_min_h_fraction_all (the yaw) / square_covered_min_fraction (the local 5d, the H-edge
+  /// pair test) of all the H's samples support it (most of the H under dirt), the pose still
+  /// passes if at least sparse_h_min_support local samples (of 21) and sparse_pairs_min_support
+  /// edge pairs (of 48) support it and at most sparse_max_contradictions of the H's samples, and as
+  /// many of its pairs, that are seen contradict it (one at a dirt blob's border or a bar's end is
+  /// common). The ring's evidence is not relaxed.
+  bool sparse_h_evidence = true;
+  int sparse_h_min_support = 5;
+  int sparse_pairs_min_support = 12;
+  int sparse_max_contradictions = 1;
+
   // --- lead: the ring fallback's ellipse fit ---
   /// true: the ring fallback fits its ellipses with our allocation-free direct least-squares fit
   /// (ellipse_fit.cpp: Fitzgibbon/Halir-Flusser, always an ellipse); false (default):

@@ -9,6 +9,7 @@
 // the ring's samples against their ground partners), and its measured H edges must all agree with it.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "shipland/vision/detector_impl.hpp"
@@ -25,24 +26,21 @@ namespace {
 
 }  // namespace
 
-// The H's edges where the pose puts them: at 4 points along each of the 12 outline edges, the
-// intensity partial_edge_offset_frac x the stroke inside the mark against as far outside it. A pair
-// supports the pose if the inside beats the outside by max(c_min, ratio x outside); it is covered
-// (dirt, an occluder: no evidence) if the inside is darker than the pad's ground level (the median
-// outside of the supporting pairs) by the contrast, or the pair is flat at neither the ground's nor
-// the marks' level; anything else (bare pad or mark paint on both sides, a dark inside against a
-// bright outside) contradicts. An H of other proportions matches some of the H's edges but puts
-// paint or bare pad across others (measured: a fat-crossbar H and a thin-stroked H passed the
-// bar-centre samples of 5d's local form with 6 of 12 edges measured).
-bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_pairs, int& n_ok, int& n_covered) const {
+// The H's edges where the pose puts them: at `per_edge` points along each of the 12 outline
+// edges, the intensity partial_edge_offset_frac x the stroke inside the mark against as far outside
+// it. A pair supports the pose (+1) if the inside beats the outside by max(c_min, ratio x outside);
+// it is covered (0: dirt, an occluder, no evidence) if the inside is darker than the pad's ground
+// level (the median outside of the supporting pairs) by the contrast, or the pair is flat at
+// neither the ground's nor the marks' level; anything else (bare pad or mark paint on both sides, a
+// dark inside against a bright outside) contradicts (-1). Returns false when no pair supports.
+bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edge, EdgePairs& ep) const {
   const auto& g = params.helipad;
   const auto deck = g.h_corners_D();
   const bool dark = params.polarity == Polarity::kDarkMarks;
   const double off = params.partial_edge_offset_frac * g.h_stroke_frac * g.size_m;
   const double c_min = params.min_verify_contrast * 255.0, ratio = params.verify_local_ratio;
-  std::array<double, 48> in{}, out{};
-  std::array<int, 48> verdict{};
-  int n = 0;
+  per_edge = std::clamp(per_edge, 1, EdgePairs::kMaxPerEdge);
+  ep.n = 0;
   // The outline runs counter-clockwise in the deck (positive shoelace area): the outward normal
   // of edge a -> b is (dy, -dx) / |ab|.
   for (int e = 0; e < 12; ++e) {
@@ -52,43 +50,66 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
     const double len = d.norm();
     if (!(len > 0)) continue;
     const Vec3 nout(d.y() / len, -d.x() / len, 0.0);
-    for (int k = 0; k < 4; ++k) {
-      const Vec3 p = a + d * ((k + 0.5) / 4.0);
+    for (int k = 0; k < per_edge; ++k) {
+      const Vec3 p = a + d * ((k + 0.5) / per_edge);
       Vec2 ui, uo;
       if (!camera.project(T * (p - off * nout), ui) || !camera.project(T * (p + off * nout), uo)) continue;
       const double vi = sample_intensity(bgr, ui, dark), vo = sample_intensity(bgr, uo, dark);
       if (vi < 0 || vo < 0) continue;
-      in[static_cast<std::size_t>(n)] = vi;
-      out[static_cast<std::size_t>(n)] = vo;
-      verdict[static_cast<std::size_t>(n)] = vi - vo >= std::max(c_min, ratio * vo) ? 1 : 0;
-      ++n;
+      const auto i = static_cast<std::size_t>(ep.n++);
+      ep.in[i] = vi;
+      ep.out[i] = vo;
+      ep.edge[i] = static_cast<std::int8_t>(e);
+      ep.verdict[i] = vi - vo >= std::max(c_min, ratio * vo) ? 1 : 0;
     }
   }
-  n_pairs = n;
-  n_ok = 0;
-  n_covered = 0;
-  std::array<double, 48> gl{}, ml{};
-  for (int i = 0; i < n; ++i)
-    if (verdict[static_cast<std::size_t>(i)] > 0) {
-      gl[static_cast<std::size_t>(n_ok)] = out[static_cast<std::size_t>(i)];
-      ml[static_cast<std::size_t>(n_ok++)] = in[static_cast<std::size_t>(i)];
+  std::array<double, EdgePairs::kMax> gl{}, ml{};
+  int n_ok = 0;
+  for (int i = 0; i < ep.n; ++i)
+    if (ep.verdict[static_cast<std::size_t>(i)] > 0) {
+      gl[static_cast<std::size_t>(n_ok)] = ep.out[static_cast<std::size_t>(i)];
+      ml[static_cast<std::size_t>(n_ok++)] = ep.in[static_cast<std::size_t>(i)];
     }
   if (n_ok == 0) return false;
   std::nth_element(gl.begin(), gl.begin() + n_ok / 2, gl.begin() + n_ok);
   std::nth_element(ml.begin(), ml.begin() + n_ok / 2, ml.begin() + n_ok);
   const double ground = gl[static_cast<std::size_t>(n_ok / 2)], mark = ml[static_cast<std::size_t>(n_ok / 2)];
   const double tol = std::max(c_min, ratio * ground);
-  for (int i = 0; i < n; ++i) {
-    if (verdict[static_cast<std::size_t>(i)] > 0) continue;
-    const double vi = in[static_cast<std::size_t>(i)], vo = out[static_cast<std::size_t>(i)];
+  for (int i = 0; i < ep.n; ++i) {
+    auto& v = ep.verdict[static_cast<std::size_t>(i)];
+    if (v > 0) continue;
+    const double vi = ep.in[static_cast<std::size_t>(i)], vo = ep.out[static_cast<std::size_t>(i)];
     const bool dark_inside = vi <= ground - tol;
     const bool flat = std::abs(vi - vo) < std::max(c_min, ratio * std::max(vi, vo));
     const bool at_level = std::abs(vi - ground) < tol || std::abs(vi - mark) < c_min;
-    n_covered += dark_inside || (flat && !at_level);
+    v = (dark_inside || (flat && !at_level)) ? 0 : -1;
   }
+  return true;
+}
+
+// The partial pose's H-edge pair test: 4 pairs per edge (h_edge_pairs), the supporting ones at
+// least partial_edge_min_fraction of those not covered and square_covered_min_fraction /
+// verify_covered_min_fraction of all. An H of other proportions matches some of the H's edges but
+// puts paint or bare pad across others (measured: a fat-crossbar H and a thin-stroked H passed the
+// bar-centre samples of 5d's local form with 6 of 12 edges measured).
+bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_pairs, int& n_ok, int& n_covered) const {
+  EdgePairs ep;
+  const bool any = h_edge_pairs(bgr, T, 4, ep);
+  n_pairs = ep.n;
+  n_ok = n_covered = 0;
+  if (!any) return false;
+  for (int i = 0; i < ep.n; ++i) {
+    n_ok += ep.verdict[static_cast<std::size_t>(i)] > 0;
+    n_covered += ep.verdict[static_cast<std::size_t>(i)] == 0;
+  }
+  const int n = ep.n;
   const int seen = n - n_covered;
   const double min_all = square_relaxed ? params.square_covered_min_fraction : params.verify_covered_min_fraction;
-  return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && n_ok >= min_all * n;
+  // vcont: a pose fixed by the square's 4 sides may rest on sparse evidence: enough pairs support
+  // it and at most sparse_max_contradictions of those seen contradict it (most of the H under dirt).
+  const bool sparse = square_relaxed && params.sparse_h_evidence && n_ok >= params.sparse_pairs_min_support &&
+                      seen - n_ok <= params.sparse_max_contradictions;
+  return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && (n_ok >= min_all * n || sparse);
 }
 
 // The homography deck (metres) -> undistorted px of a pose: K [r1 r2 t].
@@ -207,10 +228,33 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // vsquare: a pose fixed by the square's 4 sides (and the ring) takes the square_* limits.
   square_relaxed = square_check && n_sq == 4;
   if (det.reprojection_rms_px > (square_relaxed ? params.square_max_corner_rms_px : params.max_reprojection_rms_px)) return kLevelPose;
+  // vcont: the H edges under dirt: 8 pairs per edge at the pose; an edge whose pairs show dirt
+  // (covered) and none against the pose is set aside by the H-edge test when its line is off
+  // (measure_edge fits part of it along a dirt blob's border).
+  h_edge_covered_valid = false;
+  if (params.partial_dirty_edges_covered) {
+    EdgePairs ep;
+    h_edge_pairs_ok.fill(0);
+    h_edge_pairs_covered.fill(0);
+    h_edge_pairs_bad.fill(0);
+    if (h_edge_pairs(bgr, T, EdgePairs::kMaxPerEdge, ep)) {
+      for (int i = 0; i < ep.n; ++i) {
+        const auto e = static_cast<std::size_t>(ep.edge[static_cast<std::size_t>(i)]);
+        const int v = ep.verdict[static_cast<std::size_t>(i)];
+        (v > 0 ? h_edge_pairs_ok : v == 0 ? h_edge_pairs_covered : h_edge_pairs_bad)[e] += 1;
+      }
+      for (std::size_t e = 0; e < 12; ++e) h_edge_covered[e] = h_edge_pairs_bad[e] == 0 && h_edge_pairs_covered[e] >= 1;
+      h_edge_covered_valid = true;
+    }
+  }
   // Every measured H edge must agree with the pose (the test 5d applies above 0.8 px of corner
   // RMS, here whatever the corners: with few corners their RMS says little), and so must the
   // square's sides.
-  if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity())) return kLevelModelCheck;
+  const auto done = [&](int status) {
+    h_edge_covered_valid = false;
+    return status;
+  };
+  if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity())) return done(kLevelModelCheck);
   det.covariance = fit.covariance;
   det.pose_chi2_per_dof = fit.chi2_per_dof;
   det.edge_sigma_px = sigma_h;
@@ -225,11 +269,12 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     int np = 0, nok = 0, ncov = 0;
     const bool edges_ok = !params.partial_edge_test || partial_edges_ok(bgr, T, np, nok, ncov);
     VQ_LOG("  PE: pairs %d ok %d covered %d -> %d\n", np, nok, ncov, edges_ok);
-    if (!edges_ok) return kLevelModelCheck;
+    if (!edges_ok) return done(kLevelModelCheck);
   }
   partial_check = true;
   const int status = finish_pose(bgr, T, n_corners, diag_full, ring_found, det);
   partial_check = false;
+  h_edge_covered_valid = false;
   if (status == kLevelCount) det.partial_pose = true;
   return status;
 }

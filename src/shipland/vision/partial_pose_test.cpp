@@ -10,8 +10,11 @@
 #include "shipland/core/random.hpp"
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
+#include "shipland/render/rasterizer.hpp"
+#include "shipland/render/scene.hpp"
 #include "shipland/render/scene_builder.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/reconstruction.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
 #include "shipland/vision/testing/scene_counts.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
@@ -31,6 +34,10 @@ DetectorParams without_partial() {
 }
 
 using Counts = testing::SceneCounts;
+
+// vcont: contaminated frames gained by the verification under dirt in the stream of
+// TheVerificationUnderDirtFindsMoreContaminatedHelipadsAndNoWrongPose (measured: see there).
+constexpr int kDirtGain = 6;
 
 TEST(PartialPose, ContaminatedHelipadsAreFoundFromTheRingTheSquareAndWhatRemainsOfTheH) {
   const auto dirt = [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; };
@@ -79,6 +86,137 @@ TEST(PartialPose, OddHDecoysThatFitHalfTheEdgesAreRejectedByTheEdgeTest) {
   EXPECT_EQ(found, 0);
 }
 
+// vcont: the verification under dirt (params.hpp, vcont block) off: the detector as before it.
+DetectorParams without_dirt_verification() {
+  DetectorParams p;
+  p.partial_dirty_edges_covered = false;
+  p.sparse_h_evidence = false;
+  p.verify_max_chi2_per_dof = 0.0;
+  return p;
+}
+
+TEST(PartialPose, TheVerificationUnderDirtFindsMoreContaminatedHelipadsAndNoWrongPose) {
+  const auto dirt = [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; };
+  const Counts before = testing::count_scenes(without_dirt_verification(), 43, 50, dirt);
+  const Counts after = testing::count_scenes(DetectorParams{}, 43, 50, dirt);
+  // H edges partly under dirt are set aside instead of counted off the pose; a pose fixed by the
+  // square's 4 sides and the ring may rest on a small visible piece of the H that nothing contradicts.
+  EXPECT_GE(after.correct, before.correct + kDirtGain) << "before " << before.correct << " of " << before.frames;
+  EXPECT_EQ(after.wrong, 0);
+  EXPECT_EQ(before.wrong, 0);
+}
+
+// A canonical helipad whose H lies under dark dirt patches but for the middle of the crossbar and
+// one end of a bar; the square and the ring are whole. The square fixes the pose up to the yaw
+// (modulo 90 degrees); the visible piece of the H decides it. The same dirt over a decoy whose
+// visible strokes do not match the H (an E in the ring) is rejected.
+render::DeckScene dirt_scene(const HelipadGeometry& g, bool helipad) {
+  const render::HelipadLook look = render::HelipadLook::paper();
+  const double S = g.size_m;
+  render::DeckScene scene;
+  scene.background = look.deck;
+  render::DeckLayer pad{"pad", look.pad, {}};
+  pad.add(render::DeckShape::rectangle(Vec2::Zero(), 0.5 * S, 0.5 * S));
+  scene.layers.push_back(pad);
+  render::DeckLayer marks{"marks", look.h, {}};
+  marks.add(render::DeckShape::annulus(Vec2::Zero(), g.ring_inner_frac * S, g.ring_outer_frac * S));
+  const double yo = 0.15 * S, yi = 0.075 * S, xo = 0.2 * S, xc = 0.0375 * S;
+  if (helipad) {
+    marks.add(render::DeckShape::rectangle(Vec2(0, 0.5 * (yo + yi)), xo, 0.5 * (yo - yi)));
+    marks.add(render::DeckShape::rectangle(Vec2(0, -0.5 * (yo + yi)), xo, 0.5 * (yo - yi)));
+    marks.add(render::DeckShape::rectangle(Vec2::Zero(), xc, yi));
+  } else {  // an E: a spine along y at x = -0.15 S and three arms along x
+    marks.add(render::DeckShape::rectangle(Vec2(-0.15 * S, 0), 0.03 * S, 0.18 * S));
+    for (const double y : {-0.15 * S, 0.0, 0.15 * S}) marks.add(render::DeckShape::rectangle(Vec2(0.02 * S, y), 0.15 * S, 0.03 * S));
+  }
+  scene.layers.push_back(marks);
+  // Dark dirt (a brown-grey darker than the pad) over the H: octagons round the -y bar, and round
+  // the +y bar but for its aft third; the middle of the crossbar between them stays visible.
+  render::DeckLayer dirt{"dirt", render::Rgb{78, 72, 62}, {}};
+  const auto blob = [&](double cx, double cy, double ax, double ay) {
+    std::array<Vec2, 8> v;
+    for (int k = 0; k < 8; ++k) {
+      const double a = 2.0 * std::numbers::pi * (k + 0.5) / 8.0;
+      v[static_cast<std::size_t>(k)] = Vec2(cx + ax * std::cos(a), cy + ay * std::sin(a)) * S;
+    }
+    dirt.add(render::DeckShape::polygon(v.data(), 8));
+  };
+  blob(-0.1, -0.112, 0.14, 0.065);
+  blob(0.1, -0.112, 0.14, 0.065);
+  blob(0.08, 0.112, 0.15, 0.065);
+  scene.layers.push_back(dirt);
+  return scene;
+}
+
+TEST(PartialPose, AVisiblePieceOfTheHUnderDirtDecidesTheYawAndADecoyUnderTheSameDirtIsRejected) {
+  const CameraModel camera = CameraModel::paper_default();
+  const HelipadGeometry g;
+  render::Rasterizer raster(camera);
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Detector det_before(without_dirt_verification(), camera, MlpClassifier::load(MlpClassifier::default_path()));
+  const render::DeckScene pad = dirt_scene(g, true), decoy = dirt_scene(g, false);
+  cv::Mat img;
+  int found = 0, found_before = 0, decoys = 0, n = 0;
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  for (const double dist : {3.5, 5.0}) {
+    for (int k = 0; k < 4; ++k) {
+      const Pose T = render::look_at_pad(dist * g.size_m, (10.0 + 8.0 * k) * kDeg, 0.7 * k + 0.3, 1.1 * k);
+      raster.render(T, pad, img);
+      ++n;
+      const Detection d = det.detect(img);
+      // The yaw: the H's outer corners where the truth puts them (modulo 180 degrees).
+      if (d.detected) {
+        const auto deck = g.h_corners_D();
+        double e0 = 0, e1 = 0;
+        for (int c : HelipadGeometry::kHOuterCornerIndices) {
+          Vec2 truth, est, est_turned;
+          ASSERT_TRUE(camera.project(T * deck[static_cast<std::size_t>(c)], truth));
+          ASSERT_TRUE(camera.project(d.T_C_D * deck[static_cast<std::size_t>(c)], est));
+          ASSERT_TRUE(camera.project(rotated_180_about_deck_z(d.T_C_D) * deck[static_cast<std::size_t>(c)], est_turned));
+          e0 = std::max(e0, (est - truth).norm());
+          e1 = std::max(e1, (est_turned - truth).norm());
+        }
+        EXPECT_LT(std::min(e0, e1), 2.0) << "view " << n;
+        found += std::min(e0, e1) < 2.0;
+      }
+      found_before += det_before.detect(img).detected;
+      raster.render(T, decoy, img);
+      decoys += det.detect(img).detected;
+    }
+  }
+  EXPECT_GE(found, 6) << "of " << n;
+  EXPECT_EQ(found_before, 0);  // the scene is the case the sparse evidence is for
+  EXPECT_EQ(decoys, 0);
+}
+
+// vcont: the wrong pose of robust_eval --seed 3 --cases occlusion_25 (frame 5, also on main
+// aa55460): the paper's path, 12 H corners at 0.78 px RMS, but an occluder along the square's sides
+// pulls the tilt (corners 13 px off a 177 px square); its fit's chi2/dof is 6.6.
+TEST(PartialPose, TheChi2LimitRejectsTheWrongPoseOfAnOccluderAlongTheSquaresSides) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  Rng rng(3, 106);  // robust_eval's stream of the occlusion case, seed 3
+  render::FrameSpec spec;
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  for (int n = 0; n <= 5; ++n) {
+    spec = render::FrameSpec{};
+    spec.T_C_D = render::look_at_pad(rng.uniform(3.0, 8.0) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
+                                     rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
+    spec.seed = rng.next_u64();
+  }
+  spec.effects.occlusion_fraction = 0.25;
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  DetectorParams no_limit;
+  no_limit.verify_max_chi2_per_dof = 0.0;
+  const Detection loose = Detector(no_limit, camera, MlpClassifier::load(MlpClassifier::default_path())).detect(img);
+  ASSERT_TRUE(loose.detected);  // the case: a wrong pose without the limit
+  EXPECT_GT(corner_error_px(loose, r.truth), 0.05 * side_px(r.truth));
+  EXPECT_GT(loose.pose_chi2_per_dof, 5.0);
+  const Detection d = Detector(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path())).detect(img);
+  EXPECT_TRUE(!d.detected || corner_error_px(d, r.truth) <= 0.05 * side_px(r.truth));
+}
+
 TEST(PartialPose, BadPartialPoseParametersAreInputErrors) {
   DetectorParams p;
   p.partial_min_h_lines = 1;
@@ -88,6 +226,21 @@ TEST(PartialPose, BadPartialPoseParametersAreInputErrors) {
   EXPECT_THROW(p.check(), InputError);
   p = DetectorParams{};
   p.partial_edge_min_fraction = std::nan("");
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};  // vcont
+  p.partial_dirty_edge_scatter_frac = 1.5;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.verify_max_chi2_per_dof = -1.0;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.sparse_h_min_support = 2;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.sparse_pairs_min_support = 49;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.sparse_max_contradictions = -1;
   EXPECT_THROW(p.check(), InputError);
 }
 

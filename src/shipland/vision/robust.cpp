@@ -160,6 +160,9 @@ namespace {
 
 struct LocalEvidence {
   int h_n = 0, h_ok = 0, h_covered = 0, r_n = 0, r_ok = 0, r_covered = 0;
+  // vcont: each H sample's final verdict ('+' supports, '0' covered, '-' contradicts, ' ' not
+  // seen), in the order bar +y (9, aft to fore), bar -y (9), crossbar (3).
+  std::array<char, 22> h_verdicts{};
 };
 
 // What a sample saw, kept for the bare-ground test after all samples are judged (fixed size: no
@@ -167,6 +170,7 @@ struct LocalEvidence {
 struct EvidenceScratch {
   std::array<double, 64> flat_value{};    // intensity of each flat (verdict 0) sample
   std::array<bool, 64> flat_is_h{};       // which mark it belongs to
+  std::array<int, 64> flat_slot{}, contra_slot{};  // vcont: its place in LocalEvidence::h_verdicts (-1: the ring)
   int n_flat = 0;
   std::array<double, 128> ground{};       // partners of the supporting samples: the pad's ground
   int n_ground = 0;
@@ -202,14 +206,23 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
     std::nth_element(mv, mv + sc.n_mark / 2, mv + sc.n_mark);
     mark_level = mv[sc.n_mark / 2];
   }
+  const auto mark = [&](int slot, char c) {
+    if (slot >= 0) e.h_verdicts[static_cast<std::size_t>(slot)] = c;
+  };
   for (int i = 0; i < sc.n_flat; ++i) {
     const bool bare = bare_contradicts && std::abs(sc.flat_value[i] - level) < tol;
     const bool marklike = marklike_contradicts && std::abs(sc.flat_value[i] - mark_level) < c_min;
-    if (bare || marklike) (sc.flat_is_h[i] ? e.h_covered : e.r_covered) -= 1;
+    if (bare || marklike) {
+      (sc.flat_is_h[i] ? e.h_covered : e.r_covered) -= 1;
+      mark(sc.flat_slot[i], '-');
+    }
   }
   if (dark_covered)
     for (int i = 0; i < sc.n_contra; ++i)
-      if (sc.contra_value[i] <= level - tol) (sc.contra_is_h[i] ? e.h_covered : e.r_covered) += 1;
+      if (sc.contra_value[i] <= level - tol) {
+        (sc.contra_is_h[i] ? e.h_covered : e.r_covered) += 1;
+        mark(sc.contra_slot[i], '0');
+      }
 }
 
 // One sample against its partners: +1 support (brighter than each by the contrast), 0 covered
@@ -234,13 +247,15 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
   LocalEvidence e;
   EvidenceScratch sc;
   // Records a judged sample for the bare-ground test; returns its verdict.
-  const auto note = [&](int verdict, double m, const double* gs, int np, bool is_h) {
+  const auto note = [&](int verdict, double m, const double* gs, int np, bool is_h, int slot = -1) {
     if (verdict == 0 && sc.n_flat < static_cast<int>(sc.flat_value.size())) {
       sc.flat_value[sc.n_flat] = m;
+      sc.flat_slot[sc.n_flat] = slot;
       sc.flat_is_h[sc.n_flat++] = is_h;
     }
     if (verdict < 0 && sc.n_contra < static_cast<int>(sc.contra_value.size())) {
       sc.contra_value[sc.n_contra] = m;
+      sc.contra_slot[sc.n_contra] = slot;
       sc.contra_is_h[sc.n_contra++] = is_h;
     }
     if (verdict > 0 && sc.n_mark < static_cast<int>(sc.mark_value.size())) sc.mark_value[sc.n_mark++] = m;
@@ -260,6 +275,9 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     e.h_covered += verdict == 0;
   };
   // The two bars: 9 samples each; outer partner always, inner (notch) partner off the crossbar.
+  e.h_verdicts.fill(' ');
+  e.h_verdicts[21] = 0;
+  const auto mark_of = [](int v) { return v > 0 ? '+' : v == 0 ? '0' : '-'; };
   for (int i = 0; i < 9; ++i) {
     const double x = (-0.85 + 0.2125 * i) * xb;
     for (const double side : {1.0, -1.0}) {
@@ -273,16 +291,21 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
         if (gs[1] < 0) continue;
         np = 2;
       }
-      count_h(note(judge(m, gs, np, c_min, ratio, beats), m, gs, np, true));
+      const int slot = (side > 0 ? 0 : 9) + i;
+      const int v = note(judge(m, gs, np, c_min, ratio, beats), m, gs, np, true, slot);
+      e.h_verdicts[static_cast<std::size_t>(slot)] = mark_of(v);
+      count_h(v);
     }
   }
   // The crossbar: 3 samples, partners fore and aft in the notch.
-  for (const double f : {-0.5, 0.0, 0.5}) {
-    const double y = f * (yb - 0.5 * st);
+  for (int k = 0; k < 3; ++k) {
+    const double y = (k - 1) * 0.5 * (yb - 0.5 * st);
     const double m = sample(0.0, y);
     const double gs[2] = {sample(xc + 0.5 * st, y), sample(-xc - 0.5 * st, y)};
     if (m < 0 || gs[0] < 0 || gs[1] < 0) continue;
-    count_h(note(judge(m, gs, 2, c_min, ratio, beats), m, gs, 2, true));
+    const int v = note(judge(m, gs, 2, c_min, ratio, beats), m, gs, 2, true, 18 + k);
+    e.h_verdicts[static_cast<std::size_t>(18 + k)] = mark_of(v);
+    count_h(v);
   }
   if (!with_ring) {
     reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts);
@@ -317,6 +340,14 @@ double sample_gray(const cv::Mat& img, double x, double y) {
   return (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
 }
 
+// vcont: sparse H evidence (most of the H under dirt, a pose fixed by the square's 4 sides and the
+// ring): enough samples support it and at most sparse_max_contradictions of those seen contradict it. The H's yaw candidates
+// of the square (90 degrees apart) differ at most samples, so a visible piece of the H that
+// matches one of them everywhere decides between them.
+bool sparse_h_supports(const LocalEvidence& e, int min_support, int max_contradictions) {
+  return e.h_ok >= min_support && e.h_n - e.h_covered - e.h_ok <= max_contradictions;
+}
+
 }  // namespace
 
 // The local form needs the partners one stroke away to be a few pixels apart: below
@@ -342,7 +373,8 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
                                            if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
                                            return sample_intensity(bgr, uv, dark);
                                          });
-  VQ_LOG("  LC: h %d/%d cov %d  r %d/%d cov %d\n", e.h_ok, e.h_n, e.h_covered, e.r_ok, e.r_n, e.r_covered);
+  VQ_LOG("  LC: h %d/%d cov %d  r %d/%d cov %d  [%.9s|%.9s|%.3s]\n", e.h_ok, e.h_n, e.h_covered, e.r_ok, e.r_n, e.r_covered,
+         e.h_verdicts.data(), e.h_verdicts.data() + 9, e.h_verdicts.data() + 18);
   if (e.h_n < 10 || e.r_n < (ring_found ? 8 : 12)) return false;
   const double need_ring = ring_found ? params.verify_local_ring_fraction : params.verify_local_ring_fraction_h_only;
   if (e.h_ok >= params.verify_local_h_fraction * e.h_n && e.r_ok >= need_ring * e.r_n) return true;
@@ -352,8 +384,11 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   // few corners with its ring broken too is not trusted this far (measured: one wrong pose).
   const int h_seen = e.h_n - e.h_covered, r_seen = e.r_n - e.r_covered;
   const double min_all = square_relaxed ? params.square_covered_min_fraction : params.verify_covered_min_fraction;  // vsquare
+  // vcont: a pose fixed by the square's 4 sides may rest on sparse H evidence (sparse_h_supports).
+  const bool h_enough = e.h_ok >= min_all * e.h_n ||
+                        (square_relaxed && params.sparse_h_evidence && sparse_h_supports(e, params.sparse_h_min_support, params.sparse_max_contradictions));
   return params.verify_allow_covered && ring_found && e.h_ok >= params.verify_local_h_fraction * h_seen &&
-         e.r_ok >= need_ring * r_seen && e.h_ok >= min_all * e.h_n && e.r_ok >= min_all * e.r_n;
+         e.r_ok >= need_ring * r_seen && h_enough && e.r_ok >= min_all * e.r_n;
 }
 
 // The pose against the H's own measured edges (5a's lines, kept in h_edges): for each, its
@@ -365,7 +400,7 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
 // pixels off; a real H under dirt, a shadow or an occluder has one bad line at most (its covered
 // edges are mostly not measured at all). Measured: docs/vision.md "Robustness".
 bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
-  last_h_lines = last_h_lines_bad = 0;
+  last_h_lines = last_h_lines_bad = last_h_lines_covered = 0;
   if (params.pose_method != PoseMethod::kRefined) return corner_rms_px <= params.verify_max_rms_px;
   const Mat3 K = camera.K();
   for (const EdgeFit& ef : h_edges) {
@@ -378,10 +413,31 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
     const Vec3 lh = l / s;
     const double d = lh.head<2>().dot(L.centroid_px) + lh.z();
     const double rms = std::sqrt((L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>())) / std::max(1, L.count));
+    const std::size_t e = static_cast<std::size_t>(&ef - h_edges.data());
+    // vcont: an edge off the pose whose pairs at the pose show dirt and nothing against it, and
+    // whose samples scatter about their own line (not a clean line shifted or turned: an H of
+    // other proportions), is set aside (partial_pose.cpp: part of it was fitted along a dirt
+    // blob's border).
+    bool dirty = false;
+    if (rms > params.verify_line_max_px && h_edge_covered_valid && h_edge_covered[e]) {
+      const double sxx = L.scatter(0, 0), sxy = L.scatter(0, 1), syy = L.scatter(1, 1);
+      const double lmin = 0.5 * (sxx + syy - std::sqrt((sxx - syy) * (sxx - syy) + 4 * sxy * sxy));
+      const double sd_own = std::sqrt(std::max(0.0, lmin) / std::max(1, L.count));
+      dirty = sd_own >= params.partial_dirty_edge_scatter_frac * rms;
+      VQ_LOG("  EC edge %zu: rms %.2f off %.2f own sd %.2f n %d pairs ok %d cov %d bad %d%s\n", e, rms, d, sd_own, L.count,
+             h_edge_pairs_ok[e], h_edge_pairs_covered[e], h_edge_pairs_bad[e], dirty ? " covered" : "");
+    } else if (rms > params.verify_line_max_px) {
+      VQ_LOG("  EC edge %zu: rms %.2f off %.2f n %d pairs ok %d cov %d bad %d\n", e, rms, d, L.count, h_edge_pairs_ok[e],
+             h_edge_pairs_covered[e], h_edge_pairs_bad[e]);
+    }
+    if (dirty) {
+      ++last_h_lines_covered;
+      continue;
+    }
     ++last_h_lines;
     last_h_lines_bad += rms > params.verify_line_max_px;
   }
-  VQ_LOG("  EC: rms %.2f lines %d bad %d\n", corner_rms_px, last_h_lines, last_h_lines_bad);
+  VQ_LOG("  EC: rms %.2f lines %d bad %d covered %d\n", corner_rms_px, last_h_lines, last_h_lines_bad, last_h_lines_covered);
   // vquad: a small pose (stroke below verify_local_min_stroke_px: the global 5d, no local check)
   // with H edges left unmeasured passes on its corner RMS alone only if its measured edges agree
   // with it (measured: an odd-H decoy on the paper's path at < 4 px stroke, 9 of 12 edges, 1 off,
@@ -728,8 +784,9 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
                                                 [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); });
         VQ_LOG("  SQ: outline %d quad %d support %.2f sides %d yaw %d: h %d/%d cov %d\n", o, qi, quads[static_cast<std::size_t>(qi)].support,
                n_measured, r, ev.h_ok, ev.h_n, ev.h_covered);
+        const bool sparse_ok = n_measured == 4 && params.sparse_h_evidence && sparse_h_supports(ev, params.sparse_h_min_support, params.sparse_max_contradictions);  // vcont
         if (ev.h_n < 10 || ev.h_ok < params.square_min_h_fraction_seen * (ev.h_n - ev.h_covered) ||
-            ev.h_ok < params.square_min_h_fraction_all * ev.h_n)
+            (ev.h_ok < params.square_min_h_fraction_all * ev.h_n && !sparse_ok))
           continue;
         h.h_ok = ev.h_ok;
         ++n_hyp;
