@@ -113,6 +113,12 @@ void DetectorParams::check() const {
   require(sparse_max_contradictions >= 0 && sparse_max_contradictions <= 4, "sparse_max_contradictions", sparse_max_contradictions,
           "0..4");
   require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
+  // vocc
+  require(std::isfinite(square_complete_min_frac) && square_complete_min_frac >= 0 && square_complete_min_frac < square_complete_max_frac,
+          "square_complete_min_frac", square_complete_min_frac, "0 .. square_complete_max_frac");
+  require(std::isfinite(square_complete_max_frac) && square_complete_max_frac <= 2.0, "square_complete_max_frac", square_complete_max_frac, "<= 2");
+  require(std::isfinite(square_band_above_pad) && square_band_above_pad > 0 && square_band_above_pad <= 4.0, "square_band_above_pad",
+          square_band_above_pad, "(0, 4]");
   // Robustness block (vrobust).
   require(std::isfinite(bar_mark_ratio) && bar_mark_ratio >= 0 && bar_mark_ratio <= 4, "bar_mark_ratio",
           bar_mark_ratio, "0..4");
