@@ -191,7 +191,8 @@ TEST(PartialPose, AVisiblePieceOfTheHUnderDirtDecidesTheYawAndADecoyUnderTheSame
 
 // vcont: the wrong pose of robust_eval --seed 3 --cases occlusion_25 (frame 5, also on main
 // aa55460): the paper's path, 12 H corners at 0.78 px RMS, but an occluder along the square's sides
-// pulls the tilt (corners 13 px off a 177 px square); its fit's chi2/dof is 6.6.
+// pulls the tilt (corners 13 px off a 177 px square); its fit's chi2/dof is 6.6 (and its square
+// edge bias 2.1 px: the lead's gate, off here, refuses it as well).
 TEST(PartialPose, TheChi2LimitRejectsTheWrongPoseOfAnOccluderAlongTheSquaresSides) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
@@ -209,6 +210,7 @@ TEST(PartialPose, TheChi2LimitRejectsTheWrongPoseOfAnOccluderAlongTheSquaresSide
   const auto r = renderer.render(spec, img);
   DetectorParams no_limit;
   no_limit.verify_max_chi2_per_dof = 0.0;
+  no_limit.max_square_edge_bias_px = 1e9;  // the lead's square-bias gate refuses this pose too (main ea71230)
   const Detection loose = Detector(no_limit, camera, MlpClassifier::load(MlpClassifier::default_path())).detect(img);
   ASSERT_TRUE(loose.detected);  // the case: a wrong pose without the limit
   EXPECT_GT(corner_error_px(loose, r.truth), 0.05 * side_px(r.truth));
