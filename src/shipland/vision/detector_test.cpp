@@ -716,12 +716,13 @@ TEST(RangeBias, NoWrongPoseInTheContaminatedStreamOfSeed21) {
 // lead: robust_eval --per-case 100 --seed 3, occlusion frame 5 (the case's stream Rng(3, 106)):
 // a dark bar across the H's leg and two square sides; the LM fitted the square's sides a 2.1 px
 // edge bias and the pose 7% of the pad off (corners 13 px of 177). The bias gate refuses it; with
-// the gate off (checked here) the same frame is the wrong pose.
+// the gate and vcont's chi2 limit off (checked here) the same frame is the wrong pose.
 TEST(SquareBiasGate, TheOccludedFrameOfSeed3IsNoWrongPose) {
   Fixture& f = fixture();
   render::FrameRenderer renderer(f.camera);
   DetectorParams no_gate;
   no_gate.max_square_edge_bias_px = 1e9;
+  no_gate.verify_max_chi2_per_dof = 0;  // vcont's chi2 limit refuses the frame too (chi2/dof 6.6)
   for (const DetectorParams& p : {DetectorParams{}, no_gate}) {
     Detector det(p, f.camera, f.classifier);
     Rng rng(3, 106);
