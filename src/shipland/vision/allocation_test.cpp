@@ -13,8 +13,11 @@
 #include <opencv2/core.hpp>
 
 #include "shipland/core/testing/allocation_counter.hpp"
+#include "shipland/core/random.hpp"
+#include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/testing/campaign_stream.hpp"
 
 namespace {
 std::atomic<long> g_mallocs{0};
@@ -114,6 +117,37 @@ TEST(DetectorAllocation, TheWholeRobustPassWithTheDirectEllipseFitAllocatesNothi
   DetectorParams p;
   p.ring_ellipse_fit = RingEllipseFit::kDirect;
   expect_robust_pass_allocates_nothing(p);
+}
+
+// lead: robust_eval's negatives (decks with decoys, seed 7), whose attempts run the robust pass at
+// several decimations in one frame: bar_bits and the square hypothesis' masks were plain Mats that
+// reallocated at each size change (bench BM_NoHelipad640x480: 0.5 allocations per frame).
+TEST(DetectorAllocation, TheRobustPassOnDecoyDecksAllocatesNothingAfterWarmUp) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  Rng rng(7, 99);
+  std::vector<cv::Mat> images;
+  for (int n = 0; n < 24; ++n) {
+    render::FrameSpec spec = testing::random_view_in(rng, 2.0, 10.0);
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+    cv::Mat img;
+    renderer.render(spec, img);
+    images.push_back(img);
+  }
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  for (int pass = 0; pass < 2; ++pass)
+    for (const cv::Mat& img : images) det.detect(img);  // warm-up
+  int found = 0, robust = 0;
+  const long before = allocations();
+  for (const cv::Mat& img : images) {
+    const Detection d = det.detect(img);
+    found += d.detected;
+    robust += d.times.fallback_ms > 0;
+  }
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_EQ(found, 0);
+  EXPECT_GE(2 * robust, static_cast<int>(images.size()));
 }
 
 // Steps 1-3 on helipad frames (real mark blobs, with holes) at every decimation, the level the

@@ -364,6 +364,8 @@ struct Detector::Impl {
   // --- vsquare (robust.cpp, square_outline.cpp): the square-outline hypothesis ---
   bool square_hypothesis(const cv::Mat& bgr, int n_zones, Detection& det);
   cv::Mat sq_mask, sq_mask_clean;                        // the pad's mask (working px)
+  cv::Mat bar_bits_store;                                // lead: bar_bits' store (view_of)
+  cv::Mat sq_mask_store, sq_mask_clean_store;            // lead: their stores (view_of)
   std::vector<std::vector<cv::Point>> sq_contours;      // its borders (reused)
   std::vector<detail::ContourInfo> sq_info;
   detail::OutlineScratch sq_scratch;

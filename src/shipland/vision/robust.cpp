@@ -42,7 +42,7 @@ constexpr std::array<unsigned, 3> kBarBands = {0b0000111u, 0b0011100u, 0b1110000
 // max(bar_mark_min_contrast, bar_mark_ratio x the brighter of the two). Writes bar_bits.
 void Detector::Impl::compute_bar_bits() {
   const int rows = gray_open.rows, cols = gray_open.cols;
-  bar_bits.create(gray_open.size(), CV_8UC1);
+  bar_bits = view_of(bar_bits_store, rows, cols, CV_8UC1);  // lead: no allocation when the decimation changes
   for (int y = 0; y < rows; ++y) std::fill_n(bar_bits.ptr<uchar>(y), cols, uchar{0});  // vspeed4: setTo allocates
   // v >= (1 + ratio) s + c, in 1/64 units (integers, so the inner loop vectorises).
   const int k64 = static_cast<int>(std::lround(64.0 * (1.0 + params.bar_mark_ratio)));
@@ -739,7 +739,10 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // band instead), cleaned by a 3 x 3 median and traced; its largest outer borders in outl.
   // Returns how many.
   const auto trace_outlines = [&](int band) {
-    sq_mask.create(rows, cols, CV_8UC1);
+    // lead: views of grown-only stores: the working size changes with the decimation, and a
+    // create() at each change allocated (BM_NoHelipad640x480: 0.5 allocations per frame).
+    sq_mask = view_of(sq_mask_store, rows, cols, CV_8UC1);
+    sq_mask_clean = view_of(sq_mask_clean_store, rows, cols, CV_8UC1);
     for (int y = 0; y < rows; ++y) {
       const uchar* gr = gray_open.ptr<uchar>(y);
       const uchar* l = zone_labels.ptr<uchar>(y);
