@@ -78,9 +78,10 @@ TEST(DetectorAllocation, FramesWithoutHelipadAllocateNothingAfterWarmUp) {
 
 // The robust pass on frames without a helipad, after two warm-up passes: its allocations, the
 // frames detected (none may be) and the frames where the robust pass ran (at least half must).
-void expect_robust_pass_allocates_nothing(const DetectorParams& p) {
+// Default frames: the bare grey pads of frames(camera, true, false).
+void expect_robust_pass_allocates_nothing(const DetectorParams& p, std::vector<cv::Mat> images = {}) {
   const CameraModel camera = CameraModel::paper_default();
-  const std::vector<cv::Mat> images = frames(camera, true, false);
+  if (images.empty()) images = frames(camera, true, false);
   Detector det(p, camera, MlpClassifier::load(MlpClassifier::default_path()));
   for (int pass = 0; pass < 2; ++pass)
     for (const cv::Mat& img : images) det.detect(img);  // warm-up
@@ -135,19 +136,7 @@ TEST(DetectorAllocation, TheRobustPassOnDecoyDecksAllocatesNothingAfterWarmUp) {
     renderer.render(spec, img);
     images.push_back(img);
   }
-  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
-  for (int pass = 0; pass < 2; ++pass)
-    for (const cv::Mat& img : images) det.detect(img);  // warm-up
-  int found = 0, robust = 0;
-  const long before = allocations();
-  for (const cv::Mat& img : images) {
-    const Detection d = det.detect(img);
-    found += d.detected;
-    robust += d.times.fallback_ms > 0;
-  }
-  EXPECT_EQ(allocations() - before, 0);
-  EXPECT_EQ(found, 0);
-  EXPECT_GE(2 * robust, static_cast<int>(images.size()));
+  expect_robust_pass_allocates_nothing(DetectorParams{}, images);
 }
 
 // Steps 1-3 on helipad frames (real mark blobs, with holes) at every decimation, the level the
