@@ -8,7 +8,7 @@ shipland_add_test(core_test
 
 # Test support: a counting global operator new for the "no allocation after warm-up" tests.
 if(BUILD_TESTING)
-  add_library(shipland_allocation_counter STATIC testing/allocation_counter.cpp)
+  add_library(shipland_allocation_counter STATIC testing/allocation_counter.cpp testing/malloc_counter.cpp)
   target_include_directories(shipland_allocation_counter PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_compile_features(shipland_allocation_counter PUBLIC cxx_std_20)
   target_link_libraries(shipland_allocation_counter PRIVATE shipland_warnings)

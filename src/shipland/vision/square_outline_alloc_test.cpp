@@ -7,7 +7,6 @@
 // global operator new and, for OpenCV's and Eigen's direct malloc calls, a counting malloc.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <vector>
 
@@ -19,19 +18,10 @@
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
 
-namespace {
-std::atomic<long> g_mallocs{0};
-}
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-
 namespace shipland::vision {
 namespace {
 
-long allocations() { return g_mallocs.load() + shipland::testing::heap_allocations(); }
+long allocations() { return shipland::testing::malloc_calls() + shipland::testing::heap_allocations(); }
 
 struct Pass {
   long allocations = 0;

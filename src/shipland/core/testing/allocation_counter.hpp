@@ -7,4 +7,8 @@ namespace shipland::testing {
 /// Number of calls to the global operator new (scalar and array) since the program started.
 long heap_allocations();
 
+/// Number of calls to malloc since the program started (OpenCV's cv::fastMalloc included; operator
+/// new's own calls too). Using it replaces malloc in that binary (malloc_counter.cpp).
+long malloc_calls();
+
 }  // namespace shipland::testing
