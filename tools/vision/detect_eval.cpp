@@ -42,6 +42,7 @@ struct Tally {
   int frames = 0, detected = 0, wrong = 0;
   double sum_pos_rel2 = 0, sum_rot2 = 0, sum_corner = 0;
   double max_chi2 = 0;  // vcont: the largest chi2/dof of the pose fit over the correct detections
+  double max_ring_ell = 0, max_ring_ell_low = 0;  // vcont: the largest ring ellipticity (Detection::ring_ellipticity) over them
   nlohmann::json json() const {
     const int ok = std::max(1, detected - wrong);
     return {{"frames", frames},
@@ -51,7 +52,9 @@ struct Tally {
             {"position_rms_percent_of_distance", 100 * std::sqrt(sum_pos_rel2 / ok)},
             {"angle_rms_deg", std::sqrt(sum_rot2 / ok) / kDeg},
             {"mean_corner_error_px", sum_corner / ok},
-            {"max_chi2_per_dof_correct", max_chi2}};
+            {"max_chi2_per_dof_correct", max_chi2},
+            {"max_ring_ellipticity_correct", max_ring_ell},
+            {"max_ring_ellipticity_low_correct", max_ring_ell_low}};
   }
 };
 
@@ -74,6 +77,8 @@ void score(Tally& t, const vision::Detection& d, const render::GroundTruth& trut
   t.sum_rot2 += e.rotation_rad * e.rotation_rad;
   t.sum_corner += ce;
   t.max_chi2 = std::max(t.max_chi2, d.pose_chi2_per_dof);
+  t.max_ring_ell = std::max(t.max_ring_ell, d.ring_ellipticity);
+  t.max_ring_ell_low = std::max(t.max_ring_ell_low, d.ring_ellipticity - vision::DetectorParams{}.verify_ring_ellipticity_sigmas * d.ring_ellipticity_sigma);
 }
 
 }  // namespace
@@ -100,6 +105,8 @@ int main(int argc, char** argv) {
       else if (a == "--incomplete-lines") params.verify_lines_when_incomplete = std::stoi(argv[++i]) != 0;  // vquad: 0 = off
       else if (a == "--square-outline") params.square_outline = std::stoi(argv[++i]) != 0;  // vsquare: 0 = off (the detector before vsquare)
       else if (a == "--max-square-bias") params.max_square_edge_bias_px = std::stod(argv[++i]);  // lead: px; 1e9 = no gate
+      else if (a == "--max-ring-ellipticity") params.verify_ring_max_ellipticity = std::stod(argv[++i]);  // vcont: relative
+      else if (a == "--ring-shape") params.verify_ring_shape = std::stoi(argv[++i]) != 0;  // vcont: 0 = off
       else if (a == "--max-anisotropy") params.max_mark_dilation_anisotropy_px = std::stod(argv[++i]);  // lead: px; 1e9 = no gate
       else return std::fprintf(stderr, "detect_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {

@@ -59,6 +59,7 @@ double median(std::vector<double> v) {
 struct CaseTally {
   int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0, by_partial = 0, by_square = 0;
   double sum_pos_rel2 = 0, sum_rot2 = 0;  // over the correct detections: (error / distance)^2, rad^2
+  double max_ring_ellipticity = 0, max_ring_ellipticity_low = 0;  // vcont: over the correct detections (Detection::ring_ellipticity)
   std::array<long, vision::kLevelCount> rejections{};
   std::map<std::string, int> reasons;
   std::vector<double> t_paper, t_fallback, t_missed, fallback_part;
@@ -76,6 +77,8 @@ struct CaseTally {
             {"found_by_ring_fallback", by_ring},
             {"found_by_partial_pose", by_partial},
             {"found_by_square_outline", by_square},
+            {"max_ring_ellipticity_correct", max_ring_ellipticity},
+            {"max_ring_ellipticity_low_correct", max_ring_ellipticity_low},
             {"rejections", rej},
             {"missed_reasons", why},
             {"median_cpu_ms_paper_path", median(t_paper)},
@@ -104,6 +107,8 @@ int main(int argc, char** argv) {
   std::string negative_effect;
   std::optional<vision::RingEllipseFit> ring_fit;
   double max_aniso = -1, max_bias = -1;  // lead
+  double max_ring_ell = -1;               // vcont: verify_ring_max_ellipticity (--no-ring-shape: the check off)
+  bool no_ring_shape = false;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
@@ -136,12 +141,16 @@ int main(int argc, char** argv) {
       no_band = true;
       continue;
     }
+    if (a == "--no-ring-shape") {  // vcont: without the ring's shape check (ring_shape_ok)
+      no_ring_shape = true;
+      continue;
+    }
     if (a == "--no-partial") {  // vquad: without the partial-helipad pose and the dark-covered rule (the detector before vquad)
       no_partial = true;
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -162,6 +171,7 @@ int main(int argc, char** argv) {
       else if (a == "--square-corner-rms") sq_rms = std::stod(argv[++i]);     // square_max_corner_rms_px
       else if (a == "--square-yaw-all") sq_yaw_all = std::stod(argv[++i]);    // square_min_h_fraction_all
       else if (a == "--negative-effect") negative_effect = argv[++i];
+      else if (a == "--max-ring-ellipticity") max_ring_ell = std::stod(argv[++i]);
       else if (a == "--max-anisotropy") max_aniso = std::stod(argv[++i]);  // lead: max_mark_dilation_anisotropy_px
       else if (a == "--max-square-bias") max_bias = std::stod(argv[++i]);  // lead: max_square_edge_bias_px
       else if (a == "--ring-fit") {  // lead: the ring fallback's ellipse fit
@@ -199,6 +209,8 @@ int main(int argc, char** argv) {
   if (ring_fit) params.ring_ellipse_fit = *ring_fit;
   if (no_square_bias) params.estimate_square_edge_bias = false;
   if (max_aniso > 0) params.max_mark_dilation_anisotropy_px = max_aniso;
+  if (max_ring_ell > 0) params.verify_ring_max_ellipticity = max_ring_ell;
+  if (no_ring_shape) params.verify_ring_shape = false;
   if (max_bias > 0) params.max_square_edge_bias_px = max_bias;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
@@ -266,6 +278,8 @@ int main(int argc, char** argv) {
         const PoseDifference e = pose_difference(est, r.truth.T_C_D);
         t.sum_pos_rel2 += std::pow(e.translation_m / r.truth.T_C_D.t.norm(), 2);
         t.sum_rot2 += e.rotation_rad * e.rotation_rad;
+        t.max_ring_ellipticity = std::max(t.max_ring_ellipticity, d.ring_ellipticity);
+  t.max_ring_ellipticity_low = std::max(t.max_ring_ellipticity_low, d.ring_ellipticity - vision::DetectorParams{}.verify_ring_ellipticity_sigmas * d.ring_ellipticity_sigma);
       }
       if (ok && d.bar_marks) ++t.by_fallback;
       if (ok && d.ring_fallback) ++t.by_ring;
@@ -282,7 +296,7 @@ int main(int argc, char** argv) {
                      name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, d.decimation, d.bar_marks,
                      d.ring_fallback, d.partial_pose, d.square_outline, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
                      d.h_lines_measured, d.h_lines_inconsistent, rej.c_str());
-        std::fprintf(stderr, "    square bias %.3f px, mark dilation %.3f (anisotropy %.3f) px\n", d.square_edge_bias_px, d.mark_dilation_px, d.mark_dilation_anisotropy_px);
+        std::fprintf(stderr, "    square bias %.3f px, mark dilation %.3f (anisotropy %.3f) px, ring ellipticity %.4f +- %.4f scale %.4f (%d probes)\n", d.square_edge_bias_px, d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.ring_ellipticity, d.ring_ellipticity_sigma, d.ring_scale_error, d.ring_shape_probes);
       }
       if (d.detected && !ok) {
         ++t.reasons["WRONG POSE"];
@@ -339,7 +353,7 @@ int main(int argc, char** argv) {
       if (d.detected && verbose) {  // lead: which decoys the frame holds
         std::string kinds;
         for (const std::string& k : rr.decoys) kinds += " " + k;
-        std::fprintf(stderr, "negative %05d: decoys%s, mark dilation %.3f (anisotropy %.3f) px, square bias %.3f px\n", n, kinds.c_str(), d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.square_edge_bias_px);
+        std::fprintf(stderr, "negative %05d: decoys%s, mark dilation %.3f (anisotropy %.3f) px, square bias %.3f px, ring ellipticity %.4f +- %.4f scale %.4f (%d probes)\n", n, kinds.c_str(), d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.square_edge_bias_px, d.ring_ellipticity, d.ring_ellipticity_sigma, d.ring_scale_error, d.ring_shape_probes);
       }
       if (d.detected && verbose)
         std::fprintf(stderr, "negative %05d: FALSE POSITIVE (dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d)\n", n,

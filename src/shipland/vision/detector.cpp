@@ -357,6 +357,10 @@ Detection Detector::Impl::detect(const cv::Mat& bgr) {
     det.reason = "";
     det.h_lines_measured = last_h_lines;  // vrobust2: of the accepted pose (its check was the last)
     det.h_lines_inconsistent = last_h_lines_bad;
+    det.ring_shape_probes = last_ring_probes;  // vcont: of the accepted pose (its check was the last)
+    det.ring_ellipticity = last_ring_ellipticity;
+    det.ring_ellipticity_sigma = last_ring_ellipticity_sigma;
+    det.ring_scale_error = last_ring_scale;
     has_previous = true;
     previous_T_C_D = det.T_C_D;
     previous_corners = det.corners_px;

@@ -92,6 +92,13 @@ struct Detection {
   bool square_outline = false;
   // vspeed4: found by the quick first try of an attempt (DetectorParams::quick_first_try).
   bool quick_try = false;
+  // vcont: the ring where the pose puts it (robust.cpp ring_shape_ok): its centre line's offset
+  // from the pose's mid circle along 32 deck radii, relative to the mid radius, fitted by a scale,
+  // a shift and an ellipticity (the quadrupole's amplitude). 0 probes: not measured.
+  int ring_shape_probes = 0;           ///< clean radial probes kept (of 32)
+  double ring_ellipticity = 0.0;       ///< the ring's ellipticity against the pose's, relative
+  double ring_ellipticity_sigma = 0.0; ///< its standard error (the probes' scatter about the fit)
+  double ring_scale_error = 0.0;       ///< the ring's mean radius against the pose's, relative
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };

@@ -389,6 +389,11 @@ struct Detector::Impl {
   std::array<bool, 12> h_edge_covered{};
   std::array<int, 12> h_edge_pairs_ok{}, h_edge_pairs_covered{}, h_edge_pairs_bad{};
   int last_h_lines_covered = 0;  // the last edge_consistency_ok's edges set aside as covered
+  // The ring's shape against the pose (robust.cpp ring_shape_ok), and what its last call measured
+  // (copied to the Detection that is accepted).
+  bool ring_shape_ok(const cv::Mat& bgr, const Pose& T);
+  int last_ring_probes = 0;
+  double last_ring_ellipticity = 0.0, last_ring_scale = 0.0, last_ring_ellipticity_sigma = 0.0;
 
   // --- villum: the marks' second threshold (params.marks_upper_split; zone_marks.cpp, detector.cpp) ---
   bool split_pass = false;                 // step 3 uses zone_split_threshold instead of zone_threshold

@@ -391,6 +391,7 @@ bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_fo
   // robust.cpp: with the robust settings, a corner RMS limit for every pose, and the local form of
   // the check for the poses of the robust pass (the paper's path keeps the global form).
   if (params.local_model_check && !edge_consistency_ok(T, corner_rms_px)) return false;
+  if (params.local_model_check && !ring_shape_ok(bgr, T)) return false;  // vcont: the ring's shape (robust.cpp)
   if (params.local_model_check && bar_pass && local_check_applies(T)) return model_check_local(bgr, T, ring_found);
   const auto& g = params.helipad;
   const double S = g.size_m;

@@ -112,6 +112,16 @@ void DetectorParams::check() const {
           "4..48 pairs");
   require(sparse_max_contradictions >= 0 && sparse_max_contradictions <= 4, "sparse_max_contradictions", sparse_max_contradictions,
           "0..4");
+  require(std::isfinite(verify_ring_max_ellipticity) && verify_ring_max_ellipticity > 0, "verify_ring_max_ellipticity",
+          verify_ring_max_ellipticity, "> 0 (relative to the ring's radius)");
+  require(std::isfinite(verify_ring_ellipticity_sigmas) && verify_ring_ellipticity_sigmas >= 0, "verify_ring_ellipticity_sigmas",
+          verify_ring_ellipticity_sigmas, ">= 0 standard errors");
+  require(std::isfinite(verify_ring_shape_outlier_px) && verify_ring_shape_outlier_px > 0, "verify_ring_shape_outlier_px",
+          verify_ring_shape_outlier_px, "> 0 px");
+  require(std::isfinite(verify_ring_shape_ground_ratio) && verify_ring_shape_ground_ratio > 0, "verify_ring_shape_ground_ratio",
+          verify_ring_shape_ground_ratio, "> 0");
+  require(verify_ring_shape_min_probes >= 6 && verify_ring_shape_min_probes <= 32, "verify_ring_shape_min_probes",
+          verify_ring_shape_min_probes, "6..32 probes");
   require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
   // vocc
   require(std::isfinite(square_complete_min_frac) && square_complete_min_frac >= 0 && square_complete_min_frac < square_complete_max_frac,

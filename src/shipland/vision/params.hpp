@@ -311,6 +311,24 @@ struct DetectorParams {
   int sparse_h_min_support = 5;
   int sparse_pairs_min_support = 12;
   int sparse_max_contradictions = 1;
+  /// The ring's shape against every pose of the model check (robust.cpp ring_shape_ok): along 32
+  /// deck radii the ring's centre line is found across its width; its offsets from the pose's mid
+  /// circle (relative to the mid radius) are fitted by a scale, a shift and an ellipticity. The
+  /// pose fails if that ellipticity (relative) exceeds verify_ring_max_ellipticity: an H of other
+  /// proportions fits the canonical H only under another tilt, which makes the round ring an
+  /// ellipse against the pose's. A probe is clean if the ground on its two ends differs by at most
+  /// verify_ring_shape_ground_ratio x the mark's contrast and one run of about the ring's width
+  /// lies above half the mark's height; probes off the fit by more than
+  /// max(verify_ring_shape_outlier_px, 3 robust sigmas) are dropped (up to 3 rounds); with fewer
+  /// than verify_ring_shape_min_probes clean probes left there is no verdict.
+  /// The pose fails if its ellipticity less verify_ring_ellipticity_sigmas standard errors exceeds
+  /// verify_ring_max_ellipticity (relative).
+  bool verify_ring_shape = true;
+  double verify_ring_max_ellipticity = 0.01;
+  double verify_ring_ellipticity_sigmas = 2.0;
+  double verify_ring_shape_ground_ratio = 0.25;
+  double verify_ring_shape_outlier_px = 0.3;
+  int verify_ring_shape_min_probes = 12;
 
   // --- vocc: more square-outline hypotheses, tried only when the quads above gave no pose ---
   /// Each side of a quad is also taken for an occluder's edge (a strip of the pad hidden along it,

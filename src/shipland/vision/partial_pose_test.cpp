@@ -1,6 +1,7 @@
 // The partial-helipad pose (partial_pose.cpp): render scenes with dirt over the H or an occluder,
 // found from the ring, the square's sides and what remains of the H, against the renderer's ground
 // truth; decoys of other H proportions that such a pose would fit, rejected by its edge test.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -244,6 +245,83 @@ TEST(PartialPose, BadPartialPoseParametersAreInputErrors) {
   p = DetectorParams{};
   p.sparse_max_contradictions = -1;
   EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.verify_ring_max_ellipticity = 0.0;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.verify_ring_shape_min_probes = 40;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.verify_ring_ellipticity_sigmas = std::nan("");
+  EXPECT_THROW(p.check(), InputError);
+}
+
+// vcont: the ring's shape against the pose (robust.cpp ring_shape_ok). robust_eval's negative 2785
+// at seed 3 with the first decoy under dirt (--negative-effect contamination): a thin-stroked H
+// (0.44 x 0.26, stroke 0.04 of the square) in a round ring, not under the dirt, 52 px of square,
+// found on the paper's path with 12 corners at a corner RMS of 0.793 px (limit 0.8), 12 lines 1
+// off, mark dilation -0.23 px (anisotropy 0.35 px): the tilt that fits its H makes the pose's
+// ring an ellipse. Measured ellipticity 0.0190 +- 0.0004 on 32 probes; the check refuses it, and
+// without the check it is detected (so the frame is the one meant).
+TEST(RingShape, TheOddHDecoyOfRobustEvalsSeed3NegativesUnderDirtIsRefusedByItsRingsShape) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams no_check;
+  no_check.verify_ring_shape = false;
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Detector det_no_check(no_check, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(3, 99);  // robust_eval's negatives stream
+  render::FrameSpec spec;
+  for (int n = 0; n <= 2785; ++n) {
+    spec = random_view_in(rng, 2.0, 10.0);
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+    spec.scene.dirt_blobs = 6;
+  }
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  ASSERT_EQ(r.decoys.size(), 3u);
+  EXPECT_EQ(r.decoys[1], "odd_h");
+  const Detection without = det_no_check.detect(img);
+  EXPECT_TRUE(without.detected);
+  EXPECT_FALSE(det.detect(img).detected);
+  // The same frame through the check with the limit out of reach: its figures.
+  DetectorParams loose;
+  loose.verify_ring_max_ellipticity = 1.0;
+  Detector det_loose(loose, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  const Detection d = det_loose.detect(img);
+  ASSERT_TRUE(d.detected);
+  EXPECT_GE(d.ring_shape_probes, 24);
+  EXPECT_GT(d.ring_ellipticity - loose.verify_ring_ellipticity_sigmas * d.ring_ellipticity_sigma,
+            DetectorParams{}.verify_ring_max_ellipticity);
+}
+
+// vcont: on true helipads the ring lies where the pose puts it: clean views at 2-10 sizes and
+// under motion blur (its anisotropic dilation moves both edges, not the ring's centre line) give
+// an ellipticity far below the limit (measured <= 0.0009 in robust_eval's clean, 0.3x, 2x, noise
+// and blur cases at seeds 3, 7, 11, 200 frames each).
+TEST(RingShape, TrueHelipadsRingsLieWhereTheirPosesPutThem) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(17, 5);
+  cv::Mat img;
+  int found = 0, measured = 0;
+  double max_ell = 0;
+  for (int n = 0; n < 16; ++n) {
+    render::FrameSpec spec = random_view_in(rng, 2.0, 10.0);
+    if (n % 2 == 1) spec.effects.motion_blur_px = 3.0;
+    renderer.render(spec, img);
+    const Detection d = det.detect(img);
+    if (!d.detected) continue;
+    ++found;
+    if (d.ring_shape_probes < 24) continue;
+    ++measured;
+    max_ell = std::max(max_ell, d.ring_ellipticity);
+  }
+  EXPECT_GE(found, 15);
+  EXPECT_GE(measured, 14);
+  EXPECT_LT(max_ell, 0.2 * DetectorParams{}.verify_ring_max_ellipticity);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "shipland/vision/detector_impl.hpp"
 #include "shipland/vision/ellipse_fit.hpp"
@@ -456,6 +457,166 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
   // Only where the H's stroke is >= verify_local_min_stroke_px: a smaller decoy's thinner stroke
   // moves its edges by less than the limit (measured: a thin-stroked H at 50 px of square).
   return local_check_applies(T) && last_h_lines > 0 && last_h_lines_bad <= bad_frac * last_h_lines;
+}
+
+// vcont: the ring where the pose puts it. A decoy H of other proportions (thin-stroked, wide,
+// square) is the canonical H under another tilt and dilation as far as its 12 edges go (to first
+// order its height, width, stroke and crossbar are the pose's 2 scales and the dilation's 2
+// directions), so the H alone cannot refuse it; its ring is round, and the tilt that fits the H
+// makes the pose's ring an ellipse of another shape. Along 32 deck radii, the radial profile
+// across the ring (its width and most of the narrower gap beside it) gives the ring's centre line
+// (the centroid of the profile above half its height: a dilation of the marks, isotropic or not,
+// moves both edges and not the centre line). Its offset from the pose's mid circle, in deck
+// metres / the mid radius, is fitted by c0 + a1 cos phi + b1 sin phi + a2 cos 2 phi + b2 sin 2 phi
+// (one pass dropping outliers: dirt, an occluder); the quadrupole hypot(a2, b2) is the ring's
+// ellipticity against the pose's, c0 its scale against the H's. Fewer than
+// verify_ring_shape_min_probes clean probes: no verdict (the ring mostly covered or outside).
+bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
+  last_ring_probes = 0;
+  last_ring_ellipticity = last_ring_scale = last_ring_ellipticity_sigma = 0.0;
+  if (!params.verify_ring_shape) return true;
+  const auto& g = params.helipad;
+  const double S = g.size_m;
+  const double r_mid = 0.5 * (g.ring_outer_m() + g.ring_inner_m()), half_w = 0.5 * (g.ring_outer_m() - g.ring_inner_m());
+  const double r_h = std::hypot(0.5 * g.h_height_frac, 0.5 * g.h_width_frac) * S;  // the H's outer corners
+  const double gap = std::max(0.0, std::min(0.5 * S - g.ring_outer_m(), g.ring_inner_m() - r_h));
+  const double reach_m = half_w + 0.75 * gap;
+  const bool dark = params.polarity == Polarity::kDarkMarks;
+  const double c_min = params.min_verify_contrast * 255.0;
+  constexpr int kProbes = 32, kMaxSamples = 64;
+  std::array<double, kProbes> phi{}, delta{};
+  std::array<double, kMaxSamples> P{};
+  int n = 0;
+  for (int j = 0; j < kProbes; ++j) {
+    const double f = 2.0 * std::numbers::pi * (j + 0.5) / kProbes;
+    const Vec3 dir(std::cos(f), std::sin(f), 0.0);
+    Vec2 a, m, b;
+    if (!camera.project(T * ((r_mid - reach_m) * dir), a) || !camera.project(T * (r_mid * dir), m) ||
+        !camera.project(T * ((r_mid + reach_m) * dir), b))
+      continue;
+    const double len = (b - a).norm();
+    if (!(len > 2.0)) continue;
+    const Vec2 u = (b - a) / len;
+    const int ns = std::clamp(static_cast<int>(len / 0.25) + 1, 9, kMaxSamples);
+    const double step = len / (ns - 1);
+    sample_profile(bgr, a, u * step, ns, dark, P.data());
+    bool inside = true;
+    double hi = 0;
+    for (int i = 0; i < ns; ++i) {
+      inside = inside && P[static_cast<std::size_t>(i)] >= 0;
+      hi = std::max(hi, P[static_cast<std::size_t>(i)]);
+    }
+    if (!inside) continue;
+    const double g_in = 0.5 * (P[0] + P[1]), g_out = 0.5 * (P[static_cast<std::size_t>(ns - 2)] + P[static_cast<std::size_t>(ns - 1)]);
+    const double ground = 0.5 * (g_in + g_out);
+    if (hi - std::max(g_in, g_out) < c_min) continue;  // no mark brighter than the ground on both sides
+    // A clean probe: the same ground on both sides (no dirt, occluder or shadow edge beside the
+    // ring) and one run above half the mark's height, about the ring's width (not a piece of it).
+    if (std::abs(g_in - g_out) > params.verify_ring_shape_ground_ratio * (hi - ground)) continue;
+    const double thr = 0.5 * (hi + ground);
+    double sw = 0, swx = 0;
+    int runs = 0, above = 0;
+    for (int i = 0; i < ns; ++i) {
+      const double w = P[static_cast<std::size_t>(i)] - thr;
+      if (w > 0) {
+        sw += w;
+        swx += w * i;
+        ++above;
+        runs += i == 0 || P[static_cast<std::size_t>(i - 1)] <= thr;
+      }
+    }
+    const double width_ratio = above * step / (2.0 * half_w * len / (2.0 * reach_m));
+    if (runs != 1 || width_ratio < 0.5 || width_ratio > 2.0) continue;
+    const double off_px = swx / sw * step - (m - a).dot(u);  // outward of the mid circle, px
+    phi[static_cast<std::size_t>(n)] = f;
+    delta[static_cast<std::size_t>(n++)] = off_px * (2.0 * reach_m / len) / r_mid;  // / the mid radius
+  }
+  // Least squares of delta on (1, cos, sin, cos 2, sin 2) over the probes kept (5 x 5, fixed size).
+  std::array<bool, kProbes> keep{};
+  keep.fill(true);
+  Eigen::Matrix<double, 5, 1> c = Eigen::Matrix<double, 5, 1>::Zero();
+  int n_kept = n;
+  const auto basis = [](double f) {
+    Eigen::Matrix<double, 5, 1> x;
+    x << 1.0, std::cos(f), std::sin(f), std::cos(2 * f), std::sin(2 * f);
+    return x;
+  };
+  double r_px = 0;  // the mid circle's mean radius in the image, px
+  {
+    Vec2 o;
+    if (!camera.project(T * Vec3::Zero(), o)) return true;
+    int k = 0;
+    for (int j = 0; j < 4; ++j) {
+      Vec2 q;
+      const double f = 0.5 * std::numbers::pi * j;
+      if (camera.project(T * Vec3(r_mid * std::cos(f), r_mid * std::sin(f), 0.0), q)) {
+        r_px += (q - o).norm();
+        ++k;
+      }
+    }
+    if (k == 0) return true;
+    r_px /= k;
+  }
+  Eigen::Matrix<double, 5, 5> A_kept = Eigen::Matrix<double, 5, 5>::Identity();
+  for (int pass = 0;; ++pass) {
+    if (n_kept < params.verify_ring_shape_min_probes) {
+      last_ring_probes = n_kept;
+      return true;  // too little of the ring: no verdict
+    }
+    Eigen::Matrix<double, 5, 5> A = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> y = Eigen::Matrix<double, 5, 1>::Zero();
+    for (int i = 0; i < n; ++i) {
+      if (!keep[static_cast<std::size_t>(i)]) continue;
+      const auto x = basis(phi[static_cast<std::size_t>(i)]);
+      A += x * x.transpose();
+      y += x * delta[static_cast<std::size_t>(i)];
+    }
+    const Eigen::LDLT<Eigen::Matrix<double, 5, 5>> ldlt(A);
+    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-9)) return true;  // probes too bunched
+    c = ldlt.solve(y);
+    A_kept = A;
+    if (pass == 3) break;
+    // Outliers: beyond max(verify_ring_shape_outlier_px, 3 x the robust spread of the kept) of
+    // the fit, at most 3 rounds.
+    std::array<double, kProbes> res{}, sorted{};
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      res[static_cast<std::size_t>(i)] = std::abs(delta[static_cast<std::size_t>(i)] - basis(phi[static_cast<std::size_t>(i)]).dot(c));
+      if (keep[static_cast<std::size_t>(i)]) sorted[static_cast<std::size_t>(m++)] = res[static_cast<std::size_t>(i)];
+    }
+    std::nth_element(sorted.begin(), sorted.begin() + m / 2, sorted.begin() + m);
+    const double lim = std::max(params.verify_ring_shape_outlier_px / r_px, 3.0 * 1.4826 * sorted[static_cast<std::size_t>(m / 2)]);
+    int n_now = 0;
+    for (int i = 0; i < n; ++i) {
+      keep[static_cast<std::size_t>(i)] = res[static_cast<std::size_t>(i)] <= lim;
+      n_now += keep[static_cast<std::size_t>(i)];
+    }
+    const bool same = n_now == n_kept;
+    n_kept = n_now;
+    if (same) break;
+  }
+  last_ring_probes = n_kept;
+  last_ring_ellipticity = std::hypot(c(3), c(4));
+  last_ring_scale = c(0);
+  {
+    // The ellipticity's standard error along its own direction: the kept probes' residual
+    // variance x (A^-1) (5 parameters).
+    double ss = 0;
+    for (int i = 0; i < n; ++i)
+      if (keep[static_cast<std::size_t>(i)]) {
+        const double r = delta[static_cast<std::size_t>(i)] - basis(phi[static_cast<std::size_t>(i)]).dot(c);
+        ss += r * r;
+      }
+    const Eigen::Matrix<double, 5, 5> C = ss / std::max(1, n_kept - 5) * A_kept.inverse();
+    const Eigen::Vector2d u = last_ring_ellipticity > 0 ? Eigen::Vector2d(c(3), c(4)) / last_ring_ellipticity : Eigen::Vector2d(1, 0);
+    last_ring_ellipticity_sigma = std::sqrt(std::max(0.0, u.dot(C.block<2, 2>(3, 3) * u)));
+  }
+  VQ_LOG("  RS: probes %d/%d ellipticity %.4f scale %.4f dipole %.4f r %.1f px\n", n_kept, n, last_ring_ellipticity, last_ring_scale,
+         std::hypot(c(1), c(2)), r_px);
+  // The lower confidence bound of the ellipticity against the limit: a ring seen on few, bunched
+  // probes (dirt) is refused only when its ellipticity is clearly above the limit.
+  return last_ring_ellipticity - params.verify_ring_ellipticity_sigmas * last_ring_ellipticity_sigma <=
+         params.verify_ring_max_ellipticity;
 }
 
 // The ring fallback, on the blobs of the current marks pass: the ring's image (an ellipse, whole
