@@ -722,6 +722,7 @@ TEST(SquareBiasGate, TheOccludedFrameOfSeed3IsNoWrongPose) {
   render::FrameRenderer renderer(f.camera);
   DetectorParams no_gate;
   no_gate.max_square_edge_bias_px = 1e9;
+  no_gate.verify_ring_shape = false;  // vcont: the ring's shape check refuses this pose too
   no_gate.verify_max_chi2_per_dof = 0;  // vcont's chi2 limit refuses the frame too (chi2/dof 6.6)
   for (const DetectorParams& p : {DetectorParams{}, no_gate}) {
     Detector det(p, f.camera, f.classifier);

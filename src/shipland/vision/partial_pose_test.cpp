@@ -212,6 +212,7 @@ TEST(PartialPose, TheChi2LimitRejectsTheWrongPoseOfAnOccluderAlongTheSquaresSide
   DetectorParams no_limit;
   no_limit.verify_max_chi2_per_dof = 0.0;
   no_limit.max_square_edge_bias_px = 1e9;  // the lead's square-bias gate refuses this pose too (main ea71230)
+  no_limit.verify_ring_shape = false;  // vcont: the ring's shape check refuses it too
   const Detection loose = Detector(no_limit, camera, MlpClassifier::load(MlpClassifier::default_path())).detect(img);
   ASSERT_TRUE(loose.detected);  // the case: a wrong pose without the limit
   EXPECT_GT(corner_error_px(loose, r.truth), 0.05 * side_px(r.truth));

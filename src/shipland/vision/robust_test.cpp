@@ -189,6 +189,7 @@ TEST(Robust, DecoysOfOtherHProportionsFailTheEdgeConsistencyTest) {
   // lead: the square-bias gate alone refuses frame 219 (bias > 1 px), the anisotropy gate alone both.
   loose.max_square_edge_bias_px = 1e9;
   loose.max_mark_dilation_anisotropy_px = 1e9;
+  loose.verify_ring_shape = false;  // vcont: the ring's shape check refuses at least one of them too
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_loose(loose, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Rng rng(7, 99);  // robust_eval's negatives stream
@@ -216,6 +217,7 @@ TEST(Robust, AnOddHDecoyIsRefusedByTheMarksDilationAnisotropy) {
   render::FrameRenderer renderer(camera);
   DetectorParams no_gate;
   no_gate.max_mark_dilation_anisotropy_px = 1e9;
+  no_gate.verify_ring_shape = false;  // vcont: the ring's shape check refuses this decoy too
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_no_gate(no_gate, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Rng rng(11, 99);  // robust_eval's negatives stream
