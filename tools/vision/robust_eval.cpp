@@ -99,11 +99,13 @@ int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
   bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, no_square_bias = false;
-  bool no_complete = false, no_band = false;  // vocc
+  bool no_complete = false, no_band = false, no_occluded = false;  // vocc
   double sq_bad = -1, sq_cov = -1, sq_rms = -1, sq_yaw_all = -1;
   std::string negative_effect;
   std::optional<vision::RingEllipseFit> ring_fit;
   double max_aniso = -1, max_bias = -1;  // lead
+  int occ_min_covered = -1, occ_pairs_min = -1;  // vocc
+  double occ_max_rms = -1;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   for (int i = 1; i < argc; ++i) {
@@ -136,12 +138,16 @@ int main(int argc, char** argv) {
       no_band = true;
       continue;
     }
+    if (a == "--no-occluded") {  // vocc: without the occluded-H rules (occluded_edges_covered)
+      no_occluded = true;
+      continue;
+    }
     if (a == "--no-partial") {  // vquad: without the partial-helipad pose and the dark-covered rule (the detector before vquad)
       no_partial = true;
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -164,6 +170,9 @@ int main(int argc, char** argv) {
       else if (a == "--negative-effect") negative_effect = argv[++i];
       else if (a == "--max-anisotropy") max_aniso = std::stod(argv[++i]);  // lead: max_mark_dilation_anisotropy_px
       else if (a == "--max-square-bias") max_bias = std::stod(argv[++i]);  // lead: max_square_edge_bias_px
+      else if (a == "--occluded-min-covered") occ_min_covered = std::stoi(argv[++i]);  // vocc: occluded_edge_min_covered
+      else if (a == "--occluded-pairs-min") occ_pairs_min = std::stoi(argv[++i]);      // occluded_pairs_min_support
+      else if (a == "--occluded-max-rms") occ_max_rms = std::stod(argv[++i]);          // occluded_max_corner_rms_px
       else if (a == "--ring-fit") {  // lead: the ring fallback's ellipse fit
         const std::string v = argv[++i];
         if (v == "conic") ring_fit = vision::RingEllipseFit::kConic;
@@ -196,6 +205,10 @@ int main(int argc, char** argv) {
   if (no_square) params.square_outline = false;
   if (no_complete) params.square_complete_sides = false;
   if (no_band) params.square_pad_band = false;
+  if (no_occluded) params.occluded_edges_covered = false;
+  if (occ_min_covered >= 0) params.occluded_edge_min_covered = occ_min_covered;
+  if (occ_pairs_min >= 0) params.occluded_pairs_min_support = occ_pairs_min;
+  if (occ_max_rms >= 0) params.occluded_max_corner_rms_px = occ_max_rms;
   if (ring_fit) params.ring_ellipse_fit = *ring_fit;
   if (no_square_bias) params.estimate_square_edge_bias = false;
   if (max_aniso > 0) params.max_mark_dilation_anisotropy_px = max_aniso;
@@ -257,6 +270,7 @@ int main(int argc, char** argv) {
       ++t.frames;
       for (int l = 0; l < vision::kLevelCount; ++l) t.rejections[static_cast<std::size_t>(l)] += d.rejections[static_cast<std::size_t>(l)];
       const bool ok = d.detected && corner_error_px(d, r.truth) <= 0.05 * side_px(r.truth);
+      double angle_err_deg = 0;  // vocc: for --verbose
       if (d.detected && !ok) ++t.wrong;
       if (ok) {
         ++t.correct;
@@ -266,6 +280,7 @@ int main(int argc, char** argv) {
         const PoseDifference e = pose_difference(est, r.truth.T_C_D);
         t.sum_pos_rel2 += std::pow(e.translation_m / r.truth.T_C_D.t.norm(), 2);
         t.sum_rot2 += e.rotation_rad * e.rotation_rad;
+        angle_err_deg = e.rotation_rad / kDeg;
       }
       if (ok && d.bar_marks) ++t.by_fallback;
       if (ok && d.ring_fallback) ++t.by_ring;
@@ -278,8 +293,8 @@ int main(int argc, char** argv) {
       if (verbose) {
         std::string rej;
         for (int l = 0; l < vision::kLevelCount; ++l) rej += fmt::format(" {}", d.rejections[static_cast<std::size_t>(l)]);
-        std::fprintf(stderr, "%s %03d: %s%s (dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d) rejections%s\n",
-                     name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, d.decimation, d.bar_marks,
+        std::fprintf(stderr, "%s %03d: %s%s (angle error %.3f deg, dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d) rejections%s\n",
+                     name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, angle_err_deg, d.decimation, d.bar_marks,
                      d.ring_fallback, d.partial_pose, d.square_outline, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
                      d.h_lines_measured, d.h_lines_inconsistent, rej.c_str());
         std::fprintf(stderr, "    square bias %.3f px, mark dilation %.3f (anisotropy %.3f) px\n", d.square_edge_bias_px, d.mark_dilation_px, d.mark_dilation_anisotropy_px);

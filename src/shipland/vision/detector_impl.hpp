@@ -389,6 +389,7 @@ struct Detector::Impl {
   std::array<bool, 12> h_edge_covered{};
   std::array<int, 12> h_edge_pairs_ok{}, h_edge_pairs_covered{}, h_edge_pairs_bad{};
   int last_h_lines_covered = 0;  // the last edge_consistency_ok's edges set aside as covered
+  int last_h_lines_occluded = 0;  // vocc: ... of them, those set aside by the occluded rule alone (params occluded_edges_covered)
 
   // --- villum: the marks' second threshold (params.marks_upper_split; zone_marks.cpp, detector.cpp) ---
   bool split_pass = false;                 // step 3 uses zone_split_threshold instead of zone_threshold

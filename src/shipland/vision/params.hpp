@@ -328,6 +328,20 @@ struct DetectorParams {
   /// square_band_above_pad x (pad mean - deck mean) (at least the marks' contrast).
   bool square_pad_band = true;
   double square_band_above_pad = 0.5;
+  /// The square-outline poses' H under an occluder (partial_pose.cpp, robust.cpp's H-edge test;
+  /// only where partial_pose starts from the square's outline): (1) an H edge whose line lies off
+  /// the pose but whose pairs at the pose show something over it that is neither pad nor mark
+  /// (at least occluded_edge_min_covered of its 8 pairs covered: darker than the pad, or flat at
+  /// neither level) and none against the pose is set aside as covered whatever its samples'
+  /// scatter (measure_edge fitted part of it along the occluder's border); (2) the H-edge pair
+  /// test passes with fewer supporting pairs than verify_covered_min_fraction of all when none of
+  /// the pairs seen contradicts the pose and at least occluded_pairs_min_support support it. A pose
+  /// with an edge set aside by (1) alone needs its H corners' RMS within occluded_max_corner_rms_px
+  /// (px; measured: the one such pose above it, 1.22 px, was 3.5 deg off).
+  bool occluded_edges_covered = true;
+  int occluded_edge_min_covered = 2;
+  double occluded_max_corner_rms_px = 0.8;
+  int occluded_pairs_min_support = 16;
 
   // --- lead: the ring fallback's ellipse fit ---
   /// The ring fallback fits up to 22 ellipses per bar band. kOpenCv allocates on every call

@@ -109,7 +109,9 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
   // it and at most sparse_max_contradictions of those seen contradict it (most of the H under dirt).
   const bool sparse = square_relaxed && params.sparse_h_evidence && n_ok >= params.sparse_pairs_min_support &&
                       seen - n_ok <= params.sparse_max_contradictions;
-  return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && (n_ok >= min_all * n || sparse);
+  // vocc: a square-outline pose under an occluder: no pair seen contradicts it (occluded_pairs_min_support).
+  const bool occluded = square_check && params.occluded_edges_covered && n_ok >= params.occluded_pairs_min_support && seen == n_ok;
+  return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && (n_ok >= min_all * n || sparse || occluded);
 }
 
 // The homography deck (metres) -> undistorted px of a pose: K [r1 r2 t].
@@ -255,6 +257,8 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     return status;
   };
   if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity())) return done(kLevelModelCheck);
+  // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
+  if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);
   det.covariance = fit.covariance;
   det.pose_chi2_per_dof = fit.chi2_per_dof;
   det.edge_sigma_px = sigma_h;

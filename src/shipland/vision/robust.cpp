@@ -405,9 +405,10 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
 // pixels off; a real H under dirt, a shadow or an occluder has one bad line at most (its covered
 // edges are mostly not measured at all). Measured: docs/vision.md "Robustness".
 bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
-  last_h_lines = last_h_lines_bad = last_h_lines_covered = 0;
+  last_h_lines = last_h_lines_bad = last_h_lines_covered = last_h_lines_occluded = 0;
   if (params.pose_method != PoseMethod::kRefined) return corner_rms_px <= params.verify_max_rms_px;
   const Mat3 K = camera.K();
+  int n_occluded = 0;  // vocc: off edges (counted bad below) that the occluded rule may set aside
   for (const EdgeFit& ef : h_edges) {
     if (!ef.ok) continue;
     const LineObservation& L = ef.line;
@@ -429,8 +430,14 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
       const double lmin = 0.5 * (sxx + syy - std::sqrt((sxx - syy) * (sxx - syy) + 4 * sxy * sxy));
       const double sd_own = std::sqrt(std::max(0.0, lmin) / std::max(1, L.count));
       dirty = sd_own >= params.partial_dirty_edge_scatter_frac * rms;
+      // vocc: on a square-outline pose, an edge with several pairs under something neither pad
+      // nor mark (an occluder) may be set aside whatever its scatter, but only if the test fails
+      // with it counted (params.hpp occluded_edges_covered).
+      const bool occluded = !dirty && square_check && params.occluded_edges_covered &&
+                            h_edge_pairs_covered[e] >= params.occluded_edge_min_covered;
+      n_occluded += occluded;
       VQ_LOG("  EC edge %zu: rms %.2f off %.2f own sd %.2f n %d pairs ok %d cov %d bad %d%s\n", e, rms, d, sd_own, L.count,
-             h_edge_pairs_ok[e], h_edge_pairs_covered[e], h_edge_pairs_bad[e], dirty ? " covered" : "");
+             h_edge_pairs_ok[e], h_edge_pairs_covered[e], h_edge_pairs_bad[e], dirty ? " covered" : (occluded ? " occluded" : ""));
     } else if (rms > params.verify_line_max_px) {
       VQ_LOG("  EC edge %zu: rms %.2f off %.2f n %d pairs ok %d cov %d bad %d\n", e, rms, d, L.count, h_edge_pairs_ok[e],
              h_edge_pairs_covered[e], h_edge_pairs_bad[e]);
@@ -449,13 +456,23 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
   // corner RMS 0.800 px; applied at every size it cost 1-2.5% of the occluded, contaminated and
   // shadowed frames).
   const double bad_frac = square_relaxed ? params.square_max_bad_line_fraction : params.verify_max_bad_line_fraction;  // vsquare
-  if (params.verify_lines_when_incomplete && last_h_lines < 12 && !local_check_applies(T) &&
-      last_h_lines_bad > bad_frac * last_h_lines)
-    return false;
-  if (corner_rms_px <= params.verify_max_rms_px) return true;
-  // Only where the H's stroke is >= verify_local_min_stroke_px: a smaller decoy's thinner stroke
-  // moves its edges by less than the limit (measured: a thin-stroked H at 50 px of square).
-  return local_check_applies(T) && last_h_lines > 0 && last_h_lines_bad <= bad_frac * last_h_lines;
+  const auto verdict = [&]() {
+    if (params.verify_lines_when_incomplete && last_h_lines < 12 && !local_check_applies(T) &&
+        last_h_lines_bad > bad_frac * last_h_lines)
+      return false;
+    if (corner_rms_px <= params.verify_max_rms_px) return true;
+    // Only where the H's stroke is >= verify_local_min_stroke_px: a smaller decoy's thinner stroke
+    // moves its edges by less than the limit (measured: a thin-stroked H at 50 px of square).
+    return local_check_applies(T) && last_h_lines > 0 && last_h_lines_bad <= bad_frac * last_h_lines;
+  };
+  if (verdict() || n_occluded == 0) return verdict();
+  // vocc: the occluded edges set aside (partial_pose then asks the H corners to agree).
+  last_h_lines -= n_occluded;
+  last_h_lines_bad -= n_occluded;
+  last_h_lines_covered += n_occluded;
+  last_h_lines_occluded = n_occluded;
+  VQ_LOG("  EC: %d occluded edges set aside: lines %d bad %d\n", n_occluded, last_h_lines, last_h_lines_bad);
+  return verdict();
 }
 
 // The ring fallback, on the blobs of the current marks pass: the ring's image (an ellipse, whole

@@ -14,7 +14,9 @@
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/render/scene_builder.hpp"
+#include "shipland/core/pose.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/reconstruction.hpp"
 #include "shipland/vision/square_outline.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
 #include "shipland/vision/testing/scene_counts.hpp"
@@ -212,6 +214,77 @@ TEST(SquareOutline, OccludedHelipadsAreFoundFromThreeSidesAndThePadsBand) {
   EXPECT_EQ(after.wrong, 0);
 }
 
+// vocc: frame `index` of robust_eval's stream `seed` for case `case_index` (Rng(seed, 100 +
+// case_index): 3-8 sizes, tilt 0-45 deg, any yaw), `effect` applied, rendered into img.
+template <class Effect>
+render::GroundTruth robust_eval_frame(render::FrameRenderer& renderer, std::uint64_t seed, int case_index, int index, Effect&& effect, cv::Mat& img) {
+  Rng rng(seed, static_cast<std::uint64_t>(100 + case_index));
+  render::FrameSpec spec;
+  for (int n = 0; n <= index; ++n) spec = random_view_in(rng, 3.0, 8.0);
+  effect(spec);
+  return renderer.render(spec, img).truth;
+}
+
+// The rotation error (deg) of a detection, modulo the H's 180-degree symmetry.
+double angle_error_deg(const Detection& d, const render::GroundTruth& t) {
+  const Pose alt = rotated_180_about_deck_z(d.T_C_D);
+  return std::min(pose_difference(d.T_C_D, t.T_C_D).rotation_rad, pose_difference(alt, t.T_C_D).rotation_rad) * 180.0 / std::numbers::pi;
+}
+
+// vocc: occluded frames of robust_eval --seed 7 (occlusion_25, case 6) that only the occluded-H
+// rules find (occluded_edges_covered: an H edge under the occluder set aside, or the pair test
+// without contradictions), each to within 0.3 deg; and frame 93, whose square-outline pose with
+// an edge set aside is 3.5 deg off (corner RMS 1.22 px): refused by occluded_max_corner_rms_px.
+TEST(SquareOutline, OccludedHEdgesAreSetAsideWhereTheOccluderCoversThem) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  DetectorParams off;
+  off.occluded_edges_covered = false;
+  DetectorParams no_gate;
+  no_gate.occluded_max_corner_rms_px = 100.0;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector with(DetectorParams{}, camera, mlp), without(off, camera, mlp), ungated(no_gate, camera, mlp);
+  cv::Mat img;
+  for (const int index : {94, 130, 154}) {
+    const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
+    const Detection d = with.detect(img);
+    ASSERT_TRUE(d.detected) << "frame " << index;
+    EXPECT_TRUE(d.square_outline) << "frame " << index;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
+    EXPECT_LE(angle_error_deg(d, truth), 0.3) << "frame " << index;
+    EXPECT_FALSE(without.detect(img).detected) << "frame " << index;
+  }
+  const auto truth = robust_eval_frame(renderer, 7, 6, 93, occluder, img);
+  EXPECT_FALSE(with.detect(img).detected);
+  const Detection d = ungated.detect(img);
+  ASSERT_TRUE(d.detected);
+  EXPECT_GT(angle_error_deg(d, truth), 1.0);
+}
+
+// vocc: a decoy that the occluded rule's corner-RMS gate alone refuses: robust_eval --seed 7
+// --negative-effect contamination, negative 642 (a letter in a ring under dirt; with the gate off
+// a square-outline pose with an H edge set aside, corner RMS 1.38 px).
+TEST(SquareOutline, TheOccludedRuleStillRefusesALetterInARingUnderDirt) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  Rng rng(7, 99);
+  render::FrameSpec spec;
+  for (int n = 0; n <= 642; ++n) {
+    spec = random_view_in(rng, 2.0, 10.0);
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+    spec.scene.dirt_blobs = 6;
+  }
+  cv::Mat img;
+  renderer.render(spec, img);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  DetectorParams no_gate;
+  no_gate.occluded_max_corner_rms_px = 100.0;
+  EXPECT_FALSE(Detector(DetectorParams{}, camera, mlp).detect(img).detected);
+  EXPECT_TRUE(Detector(no_gate, camera, mlp).detect(img).detected);  // the stream is the one meant
+}
+
 TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   DetectorParams p;
   p.square_max_outlines = -1;
@@ -230,6 +303,15 @@ TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   EXPECT_THROW(p.check(), InputError);
   p = DetectorParams{};
   p.square_band_above_pad = 0;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.occluded_edge_min_covered = 0;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.occluded_pairs_min_support = 49;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.occluded_max_corner_rms_px = -1;
   EXPECT_THROW(p.check(), InputError);
 }
 
