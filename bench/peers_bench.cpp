@@ -124,6 +124,40 @@ void BM_OursHelipadSteps(benchmark::State& state) {
 }
 BENCHMARK(BM_OursHelipadSteps)->Unit(benchmark::kMillisecond);
 
+/// vspeed5: one of the 16 helipad views per run (arg = its index): the time of each view, and its
+/// detection's decimation, attempts (runs of steps 1-5) and whether the quick try kept it.
+void BM_OursHelipadView(benchmark::State& state) {
+  cv::setNumThreads(1);
+  vision::DetectorParams p;
+  p.helipad.size_m = HelipadGeometry{}.size_m;
+  vision::Detector det(p, CameraModel::paper_default(), vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
+  const cv::Mat& img = views(Target::kHelipad)[static_cast<std::size_t>(state.range(0))];
+  vision::Detection d = det.detect(img);  // warm-up
+  vision::StageTimes sum;
+  double frames = 0;
+  for (auto _ : state) {
+    d = det.detect(img);
+    sum.preprocess_ms += d.times.preprocess_ms;
+    sum.zone_ms += d.times.zone_ms;
+    sum.marks_ms += d.times.marks_ms;
+    sum.classify_ms += d.times.classify_ms;
+    sum.pose_ms += d.times.pose_ms;
+    ++frames;
+  }
+  if (frames > 0) {
+    state.counters["step1_ms"] = sum.preprocess_ms / frames;
+    state.counters["step23_ms"] = (sum.zone_ms + sum.marks_ms) / frames;
+    state.counters["step4_ms"] = sum.classify_ms / frames;
+    state.counters["step5_ms"] = sum.pose_ms / frames;
+  }
+  state.counters["decimation"] = d.decimation;
+  state.counters["attempts"] = d.attempts;
+  state.counters["quick"] = d.quick_try ? 1 : 0;
+  state.counters["found"] = d.detected ? 1 : 0;
+  state.counters["h_diag_px"] = d.h_size_px;
+}
+BENCHMARK(BM_OursHelipadView)->DenseRange(0, kViews - 1)->Unit(benchmark::kMillisecond);
+
 /// This thread's CPU time, ms (the machine is shared: wall time includes other processes' turns).
 double thread_cpu_ms() {
   timespec ts{};
