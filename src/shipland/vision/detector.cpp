@@ -56,12 +56,26 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
     const bool box_before = box_pass;
     quick_pass = true;
     box_pass = true;  // the paper's path only
+    furthest = -3;    // what this try reaches (restored below)
     const bool found = attempt_once(bgr, region, dec, det);
+    const int quick_furthest = furthest;
     quick_pass = false;
     box_pass = box_before;
     if (found && det.h_corners_refined == 12 && det.pose_outliers_dropped == 0 &&
-        det.reprojection_rms_px <= params.quick_max_corner_rms_px)
+        det.reprojection_rms_px <= params.quick_max_corner_rms_px) {
+      furthest = std::max(furthest_before, quick_furthest);
       return det.quick_try = true;
+    }
+    // vspeed5: marks too small for this decimation and no H candidate that reached the pose: the
+    // full run here is skipped (params.quick_skip_when_too_small), the ladder goes finer. The
+    // quick try's traces (rejections, attempts, the furthest level, "finer may help") stay.
+    const bool whole_frame = region.x == 0 && region.y == 0 && region.width > bgr.cols - dec &&
+                             region.height > bgr.rows - dec;
+    if (!found && params.quick_skip_when_too_small && whole_frame && finer_may_help && quick_furthest < kLevelPose) {
+      furthest = std::max(furthest_before, quick_furthest);
+      det.quick_skipped = true;
+      return false;
+    }
     const StageTimes times = det.times;  // what the quick try cost stays counted
     det = before;
     det.times = times;

@@ -92,6 +92,9 @@ struct Detection {
   bool square_outline = false;
   // vspeed4: found by the quick first try of an attempt (DetectorParams::quick_first_try).
   bool quick_try = false;
+  // vspeed5: a whole-frame attempt's full run was skipped after its quick try saw marks too small
+  // (DetectorParams::quick_skip_when_too_small): the helipad was searched finer at once.
+  bool quick_skipped = false;
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };

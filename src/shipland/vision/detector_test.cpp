@@ -599,6 +599,37 @@ TEST(DetectorQuickTry, MostFramesAreFoundQuicklyTheRestAsWithoutIt) {
   EXPECT_GE(4 * quick, 3 * frames);
 }
 
+// vspeed5: far helipads whose marks the quick try at decimation 4 sees too small skip the full run
+// there (DetectorParams::quick_skip_when_too_small): found at decimation 2 with one attempt less,
+// as accurately as without the skip.
+TEST(DetectorQuickTry, MarksTooSmallForTheQuickTrySkipTheFullRunAtThatDecimation) {
+  Fixture& f = fixture();
+  DetectorParams off;
+  off.quick_skip_when_too_small = false;
+  Detector with(DetectorParams{}, f.camera, f.classifier), without(off, f.camera, f.classifier);
+  cv::Mat img;
+  int skipped = 0;
+  for (int k = 0; k < 12; ++k) {  // H diagonals ~40-70 px at 640 x 480
+    const double dist = 9.0 + 0.5 * k, tilt = 0.6 * std::fmod(k * 0.382, 1.0);
+    const Pose T = render::look_at_pad(dist * f.pad.size_m, tilt, 2 * std::numbers::pi * std::fmod(k * 0.271, 1.0), 0.7 * k);
+    const auto truth = f.renderer.render(T, f.pad, render::HelipadLook::paper(), img);
+    const Detection a = with.detect(img), b = without.detect(img);
+    ASSERT_TRUE(a.detected && b.detected) << "frame " << k << ": " << a.reason << " / " << b.reason;
+    EXPECT_FALSE(b.quick_skipped);
+    EXPECT_LT(corner_error_px(a, truth), 0.5) << "frame " << k;
+    EXPECT_LT(corner_error_px(b, truth), 0.5) << "frame " << k;
+    if (a.quick_skipped) {
+      ++skipped;
+      EXPECT_FALSE(a.quick_try);
+      EXPECT_EQ(a.decimation, 2) << "frame " << k;  // the next finer level, not the skipped one
+    } else {
+      EXPECT_EQ(a.T_C_D.t, b.T_C_D.t) << "frame " << k;
+    }
+  }
+  std::printf("full run skipped after the quick try: %d of 12 frames\n", skipped);
+  EXPECT_GE(skipped, 6);
+}
+
 }  // namespace
 }  // namespace shipland::vision
 

@@ -348,6 +348,16 @@ struct DetectorParams {
   bool quick_first_try = true;
   double quick_max_corner_rms_px = 0.5;
 
+  // --- vspeed5: the decimation chosen from the quick try's evidence ---
+  /// On the whole frame, when the quick try found no helipad, no H candidate of it reached the
+  /// pose (all failed at levels 1-7) and it saw marks too small or too coarse for this decimation
+  /// ("finer may help"), the attempt's full run at this decimation is skipped: the ladder goes on
+  /// to the next finer level (its box of the quick try's marks first), where the full run at this
+  /// level would have sent it too. The quick try's rejection counts stay in the detection. A far
+  /// helipad (H diagonal ~65-72 px at 640 x 480, decimation 4) so costs ~0.12 ms less. false = the
+  /// full run always follows a failed quick try (vspeed4's behaviour).
+  bool quick_skip_when_too_small = true;
+
   // --- vbias: the heliport square's edge bias (step 5c) ---
   /// With estimate_dilation, the square's four sides share one more fitted parameter, an edge bias
   /// (px, along each side's normal from its brighter region to its darker one; prior
