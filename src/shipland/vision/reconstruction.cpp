@@ -451,18 +451,23 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
       // entries are (w J_a) J_b and (w J_a) r.
       // Every row has the pose's 6 columns; the dilation tensor's 3 and the square bias' 1 only
       // for some kinds of row: their blocks are skipped where those columns are zero.
+      // (vspeed5: written out over the upper triangle's entries, H(a, b) += (w J_a) J_b for a <= b,
+      // instead of the blocks' full outer products: the same products and sums per entry.)
       const Row8& Ji = J[i];
       const Row8 wJ = w * Ji;
-      ne.H.topLeftCorner<6, 6>().noalias() += wJ.head<6>().transpose() * Ji.head<6>();
-      if (Ji(6) != 0.0 || Ji(7) != 0.0 || Ji(8) != 0.0) {
-        ne.H.block<6, 3>(0, 6).noalias() += wJ.head<6>().transpose() * Ji.segment<3>(6);
-        ne.H.block<3, 3>(6, 6).noalias() += wJ.segment<3>(6).transpose() * Ji.segment<3>(6);
-      }
-      if (Ji(9) != 0.0) {
-        ne.H.block<9, 1>(0, 9).noalias() += wJ.head<9>().transpose() * Ji(9);
-        ne.H(9, 9) += wJ(9) * Ji(9);
-      }
-      ne.g.noalias() += wJ.transpose() * r[i];
+      double* H = ne.H.data();  // column-major: H(a, b) = H[b * kStates + a]
+      const auto add_columns = [&](int b0, int b1, int a_end) {  // columns b0 <= b < b1, rows a <= min(b, a_end)
+        for (int b = b0; b < b1; ++b) {
+          const double jb = Ji(b);
+          double* col = H + b * kStates;
+          const int a1 = std::min(b, a_end);
+          for (int a = 0; a <= a1; ++a) col[a] += wJ(a) * jb;
+        }
+      };
+      add_columns(0, 6, 5);
+      if (Ji(6) != 0.0 || Ji(7) != 0.0 || Ji(8) != 0.0) add_columns(6, 9, 8);
+      if (Ji(9) != 0.0) add_columns(9, 10, 9);
+      for (int a = 0; a < kStates; ++a) ne.g(a) += wJ(a) * r[i];
       ss += r[i] * r[i];
     }
     const double c = (kr > 0 && u > kr) ? n * (2.0 * kr * u - kr * kr) : ss;
