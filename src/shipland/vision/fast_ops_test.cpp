@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <tuple>
 #include <vector>
@@ -149,6 +150,48 @@ TEST(ContourTracer, FillEqualsDrawContoursFilled) {
   EXPECT_GT(filled, 50000);
   std::printf("fill: %ld of %ld pixels differ from drawContours\n", differing, filled);
   EXPECT_EQ(differing, 0) << differing << " of " << filled;
+}
+
+// vspeed5: the AVX2 profile sampler (four samples at a time) gives the SSE2 path's numbers bit for
+// bit: whole profiles and parts of them, both polarities, any direction and spacing, in images and
+// in views into them (row step > width), up to the last row's last pixel (where it may not read
+// past the image).
+TEST(FastOps, ProfileSamplesEqualInBothPaths) {
+  if (!simd_avx2_available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  Rng rng(17, 0);
+  long compared = 0, differing = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = static_cast<int>(rng.uniform(3, 300)), h = static_cast<int>(rng.uniform(3, 200));
+    cv::Mat big(h + 4, w + 7, CV_8UC3);
+    cv::randu(big, 0, 256);
+    const cv::Mat bgr = trial % 2 == 0 ? big(cv::Rect(0, 0, w, h)).clone() : big(cv::Rect(5, 3, w, h));
+    for (int p = 0; p < 200; ++p) {
+      const int n = static_cast<int>(rng.uniform(1, 40));
+      const double angle = rng.uniform(0, 6.2832), step = rng.uniform(0.1, 1.2);
+      const Vec2 dp(step * std::cos(angle), step * std::sin(angle));
+      Vec2 p0(rng.uniform(0, w - 1.001), rng.uniform(0, h - 1.001));
+      if (p % 10 == 0) p0 = Vec2(w - 1.001 - rng.uniform(0, 0.5), h - 1.001 - rng.uniform(0, 0.5));  // the last cell
+      if (p % 10 == 1) p0 = Vec2(w - 1.001 - (n - 1) * dp.x(), h - 1.001 - (n - 1) * dp.y());  // ending there
+      if (!profile_inside(bgr, p0, dp, n)) continue;
+      const int i0 = static_cast<int>(rng.uniform(0, n - 1e-9)), i1 = std::min(n, i0 + 1 + static_cast<int>(rng.uniform(0, n)));
+      const bool dark = p % 3 == 0;
+      std::array<double, 40> a{}, b{}, c{}, d{};
+      set_simd_avx2_enabled(false);
+      sample_profile(bgr, p0, dp, n, dark, a.data());
+      sample_profile_part(bgr, p0, dp, i0, i1, dark, c.data());
+      set_simd_avx2_enabled(true);
+      sample_profile(bgr, p0, dp, n, dark, b.data());
+      sample_profile_part(bgr, p0, dp, i0, i1, dark, d.data());
+      for (int i = 0; i < 40; ++i) {
+        compared += 2;
+        differing += (a[static_cast<std::size_t>(i)] != b[static_cast<std::size_t>(i)]) + (c[static_cast<std::size_t>(i)] != d[static_cast<std::size_t>(i)]);
+      }
+      EXPECT_NEAR(a[0], sample_intensity(bgr, p0, dark), 0.01);  // and both are the bilinear luma (fixed-point weights)
+    }
+  }
+  std::printf("profile samples: %ld of %ld differ between the paths\n", differing, compared);
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(compared, 100000);
 }
 
 TEST(FastOps, FiltersEqualOpenCv) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
@@ -50,9 +51,22 @@ void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, b
   sample_profile_part(bgr, p0, dp, 0, n, dark_marks, out);
 }
 
+#ifdef SHIPLAND_X86_SIMD
+namespace {
+void sample_profile_part_avx2(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int i0, int i1, bool dark_marks,
+                              double* out);
+}  // namespace
+#endif
+
 // vspeed5: samples i0 <= i < i1 of a profile that profile_inside() accepted (sample_profile's
 // inner loop: the same numbers for any part).
 void sample_profile_part(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int i0, int i1, bool dark_marks, double* out) {
+#ifdef SHIPLAND_X86_SIMD
+  if (simd_avx2_enabled()) {  // the same numbers, four samples at a time
+    sample_profile_part_avx2(bgr, p0, dp, i0, i1, dark_marks, out);
+    return;
+  }
+#endif
   // The luma in 14-bit fixed point (the Rec. 601 weights 0.114, 0.587, 0.299 as 1868, 9617, 4899
   // / 16384, COLOR_BGR2GRAY's), the bilinear weights in float: exact to ~1e-4 DN of the double form.
   const uchar* data = bgr.data;
@@ -216,6 +230,81 @@ bool g_use_avx2 = cpu_has_avx2();
 bool simd_avx2_available() { return cpu_has_avx2(); }
 bool simd_avx2_enabled() { return g_use_avx2; }
 void set_simd_avx2_enabled(bool on) { g_use_avx2 = on && cpu_has_avx2(); }
+
+#ifdef SHIPLAND_X86_SIMD
+namespace {
+
+// vspeed5: the lumas x 16384 (sample_profile_part's fixed point: B 1868 + G 9617 + R 4899) of the
+// 2 x 2 cell whose top-left pixel is at `a` (the row below at a + row), as floats [l00, l01, l10,
+// l11]: the same integers, so the same floats. Reads 8 bytes per row where that stays inside the
+// image's last byte `end`, else copies the 6 it needs.
+[[gnu::target("avx2"), gnu::always_inline]] inline __m128 cell_lumas_avx2(const uchar* a, std::size_t row,
+                                                                         const uchar* end) {
+  __m128i q;
+  if (a + row + 8 <= end) {
+    q = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a)),
+                           _mm_loadl_epi64(reinterpret_cast<const __m128i*>(a + row)));
+  } else {
+    alignas(16) uchar t[16] = {};
+    std::memcpy(t, a, 6);
+    std::memcpy(t + 8, a + row, 6);
+    q = _mm_load_si128(reinterpret_cast<const __m128i*>(t));
+  }
+  // [B G R 0] per pixel (the top row's two, then the bottom row's), in 16 bits; the pairs' products
+  // (B 1868 + G 9617, R 4899 + 0) in 32 bits, then each pixel's two pairs added.
+  const __m128i sel = _mm_setr_epi8(0, 1, 2, -1, 3, 4, 5, -1, 8, 9, 10, -1, 11, 12, 13, -1);
+  const __m256i bgr16 = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(q, sel));
+  const __m256i weights = _mm256_setr_epi16(1868, 9617, 4899, 0, 1868, 9617, 4899, 0, 1868, 9617, 4899, 0, 1868, 9617,
+                                            4899, 0);
+  const __m256i pairs = _mm256_madd_epi16(bgr16, weights);  // [BG00 R00 BG01 R01 | BG10 R10 BG11 R11]
+  const __m256i sums = _mm256_hadd_epi32(pairs, pairs);       // [l00 l01 l00 l01 | l10 l11 l10 l11]
+  return _mm_cvtepi32_ps(_mm_unpacklo_epi64(_mm256_castsi256_si128(sums), _mm256_extracti128_si256(sums, 1)));
+}
+
+// sample_profile_part four samples at a time: the positions in double (p0 + i dp), their cells and
+// float weights, the four cells' lumas transposed to one vector per corner, the bilinear blend in
+// float with the same operations in the same order (no FMA in this target), then to double. A
+// last group of fewer than four repeats the last sample in its unused lanes (inside the image).
+[[gnu::target("avx2")]] void sample_profile_part_avx2(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int i0,
+                                                      int i1, bool dark_marks, double* out) {
+  const uchar* data = bgr.data;
+  const std::size_t row = bgr.step[0];
+  const uchar* end = data + static_cast<std::size_t>(bgr.rows - 1) * row + 3 * static_cast<std::size_t>(bgr.cols);
+  const __m256d px = _mm256_set1_pd(p0.x()), py = _mm256_set1_pd(p0.y());
+  const __m256d dx = _mm256_set1_pd(dp.x()), dy = _mm256_set1_pd(dp.y());
+  const __m128 scale = _mm_set1_ps(1.0f / 16384.0f);
+  const __m128i last = _mm_set1_epi32(i1 - 1), lanes = _mm_setr_epi32(0, 1, 2, 3);
+  for (int i = i0; i < i1; i += 4) {
+    const __m256d fi = _mm256_cvtepi32_pd(_mm_min_epi32(_mm_add_epi32(_mm_set1_epi32(i), lanes), last));
+    const __m256d x = _mm256_add_pd(px, _mm256_mul_pd(fi, dx)), y = _mm256_add_pd(py, _mm256_mul_pd(fi, dy));
+    const __m128i x0 = _mm256_cvttpd_epi32(x), y0 = _mm256_cvttpd_epi32(y);  // x, y >= 0: truncation = floor
+    const __m128 ax = _mm256_cvtpd_ps(_mm256_sub_pd(x, _mm256_cvtepi32_pd(x0)));
+    const __m128 ay = _mm256_cvtpd_ps(_mm256_sub_pd(y, _mm256_cvtepi32_pd(y0)));
+    alignas(16) int xs[4], ys[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(xs), x0);
+    _mm_store_si128(reinterpret_cast<__m128i*>(ys), y0);
+    const uchar* a[4];  // (no lambda: it would not inherit this function's target)
+    for (int k = 0; k < 4; ++k) a[k] = data + static_cast<std::size_t>(ys[k]) * row + 3 * static_cast<std::size_t>(xs[k]);
+    __m128 l00 = cell_lumas_avx2(a[0], row, end), l01 = cell_lumas_avx2(a[1], row, end);
+    __m128 l10 = cell_lumas_avx2(a[2], row, end), l11 = cell_lumas_avx2(a[3], row, end);
+    _MM_TRANSPOSE4_PS(l00, l01, l10, l11);  // now each holds one corner of the four samples
+    const __m128 top = _mm_add_ps(l00, _mm_mul_ps(ax, _mm_sub_ps(l01, l00)));
+    const __m128 bottom = _mm_add_ps(l10, _mm_mul_ps(ax, _mm_sub_ps(l11, l10)));
+    const __m128 v = _mm_mul_ps(_mm_add_ps(top, _mm_mul_ps(ay, _mm_sub_ps(bottom, top))), scale);
+    __m256d vd = _mm256_cvtps_pd(v);
+    if (dark_marks) vd = _mm256_sub_pd(_mm256_set1_pd(255.0), vd);
+    if (i + 4 <= i1) {
+      _mm256_storeu_pd(out + i, vd);
+    } else {
+      alignas(32) double t[4];
+      _mm256_store_pd(t, vd);
+      for (int k = 0; k < i1 - i; ++k) out[i + k] = t[k];
+    }
+  }
+}
+
+}  // namespace
+#endif
 
 namespace {
 
