@@ -92,6 +92,9 @@ struct Detection {
   bool square_outline = false;
   // vspeed4: found by the quick first try of an attempt (DetectorParams::quick_first_try).
   bool quick_try = false;
+  // vspeed5: a whole-frame attempt's full run was skipped after its quick try saw marks too small
+  // (DetectorParams::quick_skip_when_too_small): the helipad was searched finer at once.
+  bool quick_skipped = false;
   // vcont: the ring where the pose puts it (robust.cpp ring_shape_ok): its centre line's offset
   // from the pose's mid circle along 32 deck radii, relative to the mid radius, fitted by a scale,
   // a shift and an ellipticity (the quadrupole's amplitude). 0 probes: not measured.
