@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   std::string negative_effect;
   std::optional<vision::RingEllipseFit> ring_fit;
   double max_aniso = -1, max_bias = -1;  // lead
-  int occ_min_covered = -1, occ_pairs_min = -1;  // vocc
+  int occ_min_covered = -1, occ_pairs_min = -1, occ_h_min = -1;  // vocc
   double occ_max_rms = -1;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -173,6 +173,7 @@ int main(int argc, char** argv) {
       else if (a == "--occluded-min-covered") occ_min_covered = std::stoi(argv[++i]);  // vocc: occluded_edge_min_covered
       else if (a == "--occluded-pairs-min") occ_pairs_min = std::stoi(argv[++i]);      // occluded_pairs_min_support
       else if (a == "--occluded-max-rms") occ_max_rms = std::stod(argv[++i]);          // occluded_max_corner_rms_px
+      else if (a == "--occluded-h-min") occ_h_min = std::stoi(argv[++i]);              // occluded_h_min_support
       else if (a == "--ring-fit") {  // lead: the ring fallback's ellipse fit
         const std::string v = argv[++i];
         if (v == "conic") ring_fit = vision::RingEllipseFit::kConic;
@@ -209,6 +210,7 @@ int main(int argc, char** argv) {
   if (occ_min_covered >= 0) params.occluded_edge_min_covered = occ_min_covered;
   if (occ_pairs_min >= 0) params.occluded_pairs_min_support = occ_pairs_min;
   if (occ_max_rms >= 0) params.occluded_max_corner_rms_px = occ_max_rms;
+  if (occ_h_min >= 0) params.occluded_h_min_support = occ_h_min;
   if (ring_fit) params.ring_ellipse_fit = *ring_fit;
   if (no_square_bias) params.estimate_square_edge_bias = false;
   if (max_aniso > 0) params.max_mark_dilation_anisotropy_px = max_aniso;

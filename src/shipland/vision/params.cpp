@@ -120,6 +120,7 @@ void DetectorParams::check() const {
   require(std::isfinite(square_band_above_pad) && square_band_above_pad > 0 && square_band_above_pad <= 4.0, "square_band_above_pad",
           square_band_above_pad, "(0, 4]");
   require(std::isfinite(occluded_max_corner_rms_px) && occluded_max_corner_rms_px > 0, "occluded_max_corner_rms_px", occluded_max_corner_rms_px, "> 0 px");
+  require(occluded_h_min_support >= 3 && occluded_h_min_support <= 21, "occluded_h_min_support", occluded_h_min_support, "3..21 samples");
   require(occluded_edge_min_covered >= 1 && occluded_edge_min_covered <= 8, "occluded_edge_min_covered", occluded_edge_min_covered, "1..8 pairs");
   require(occluded_pairs_min_support >= 4 && occluded_pairs_min_support <= 48, "occluded_pairs_min_support", occluded_pairs_min_support,
           "4..48 pairs");

@@ -341,6 +341,9 @@ struct DetectorParams {
   bool occluded_edges_covered = true;
   int occluded_edge_min_covered = 2;
   double occluded_max_corner_rms_px = 0.8;
+  /// (3) The local 5d's H: at least occluded_h_min_support of its 21 samples support the pose and
+  /// none of those seen contradicts it (the rest covered), instead of verify_covered_min_fraction of all.
+  int occluded_h_min_support = 8;
   int occluded_pairs_min_support = 16;
 
   // --- lead: the ring fallback's ellipse fit ---

@@ -391,7 +391,9 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   const double min_all = square_relaxed ? params.square_covered_min_fraction : params.verify_covered_min_fraction;  // vsquare
   // vcont: a pose fixed by the square's 4 sides may rest on sparse H evidence (sparse_h_supports).
   const bool h_enough = e.h_ok >= min_all * e.h_n ||
-                        (square_relaxed && params.sparse_h_evidence && sparse_h_supports(e, params.sparse_h_min_support, params.sparse_max_contradictions));
+                        (square_relaxed && params.sparse_h_evidence && sparse_h_supports(e, params.sparse_h_min_support, params.sparse_max_contradictions)) ||
+                        // vocc: a square-outline pose with part of the H under an occluder: none of the H's samples seen against it.
+                        (square_check && params.occluded_edges_covered && e.h_ok >= params.occluded_h_min_support && e.h_ok == h_seen);
   return params.verify_allow_covered && ring_found && e.h_ok >= params.verify_local_h_fraction * h_seen &&
          e.r_ok >= need_ring * r_seen && h_enough && e.r_ok >= min_all * e.r_n;
 }
