@@ -194,8 +194,9 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     if (best < 0) return kLevelPose;
     if (nc > 1 && ok[0] && ok[1] && fits[1].cost < fits[0].cost) best = 1;
     // Outliers against the chosen pose dropped (a dirt blob's or an occluder's edge), refitted once.
+    // vcont: with the square's fitted edge bias, as reconstruct's drop (detector_pose.cpp).
     const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0,
-                                      params.edge_outlier_px, obs);
+                                      params.edge_outlier_px, obs, fits[static_cast<std::size_t>(best)].square_bias_px);
     det.pose_outliers_dropped += dropped;
     if (dropped > 0)
       for (int s = 0; s < nc; ++s)
@@ -230,6 +231,17 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // vsquare: a pose fixed by the square's 4 sides (and the ring) takes the square_* limits.
   square_relaxed = square_check && n_sq == 4;
   if (det.reprojection_rms_px > (square_relaxed ? params.square_max_corner_rms_px : params.max_reprojection_rms_px)) return kLevelPose;
+  // vcont: the plausibility gates of reconstruct's poses (detector_pose.cpp, lead), where this fit
+  // measures them: the square's edge bias when its sides are in the fit, the marks' dilation
+  // anisotropy (the H's lines always are). Both reported in the Detection.
+  {
+    const Vec3 D = fit.dilation_px;
+    det.mark_dilation_px = 0.5 * (D.x() + D.z());
+    det.mark_dilation_anisotropy_px = std::hypot(0.5 * (D.x() - D.z()), D.y());
+    det.square_edge_bias_px = n_sq > 0 ? fit.square_bias_px : 0.0;
+    if (std::abs(det.square_edge_bias_px) > params.max_square_edge_bias_px) return kLevelPose;
+    if (det.mark_dilation_anisotropy_px > params.max_mark_dilation_anisotropy_px) return kLevelPose;
+  }
   // vcont: the H edges under dirt: 8 pairs per edge at the pose; an edge whose pairs show dirt
   // (covered) and none against the pose is set aside by the H-edge test when its line is off
   // (measure_edge fits part of it along a dirt blob's border).
@@ -264,11 +276,6 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   det.edge_sigma_px = sigma_h;
   det.square_edges_used = n_sq;
   det.ring_edge_points = n_ring;
-  {
-    const Vec3 D = fit.dilation_px;
-    det.mark_dilation_px = 0.5 * (D.x() + D.z());
-    det.mark_dilation_anisotropy_px = std::hypot(0.5 * (D.x() - D.z()), D.y());
-  }
   {
     int np = 0, nok = 0, ncov = 0;
     const bool edges_ok = !params.partial_edge_test || partial_edges_ok(bgr, T, np, nok, ncov);
