@@ -69,9 +69,14 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
     // vspeed5: marks too small for this decimation and no H candidate that reached the pose: the
     // full run here is skipped (params.quick_skip_when_too_small), the ladder goes finer. The
     // quick try's traces (rejections, attempts, the furthest level, "finer may help") stay.
+    // Never where the whole frame's one robust pass would run (robust_attempt: at half the
+    // coarsest decimation): at 1920 x 1080 that is decimation 4, and skipping it lost 8% of the
+    // bench's stretched-camera frames.
     const bool whole_frame = region.x == 0 && region.y == 0 && region.width > bgr.cols - dec &&
                              region.height > bgr.rows - dec;
-    if (!found && params.quick_skip_when_too_small && whole_frame && finer_may_help && quick_furthest < kLevelPose) {
+    const bool robust_here = dec == std::max(1, coarsest_decimation(bgr.cols) / 2);
+    if (!found && params.quick_skip_when_too_small && whole_frame && !robust_here && finer_may_help &&
+        quick_furthest < kLevelPose) {
       furthest = std::max(furthest_before, quick_furthest);
       det.quick_skipped = true;
       return false;
