@@ -59,6 +59,7 @@ double median(std::vector<double> v) {
 struct CaseTally {
   int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0, by_partial = 0, by_square = 0;
   double sum_pos_rel2 = 0, sum_rot2 = 0;  // over the correct detections: (error / distance)^2, rad^2
+  double max_ring_ellipticity = 0, max_ring_ellipticity_low = 0;  // vcont: over the correct detections (Detection::ring_ellipticity)
   std::array<long, vision::kLevelCount> rejections{};
   std::map<std::string, int> reasons;
   std::vector<double> t_paper, t_fallback, t_missed, fallback_part;
@@ -76,6 +77,8 @@ struct CaseTally {
             {"found_by_ring_fallback", by_ring},
             {"found_by_partial_pose", by_partial},
             {"found_by_square_outline", by_square},
+            {"max_ring_ellipticity_correct", max_ring_ellipticity},
+            {"max_ring_ellipticity_low_correct", max_ring_ellipticity_low},
             {"rejections", rej},
             {"missed_reasons", why},
             {"median_cpu_ms_paper_path", median(t_paper)},
@@ -104,6 +107,8 @@ int main(int argc, char** argv) {
   std::string negative_effect;
   std::optional<vision::RingEllipseFit> ring_fit;
   double max_aniso = -1, max_bias = -1;  // lead
+  double max_ring_ell = -1;               // vcont: verify_ring_max_ellipticity (--no-ring-shape: the check off)
+  bool no_ring_shape = false;
   int occ_min_covered = -1, occ_pairs_min = -1, occ_h_min = -1;  // vocc
   double occ_max_rms = -1;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
@@ -138,6 +143,10 @@ int main(int argc, char** argv) {
       no_band = true;
       continue;
     }
+    if (a == "--no-ring-shape") {  // vcont: without the ring's shape check (ring_shape_ok)
+      no_ring_shape = true;
+      continue;
+    }
     if (a == "--no-occluded") {  // vocc: without the occluded-H rules (occluded_edges_covered)
       no_occluded = true;
       continue;
@@ -147,7 +156,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -168,6 +177,7 @@ int main(int argc, char** argv) {
       else if (a == "--square-corner-rms") sq_rms = std::stod(argv[++i]);     // square_max_corner_rms_px
       else if (a == "--square-yaw-all") sq_yaw_all = std::stod(argv[++i]);    // square_min_h_fraction_all
       else if (a == "--negative-effect") negative_effect = argv[++i];
+      else if (a == "--max-ring-ellipticity") max_ring_ell = std::stod(argv[++i]);
       else if (a == "--max-anisotropy") max_aniso = std::stod(argv[++i]);  // lead: max_mark_dilation_anisotropy_px
       else if (a == "--max-square-bias") max_bias = std::stod(argv[++i]);  // lead: max_square_edge_bias_px
       else if (a == "--occluded-min-covered") occ_min_covered = std::stoi(argv[++i]);  // vocc: occluded_edge_min_covered
@@ -214,6 +224,8 @@ int main(int argc, char** argv) {
   if (ring_fit) params.ring_ellipse_fit = *ring_fit;
   if (no_square_bias) params.estimate_square_edge_bias = false;
   if (max_aniso > 0) params.max_mark_dilation_anisotropy_px = max_aniso;
+  if (max_ring_ell > 0) params.verify_ring_max_ellipticity = max_ring_ell;
+  if (no_ring_shape) params.verify_ring_shape = false;
   if (max_bias > 0) params.max_square_edge_bias_px = max_bias;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
@@ -283,6 +295,8 @@ int main(int argc, char** argv) {
         t.sum_pos_rel2 += std::pow(e.translation_m / r.truth.T_C_D.t.norm(), 2);
         t.sum_rot2 += e.rotation_rad * e.rotation_rad;
         angle_err_deg = e.rotation_rad / kDeg;
+        t.max_ring_ellipticity = std::max(t.max_ring_ellipticity, d.ring_ellipticity);
+        t.max_ring_ellipticity_low = std::max(t.max_ring_ellipticity_low, d.ring_ellipticity - vision::DetectorParams{}.verify_ring_ellipticity_sigmas * d.ring_ellipticity_sigma);
       }
       if (ok && d.bar_marks) ++t.by_fallback;
       if (ok && d.ring_fallback) ++t.by_ring;
@@ -299,7 +313,7 @@ int main(int argc, char** argv) {
                      name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, angle_err_deg, d.decimation, d.bar_marks,
                      d.ring_fallback, d.partial_pose, d.square_outline, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
                      d.h_lines_measured, d.h_lines_inconsistent, rej.c_str());
-        std::fprintf(stderr, "    square bias %.3f px, mark dilation %.3f (anisotropy %.3f) px\n", d.square_edge_bias_px, d.mark_dilation_px, d.mark_dilation_anisotropy_px);
+        std::fprintf(stderr, "    square bias %.3f px, mark dilation %.3f (anisotropy %.3f) px, ring ellipticity %.4f +- %.4f scale %.4f (%d probes)\n", d.square_edge_bias_px, d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.ring_ellipticity, d.ring_ellipticity_sigma, d.ring_scale_error, d.ring_shape_probes);
       }
       if (d.detected && !ok) {
         ++t.reasons["WRONG POSE"];
@@ -356,7 +370,7 @@ int main(int argc, char** argv) {
       if (d.detected && verbose) {  // lead: which decoys the frame holds
         std::string kinds;
         for (const std::string& k : rr.decoys) kinds += " " + k;
-        std::fprintf(stderr, "negative %05d: decoys%s, mark dilation %.3f (anisotropy %.3f) px, square bias %.3f px\n", n, kinds.c_str(), d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.square_edge_bias_px);
+        std::fprintf(stderr, "negative %05d: decoys%s, mark dilation %.3f (anisotropy %.3f) px, square bias %.3f px, ring ellipticity %.4f +- %.4f scale %.4f (%d probes)\n", n, kinds.c_str(), d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.square_edge_bias_px, d.ring_ellipticity, d.ring_ellipticity_sigma, d.ring_scale_error, d.ring_shape_probes);
       }
       if (d.detected && verbose)
         std::fprintf(stderr, "negative %05d: FALSE POSITIVE (dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d)\n", n,
