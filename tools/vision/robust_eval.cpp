@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 7;
   bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, no_square_bias = false;
   bool no_complete = false, no_band = false, no_occluded = false;  // vocc
+  bool no_sparse_h = false;                                          // lead
   double sq_bad = -1, sq_cov = -1, sq_rms = -1, sq_yaw_all = -1;
   std::string negative_effect;
   std::optional<vision::RingEllipseFit> ring_fit;
@@ -151,12 +152,16 @@ int main(int argc, char** argv) {
       no_occluded = true;
       continue;
     }
+    if (a == "--no-sparse-h") {  // lead: without vcont's sparse-H evidence rule (sparse_h_evidence)
+      no_sparse_h = true;
+      continue;
+    }
     if (a == "--no-partial") {  // vquad: without the partial-helipad pose and the dark-covered rule (the detector before vquad)
       no_partial = true;
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-sparse-h] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -217,6 +222,7 @@ int main(int argc, char** argv) {
   if (no_complete) params.square_complete_sides = false;
   if (no_band) params.square_pad_band = false;
   if (no_occluded) params.occluded_edges_covered = false;
+  if (no_sparse_h) params.sparse_h_evidence = false;
   if (occ_min_covered >= 0) params.occluded_edge_min_covered = occ_min_covered;
   if (occ_pairs_min >= 0) params.occluded_pairs_min_support = occ_pairs_min;
   if (occ_max_rms >= 0) params.occluded_max_corner_rms_px = occ_max_rms;
