@@ -626,9 +626,13 @@ bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
         const double r = delta[static_cast<std::size_t>(i)] - basis(phi[static_cast<std::size_t>(i)]).dot(c);
         ss += r * r;
       }
-    const Eigen::Matrix<double, 5, 5> C = ss / std::max(1, n_kept - 5) * A_kept.inverse();
+    // sigma^2 = s^2 v^T A^-1 v with v = (0, 0, 0, u): one solve with A's LDLT, no inverse.
     const Eigen::Vector2d u = last_ring_ellipticity > 0 ? Eigen::Vector2d(c(3), c(4)) / last_ring_ellipticity : Eigen::Vector2d(1, 0);
-    last_ring_ellipticity_sigma = std::sqrt(std::max(0.0, u.dot(C.block<2, 2>(3, 3) * u)));
+    Eigen::Matrix<double, 5, 1> v = Eigen::Matrix<double, 5, 1>::Zero();
+    v(3) = u(0);
+    v(4) = u(1);
+    const double s2 = ss / std::max(1, n_kept - 5);
+    last_ring_ellipticity_sigma = std::sqrt(std::max(0.0, s2 * v.dot(Eigen::LDLT<Eigen::Matrix<double, 5, 5>>(A_kept).solve(v))));
   }
   VQ_LOG("  RS: probes %d/%d ellipticity %.4f scale %.4f dipole %.4f r %.1f px\n", n_kept, n, last_ring_ellipticity, last_ring_scale,
          std::hypot(c(1), c(2)), r_px);
