@@ -4,7 +4,6 @@
 // `allocs_per_frame` counts heap allocations (malloc, which operator new and OpenCV use) per detect() call after
 // warm-up. Run: ./build/bench/bench_vision --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -12,18 +11,10 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
+#include "shipland/core/testing/allocation_counter.hpp"  // malloc_calls(): every malloc (operator new, cv::fastMalloc)
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
 
-// Allocation counting: every malloc of the process (operator new and cv::fastMalloc call it).
-namespace {
-std::atomic<long> g_allocs{0};
-}
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
 
 namespace {
 
@@ -72,7 +63,7 @@ void run(benchmark::State& state, const Frames& f, bool tracking) {
   for (int w = 0; w < 3 * static_cast<int>(f.images.size()); ++w) det.detect(f.images[static_cast<std::size_t>(w) % f.images.size()]);
   long found = 0, frames = 0, attempts = 0, zone_first = 0, dec_sum = 0;
   vision::StageTimes sum;
-  const long allocs0 = g_allocs.load();
+  const long allocs0 = shipland::testing::malloc_calls();
   for (auto _ : state) {
     const vision::Detection d = det.detect(f.images[i]);
     benchmark::DoNotOptimize(d.T_C_D.t);
@@ -98,7 +89,7 @@ void run(benchmark::State& state, const Frames& f, bool tracking) {
   state.counters["step3_ms"] = sum.marks_ms / n;
   state.counters["step4_ms"] = sum.classify_ms / n;
   state.counters["step5_ms"] = sum.pose_ms / n;
-  state.counters["allocs_per_frame"] = frames ? static_cast<double>(g_allocs.load() - allocs0) / frames : 0.0;
+  state.counters["allocs_per_frame"] = frames ? static_cast<double>(shipland::testing::malloc_calls() - allocs0) / frames : 0.0;
 }
 
 void BM_Detect640x480(benchmark::State& state) {
