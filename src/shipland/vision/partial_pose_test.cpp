@@ -325,5 +325,27 @@ TEST(RingShape, TrueHelipadsRingsLieWhereTheirPosesPutThem) {
   EXPECT_LT(max_ell, 0.2 * DetectorParams{}.verify_ring_max_ellipticity);
 }
 
+// vcont: the partial pose takes reconstruct's plausibility gates (detector_pose.cpp): the square's
+// edge bias where its sides are in the fit, the marks' dilation anisotropy. On a contaminated
+// stream (most of its finds partial poses from the square's outline) the gates at 1e9 px let its
+// poses through; the anisotropy gate at 1e-6 px refuses every one, the bias gate at 1e-6 px those
+// with the square's sides in the fit.
+TEST(PartialPose, ItsPosesTakeTheSquareBiasAndAnisotropyGatesOfReconstruct) {
+  const auto dirt = [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; };
+  DetectorParams open;
+  open.max_square_edge_bias_px = 1e9;
+  open.max_mark_dilation_anisotropy_px = 1e9;
+  DetectorParams tight_aniso = open, tight_bias = open;
+  tight_aniso.max_mark_dilation_anisotropy_px = 1e-6;
+  tight_bias.max_square_edge_bias_px = 1e-6;
+  const Counts o = testing::count_scenes(open, 43, 40, dirt);
+  const Counts a = testing::count_scenes(tight_aniso, 43, 40, dirt);
+  const Counts b = testing::count_scenes(tight_bias, 43, 40, dirt);
+  EXPECT_GE(o.partial, 4) << "of " << o.frames;
+  EXPECT_EQ(a.partial, 0);
+  EXPECT_LT(b.partial, o.partial);
+  EXPECT_EQ(o.wrong, 0);
+}
+
 }  // namespace
 }  // namespace shipland::vision
