@@ -122,6 +122,8 @@ void DetectorParams::check() const {
           verify_ring_shape_ground_ratio, "> 0");
   require(verify_ring_shape_min_probes >= 6 && verify_ring_shape_min_probes <= 32, "verify_ring_shape_min_probes",
           verify_ring_shape_min_probes, "6..32 probes");
+  require(verify_notch_min_lines >= 0 && verify_notch_min_lines <= 6, "verify_notch_min_lines", verify_notch_min_lines,
+          "0..6 edges");  // vcont
   require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
   // vocc
   require(std::isfinite(square_complete_min_frac) && square_complete_min_frac >= 0 && square_complete_min_frac < square_complete_max_frac,

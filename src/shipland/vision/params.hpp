@@ -329,6 +329,18 @@ struct DetectorParams {
   double verify_ring_shape_ground_ratio = 0.25;
   double verify_ring_shape_outlier_px = 0.3;
   int verify_ring_shape_min_probes = 12;
+  /// A pose from the heliport square's outline (square-outline partial poses, partial_pose.cpp)
+  /// must have at least this many of the H's 6 notch edges (the bars' inner sides, the crossbar's
+  /// two edges) measured as lines (the last round's search: a few px about the pose's edge; the
+  /// H-edge test checks them against the pose) (0 = no such rule). The
+  /// square and the ring fix the pose; an odd-H decoy shares them with the helipad, and under dirt
+  /// its few visible edges can all lie on the canonical H's outline (a fat-stroked H has the
+  /// canonical outline, a wide H turned by 90 degrees the canonical box), but none of its inner
+  /// edges lies where the canonical notch's are. Measured (robust_eval --per-case 200, seeds
+  /// 3/7/11, contamination, occlusion_25, shadows): 463 correct square-outline partial poses, each
+  /// with 1-6 such lines; the 6 decoys under dirt taken for the helipad in 5000-frame streams (seeds
+  /// 5, 11, 13): 0 each. docs/vision.md "Robustness".
+  int verify_notch_min_lines = 1;
 
   // --- vocc: more square-outline hypotheses, tried only when the quads above gave no pose ---
   /// Each side of a quad is also taken for an occluder's edge (a strip of the pad hidden along it,

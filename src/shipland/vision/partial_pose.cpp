@@ -271,6 +271,15 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity())) return done(kLevelModelCheck);
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
   if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);
+  // vcont: a pose from the square's outline needs a notch edge of the H where the pose puts it
+  // (params verify_notch_min_lines): outline edges 3-5 and 9-11 (h_corners_D: the bars' inner
+  // sides and the crossbar's edges) measured as lines by the last round, whose search is a few px
+  // about the pose's edge; the test above has checked them against the pose.
+  det.h_notch_lines = 0;
+  if (square_check) {
+    for (const int e : {3, 4, 5, 9, 10, 11}) det.h_notch_lines += h_edges[static_cast<std::size_t>(e)].ok;
+    if (det.h_notch_lines < params.verify_notch_min_lines) return done(kLevelModelCheck);
+  }
   det.covariance = fit.covariance;
   det.pose_chi2_per_dof = fit.chi2_per_dof;
   det.edge_sigma_px = sigma_h;

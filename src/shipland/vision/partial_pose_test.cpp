@@ -255,6 +255,11 @@ TEST(PartialPose, BadPartialPoseParametersAreInputErrors) {
   p = DetectorParams{};
   p.verify_ring_ellipticity_sigmas = std::nan("");
   EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.verify_notch_min_lines = 7;
+  EXPECT_THROW(p.check(), InputError);
+  p.verify_notch_min_lines = -1;
+  EXPECT_THROW(p.check(), InputError);
 }
 
 // vcont: the ring's shape against the pose (robust.cpp ring_shape_ok). robust_eval's negative 2785
@@ -345,6 +350,64 @@ TEST(PartialPose, ItsPosesTakeTheSquareBiasAndAnisotropyGatesOfReconstruct) {
   EXPECT_EQ(a.partial, 0);
   EXPECT_LT(b.partial, o.partial);
   EXPECT_EQ(o.wrong, 0);
+}
+
+// vcont: the notch rule (verify_notch_min_lines). robust_eval --per-case 0 --negatives 5000
+// --seed 5 --negative-effect contamination, negative 3136: an odd-H decoy (a fat-stroked H, whose
+// outline is the canonical H's) mostly under dirt, found by a square-outline partial pose from 1
+// refined corner and 3 H lines, none of them a notch edge. Refused by the rule; with it off, taken
+// for the helipad.
+TEST(NotchRule, TheFatStrokedDecoyUnderDirtOfRobustEvalsSeed5IsRefusedForWantOfANotchEdge) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams off;
+  off.verify_notch_min_lines = 0;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
+  Rng rng(5, 99);  // robust_eval's negatives stream
+  render::FrameSpec spec;
+  for (int n = 0; n <= 3136; ++n) {
+    spec = random_view_in(rng, 2.0, 10.0);
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+    spec.scene.dirt_blobs = 6;
+  }
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  ASSERT_EQ(r.decoys.size(), 1u);
+  EXPECT_EQ(r.decoys[0], "odd_h");
+  const Detection without = det_off.detect(img);
+  ASSERT_TRUE(without.detected);
+  EXPECT_TRUE(without.square_outline);
+  EXPECT_TRUE(without.partial_pose);
+  EXPECT_EQ(without.h_notch_lines, 0);
+  EXPECT_FALSE(det.detect(img).detected);
+}
+
+// vcont: a true helipad under dirt that the rule keeps: robust_eval --seed 7 contamination (case
+// 7) frame 20, a square-outline partial pose from 1 refined corner whose one measured notch edge
+// passes it; asking for 2 refuses it (the rule is what decides this frame).
+TEST(NotchRule, AContaminatedHelipadWithOneNotchEdgeSeenIsStillFound) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams two;
+  two.verify_notch_min_lines = 2;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector det(DetectorParams{}, camera, mlp), det_two(two, camera, mlp);
+  Rng rng(7, 100 + 7);  // robust_eval's contamination case: 3-8 sizes
+  render::FrameSpec spec;
+  for (int n = 0; n <= 20; ++n) spec = random_view_in(rng, 3.0, 8.0);
+  spec.scene.dirt_blobs = 6;
+  cv::Mat img;
+  const auto truth = renderer.render(spec, img).truth;
+  const Detection d = det.detect(img);
+  ASSERT_TRUE(d.detected);
+  EXPECT_TRUE(d.square_outline);
+  EXPECT_TRUE(d.partial_pose);
+  EXPECT_LE(d.h_corners_refined, 3);
+  EXPECT_EQ(d.h_notch_lines, 1);
+  EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth));
+  EXPECT_FALSE(det_two.detect(img).detected);
 }
 
 }  // namespace
