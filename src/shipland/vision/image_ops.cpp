@@ -612,11 +612,69 @@ void open3x3_sse2(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2)
 }
 
 #ifdef SHIPLAND_X86_SIMD
+// vspeed6: morph3x3 in 32-byte vectors over whole rows: rows of 160 or 320 working pixels (640 x
+// 480 at decimation 4 or 2) left 30 of 158 pixels of the row pass and the loops' set-up to scalar
+// code. A row's last vector overlaps the one before it (the same minima or maxima written twice):
+// the same pixels. Rows narrower than a vector (+ 2) take the scalar loops.
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256i ld32(const uchar* q) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q));
+}
+template <bool kMax>
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256i pick32(__m256i a, __m256i b) {
+  return kMax ? _mm256_max_epu8(a, b) : _mm256_min_epu8(a, b);
+}
+template <bool kMax>
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256i load_pick3(const uchar* p) {  // p[-1], p[0], p[1]
+  return pick32<kMax>(pick32<kMax>(ld32(p - 1), ld32(p)), ld32(p + 1));
+}
+template <bool kMax>
+[[gnu::target("avx2")]] void morph3x3_avx2(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp) {
+  const int w = src.cols, h = src.rows;
+  if (w < 34) {
+    morph3x3<kMax>(src, dst, tmp);
+    return;
+  }
+  tmp.create(src.size(), CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    const uchar* s = src.ptr<uchar>(y);
+    uchar* t = tmp.ptr<uchar>(y);
+    const uchar first = pick<kMax>(s[0], s[1]), last = pick<kMax>(s[w - 2], s[w - 1]);
+    // Interior pixels 1 .. w - 2: vectors at 1, 33, ..., then the one ending at w - 2.
+    for (int x = 1;; x += 32) {
+      const int xs = std::min(x, w - 33);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(t + xs), load_pick3<kMax>(s + xs));
+      if (xs == w - 33) break;
+    }
+    t[0] = first;
+    t[w - 1] = last;
+  }
+  dst.create(src.size(), CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    const uchar* a = tmp.ptr<uchar>(y == 0 ? 0 : y - 1);
+    const uchar* b = tmp.ptr<uchar>(y);
+    const uchar* c = tmp.ptr<uchar>(y == h - 1 ? h - 1 : y + 1);
+    uchar* d = dst.ptr<uchar>(y);
+    for (int x = 0;; x += 32) {
+      const int xs = std::min(x, w - 32);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + xs),
+                          pick32<kMax>(pick32<kMax>(ld32(a + xs), ld32(b + xs)), ld32(c + xs)));
+      if (xs == w - 32) break;
+    }
+  }
+}
+#endif
+
+#ifdef SHIPLAND_X86_SIMD
 [[gnu::target("avx2")]]
 #endif
 void open3x3_avx2(const cv::Mat& src, cv::Mat& dst, cv::Mat& tmp, cv::Mat& tmp2) {
+#ifdef SHIPLAND_X86_SIMD
+  morph3x3_avx2<false>(src, tmp2, tmp);
+  morph3x3_avx2<true>(tmp2, dst, tmp);
+#else
   morph3x3<false>(src, tmp2, tmp);
   morph3x3<true>(tmp2, dst, tmp);
+#endif
 }
 
 }  // namespace
@@ -656,11 +714,45 @@ namespace {
 void median3x3_sse2(const cv::Mat& src, cv::Mat& dst) { median3x3_binary_impl(src, dst); }
 
 #ifdef SHIPLAND_X86_SIMD
-[[gnu::target("avx2")]]
-#endif
-void median3x3_avx2(const cv::Mat& src, cv::Mat& dst) {
-  median3x3_binary_impl(src, dst);
+// vspeed6: median3x3_binary_impl in 32-byte vectors over whole rows (the last vector of a row
+// overlapping the one before): each pixel's bit 7 (v >> 7) summed over the three rows, then over
+// three columns, compared with 5: the same pixels. Rows narrower than a vector take the loops above.
+[[gnu::target("avx2")]] void median3x3_avx2(const cv::Mat& src, cv::Mat& dst) {
+  const int w = src.cols, h = src.rows;
+  if (w < 32 || w > 4094) {
+    median3x3_binary_impl(src, dst);
+    return;
+  }
+  dst.create(src.size(), CV_8UC1);
+  alignas(32) std::array<uchar, 4096 + 64> col{};
+  uchar* c = col.data() + 32;  // c[-1] and c[w] replicate the edge columns
+  const __m256i one = _mm256_set1_epi8(1), four = _mm256_set1_epi8(4);
+  for (int y = 0; y < h; ++y) {
+    const uchar* a = src.ptr<uchar>(y == 0 ? 0 : y - 1);
+    const uchar* b = src.ptr<uchar>(y);
+    const uchar* e = src.ptr<uchar>(y == h - 1 ? h - 1 : y + 1);
+    for (int x = 0;; x += 32) {
+      const int xs = std::min(x, w - 32);
+      const __m256i sum = _mm256_add_epi8(_mm256_add_epi8(_mm256_and_si256(_mm256_srli_epi16(ld32(a + xs), 7), one),
+                                                          _mm256_and_si256(_mm256_srli_epi16(ld32(b + xs), 7), one)),
+                                          _mm256_and_si256(_mm256_srli_epi16(ld32(e + xs), 7), one));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(c + xs), sum);
+      if (xs == w - 32) break;
+    }
+    c[-1] = c[0];
+    c[w] = c[w - 1];
+    uchar* d = dst.ptr<uchar>(y);
+    for (int x = 0;; x += 32) {
+      const int xs = std::min(x, w - 32);
+      const __m256i n = _mm256_add_epi8(_mm256_add_epi8(ld32(c + xs - 1), ld32(c + xs)), ld32(c + xs + 1));  // 0 .. 9
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + xs), _mm256_cmpgt_epi8(n, four));  // >= 5: 255
+      if (xs == w - 32) break;
+    }
+  }
 }
+#else
+void median3x3_avx2(const cv::Mat& src, cv::Mat& dst) { median3x3_binary_impl(src, dst); }
+#endif
 
 }  // namespace
 
