@@ -316,13 +316,42 @@ Eigen::Matrix2d cholesky2(const Eigen::Matrix2d& C) {
   return L;
 }
 
+// vspeed6: CameraModel::project and normalized_from_pixel for the LM's residuals, inlined for a
+// camera without distortion (the same operations in the same order as camera.cpp: the same
+// numbers), the camera's own functions otherwise. They were calls into another translation unit,
+// each testing the five distortion coefficients again, 2-3 per residual and iteration.
+class ResidualCamera {
+ public:
+  explicit ResidualCamera(const CameraModel& c)
+      : camera_(c), pinhole_(!c.has_distortion()), fx_(c.fx_px), fy_(c.fy_px), cx_(c.cx_px), cy_(c.cy_px) {}
+  bool project(const Vec3& p, Vec2& uv, Eigen::Matrix<double, 2, 3>* J) const {
+    if (!pinhole_) return camera_.project(p, uv, J);
+    if (!(p.z() > 1e-9)) return false;
+    const double iz = 1.0 / p.z();
+    const Vec2 xn(p.x() * iz, p.y() * iz);
+    uv = Vec2(fx_ * xn.x() + cx_, fy_ * xn.y() + cy_);
+    if (J) *J << fx_ * iz, 0, -fx_ * xn.x() * iz, 0, fy_ * iz, -fy_ * xn.y() * iz;
+    return true;
+  }
+  Vec2 normalized_from_pixel(const Vec2& uv) const {
+    if (!pinhole_) return camera_.normalized_from_pixel(uv);
+    return Vec2((uv.x() - cx_) / fx_, (uv.y() - cy_) / fy_);
+  }
+
+ private:
+  const CameraModel& camera_;
+  bool pinhole_;
+  double fx_, fy_, cx_, cy_;
+};
+
 // Visits every residual (divided by its sigma) with its Jacobian row and group; returns false if a
 // point is behind the camera.
 // The fit's state: the pose, the marks' dilation tensor (a, b, c) (PoseFit::dilation_px) and the
 // square's edge bias (PoseFit::square_bias_px) in dil = (a, b, c, bias).
 template <typename Visit>
-bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& dil,
+bool for_each_residual(const CameraModel& camera_model, const PoseObservations& obs, const Pose& T, const Dil& dil,
                        Visit&& visit) {
+  const ResidualCamera camera(camera_model);
   Eigen::Matrix<double, 2, 3> Jp;
   Vec2 uv;
   const double wp = 1.0 / obs.point_sigma_px;
@@ -375,7 +404,7 @@ bool for_each_residual(const CameraModel& camera, const PoseObservations& obs, c
     visit(kEdgeRow, we * r, J);
   }
   if (obs.lines.empty()) return true;
-  const Mat3 K = camera.K();
+  const Mat3 K = camera_model.K();
   for (const LineObservation& L : obs.lines) {
     // The deck line's image in undistorted pixels: l = (K A) x (K B), scaled to a unit normal.
     const Vec3 RA = T.R * L.a_D, RB = T.R * L.b_D;
