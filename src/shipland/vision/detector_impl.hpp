@@ -249,6 +249,8 @@ struct Detector::Impl {
   double previous_stroke_px = 0;
   double previous_diag_px = 0;  // vspeed: the previous H's diagonal (Detection::h_size_px)
   std::vector<std::pair<Vec2, Vec2>> ring_probes;  // vspeed: 5b's points and normals of one circle (undistorted px)
+  std::vector<Vec2> ring_dirs;  // vspeed6: 5b's probe directions on the deck (cos, sin), circle 0 then 1
+  int ring_dirs_m = -1;         // vspeed6: the ring_edge_samples they were computed for
 
   // Per-level scratch of the current attempt.
   int furthest = -3;  // -2 no zone, -1 no marks, >= 0 the furthest classification level reached

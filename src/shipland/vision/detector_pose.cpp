@@ -337,9 +337,18 @@ int Detector::Impl::collect_ring_edges(const cv::Mat& bgr, const Mat3& Hu, doubl
     const double sign = circle == 0 ? 1.0 : -1.0;
     // The probes' points and normals first, so that their pixels can be fetched ahead of use.
     ring_probes.clear();
+    // vspeed6: the probes' directions on the deck depend on m only: computed when m changes.
+    if (ring_dirs_m != m) {
+      ring_dirs.resize(2 * static_cast<std::size_t>(m));
+      for (int cc = 0; cc < 2; ++cc)
+        for (int k = 0; k < m; ++k) {
+          const double phi = 2.0 * std::numbers::pi * (k + 0.5 * cc) / m;
+          ring_dirs[static_cast<std::size_t>(cc * m + k)] = Vec2(std::cos(phi), std::sin(phi));
+        }
+      ring_dirs_m = m;
+    }
     for (int k = 0; k < m; ++k) {
-      const double phi = 2.0 * std::numbers::pi * (k + 0.5 * circle) / m;
-      const Vec2 dirD(std::cos(phi), std::sin(phi));
+      const Vec2& dirD = ring_dirs[static_cast<std::size_t>(circle * m + k)];
       const Vec2 p = apply_homography(Hu, rho * dirD);
       const Vec2 p2 = apply_homography(Hu, (rho + 0.01 * params.helipad.size_m) * dirD);
       if ((p2 - p).norm() < 1e-9) continue;
@@ -421,11 +430,21 @@ bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_fo
   const double r_gap = 0.5 * (0.5 * std::hypot(g.h_height_frac, g.h_width_frac) + g.ring_inner_frac) * S;
   const double r_out = 0.5 * (g.ring_outer_frac + 0.5) * S;
   const double r_ring = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * S;
+  // vspeed6: the samples' azimuths are fixed: (cos, sin) computed once (the same values).
+  const auto unit_circle = [](int n, double offset) {
+    std::array<Vec2, 32> u;
+    for (int k = 0; k < n; ++k) {
+      const double phi = 2.0 * std::numbers::pi * (k + offset) / n;
+      u[static_cast<std::size_t>(k)] = Vec2(std::cos(phi), std::sin(phi));
+    }
+    return u;
+  };
+  static const std::array<Vec2, 32> kGround = unit_circle(16, 0.5), kRing = unit_circle(32, 0.0);
   for (int k = 0; k < 16; ++k) {
-    const double phi = 2.0 * std::numbers::pi * (k + 0.5) / 16;
-    double v = sample(r_gap * std::cos(phi), r_gap * std::sin(phi));
+    const Vec2& u = kGround[static_cast<std::size_t>(k)];
+    double v = sample(r_gap * u.x(), r_gap * u.y());
     if (v >= 0) gs[static_cast<std::size_t>(ng++)] = v;
-    v = sample(r_out * std::cos(phi), r_out * std::sin(phi));
+    v = sample(r_out * u.x(), r_out * u.y());
     if (v >= 0) gs[static_cast<std::size_t>(ng++)] = v;
   }
   for (double x : {0.6 * xb, -0.6 * xb}) {  // between the bars, fore and aft of the crossbar
@@ -433,8 +452,8 @@ bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_fo
     if (v >= 0) gs[static_cast<std::size_t>(ng++)] = v;
   }
   for (int k = 0; k < 32; ++k) {
-    const double phi = 2.0 * std::numbers::pi * k / 32;
-    const double v = sample(r_ring * std::cos(phi), r_ring * std::sin(phi));
+    const Vec2& u = kRing[static_cast<std::size_t>(k)];
+    const double v = sample(r_ring * u.x(), r_ring * u.y());
     if (v >= 0) rs[static_cast<std::size_t>(nr++)] = v;
   }
   if (nh < 10 || ng < 12) return false;
