@@ -503,12 +503,26 @@ bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
   const bool dark = params.polarity == Polarity::kDarkMarks;
   const double c_min = params.min_verify_contrast * 255.0;
   constexpr int kProbes = 32, kMaxSamples = 64;
-  std::array<double, kProbes> phi{}, delta{};
+  using Basis = Eigen::Matrix<double, 5, 1>;
+  const auto basis = [](double f) {
+    Basis x;
+    x << 1.0, std::cos(f), std::sin(f), std::cos(2 * f), std::sin(2 * f);
+    return x;
+  };
+  // vspeed6: the probes' azimuths are fixed: their basis vectors (1, cos, sin, cos 2, sin 2),
+  // computed once (the same values; they were ~1100 cos / sin calls per check).
+  static const std::array<Basis, kProbes> kProbeBasis = [&] {
+    std::array<Basis, kProbes> b;
+    for (int j = 0; j < kProbes; ++j) b[static_cast<std::size_t>(j)] = basis(2.0 * std::numbers::pi * (j + 0.5) / kProbes);
+    return b;
+  }();
+  std::array<double, kProbes> delta{};
+  std::array<int, kProbes> probe{};  // the kept probes' indices j
   std::array<double, kMaxSamples> P{};
   int n = 0;
   for (int j = 0; j < kProbes; ++j) {
-    const double f = 2.0 * std::numbers::pi * (j + 0.5) / kProbes;
-    const Vec3 dir(std::cos(f), std::sin(f), 0.0);
+    const Basis& bj = kProbeBasis[static_cast<std::size_t>(j)];
+    const Vec3 dir(bj(1), bj(2), 0.0);
     Vec2 a, m, b;
     if (!camera.project(T * ((r_mid - reach_m) * dir), a) || !camera.project(T * (r_mid * dir), m) ||
         !camera.project(T * ((r_mid + reach_m) * dir), b))
@@ -547,7 +561,7 @@ bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
     const double width_ratio = above * step / (2.0 * half_w * len / (2.0 * reach_m));
     if (runs != 1 || width_ratio < 0.5 || width_ratio > 2.0) continue;
     const double off_px = swx / sw * step - (m - a).dot(u);  // outward of the mid circle, px
-    phi[static_cast<std::size_t>(n)] = f;
+    probe[static_cast<std::size_t>(n)] = j;
     delta[static_cast<std::size_t>(n++)] = off_px * (2.0 * reach_m / len) / r_mid;  // / the mid radius
   }
   // Least squares of delta on (1, cos, sin, cos 2, sin 2) over the probes kept (5 x 5, fixed size).
@@ -555,11 +569,7 @@ bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
   keep.fill(true);
   Eigen::Matrix<double, 5, 1> c = Eigen::Matrix<double, 5, 1>::Zero();
   int n_kept = n;
-  const auto basis = [](double f) {
-    Eigen::Matrix<double, 5, 1> x;
-    x << 1.0, std::cos(f), std::sin(f), std::cos(2 * f), std::sin(2 * f);
-    return x;
-  };
+  const auto basis_of = [&](int i) -> const Basis& { return kProbeBasis[static_cast<std::size_t>(probe[static_cast<std::size_t>(i)])]; };
   double r_px = 0;  // the mid circle's mean radius in the image, px
   {
     Vec2 o;
@@ -586,7 +596,7 @@ bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
     Eigen::Matrix<double, 5, 1> y = Eigen::Matrix<double, 5, 1>::Zero();
     for (int i = 0; i < n; ++i) {
       if (!keep[static_cast<std::size_t>(i)]) continue;
-      const auto x = basis(phi[static_cast<std::size_t>(i)]);
+      const auto x = basis_of(i);
       A += x * x.transpose();
       y += x * delta[static_cast<std::size_t>(i)];
     }
@@ -600,7 +610,7 @@ bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
     std::array<double, kProbes> res{}, sorted{};
     int m = 0;
     for (int i = 0; i < n; ++i) {
-      res[static_cast<std::size_t>(i)] = std::abs(delta[static_cast<std::size_t>(i)] - basis(phi[static_cast<std::size_t>(i)]).dot(c));
+      res[static_cast<std::size_t>(i)] = std::abs(delta[static_cast<std::size_t>(i)] - basis_of(i).dot(c));
       if (keep[static_cast<std::size_t>(i)]) sorted[static_cast<std::size_t>(m++)] = res[static_cast<std::size_t>(i)];
     }
     std::nth_element(sorted.begin(), sorted.begin() + m / 2, sorted.begin() + m);
@@ -623,7 +633,7 @@ bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
     double ss = 0;
     for (int i = 0; i < n; ++i)
       if (keep[static_cast<std::size_t>(i)]) {
-        const double r = delta[static_cast<std::size_t>(i)] - basis(phi[static_cast<std::size_t>(i)]).dot(c);
+        const double r = delta[static_cast<std::size_t>(i)] - basis_of(i).dot(c);
         ss += r * r;
       }
     // sigma^2 = s^2 v^T A^-1 v with v = (0, 0, 0, u): one solve with A's LDLT, no inverse.
