@@ -158,6 +158,19 @@ void BM_OursHelipadView(benchmark::State& state) {
 }
 BENCHMARK(BM_OursHelipadView)->DenseRange(0, kViews - 1)->Unit(benchmark::kMillisecond);
 
+/// vspeed6: AprilTag 3 (tag36h11, quad_decimate 2, one thread: AprilTagParams{} as in
+/// BM_OursVsAprilTag) on one of the 16 tag views per run (arg = its index, the pose of
+/// BM_OursHelipadView with the same index): which views weigh most in the ratio.
+void BM_AprilTagView(benchmark::State& state) {
+  cv::setNumThreads(1);
+  AprilTagDetector det(CameraModel::paper_default(), AprilTagParams{});
+  const cv::Mat& img = views(Target::kAprilTag)[static_cast<std::size_t>(state.range(0))];
+  PeerDetection d = det.detect(img);  // warm-up
+  for (auto _ : state) d = det.detect(img);
+  state.counters["found"] = d.found ? 1 : 0;
+}
+BENCHMARK(BM_AprilTagView)->DenseRange(0, kViews - 1)->Unit(benchmark::kMillisecond);
+
 /// This thread's CPU time, ms (the machine is shared: wall time includes other processes' turns).
 double thread_cpu_ms() {
   timespec ts{};
