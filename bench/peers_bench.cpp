@@ -155,6 +155,11 @@ void BM_OursHelipadView(benchmark::State& state) {
   state.counters["quick"] = d.quick_try ? 1 : 0;
   state.counters["found"] = d.detected ? 1 : 0;
   state.counters["h_diag_px"] = d.h_size_px;
+  // vspeed6: what step 5 measured and dropped (a view slower in step 5 than the others).
+  state.counters["outliers"] = d.pose_outliers_dropped;
+  state.counters["square_sides"] = d.square_edges_used;
+  state.counters["ring_pts"] = d.ring_edge_points;
+  state.counters["mirror_ratio"] = d.mirror_cost_ratio;
 }
 BENCHMARK(BM_OursHelipadView)->DenseRange(0, kViews - 1)->Unit(benchmark::kMillisecond);
 

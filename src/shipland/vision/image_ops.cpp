@@ -102,14 +102,25 @@ void sample_profile_part(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int
 // profile across a horizontal edge reads a new row, a new cache line, per sample; fetched ahead of
 // use, several profiles' lines are on their way at once instead of one at a time.
 void prefetch_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n) {
+  if (n <= 0) return;
   const double xmax = bgr.cols - 1.001, ymax = bgr.rows - 1.001;
   const std::size_t row = bgr.step[0];
   // vspeed4: with at most 0.5 px between samples, every other sample (and the last) meets every
   // row the profile reads (a 64-byte line holds 21 pixels of a row).
-  const int stride = std::abs(dp.y()) <= 0.5 && std::abs(dp.x()) <= 0.5 ? 2 : 1;
+  // vspeed6: in general every k-th sample (and the last), k = the most samples that move at most
+  // one row and 8 pixels along a row: each visited sample asks for its cell's two rows, so every
+  // row in between is met, and a row's line (21 pixels) at least every 8 pixels. A profile across
+  // a vertical edge (along a row) now takes 2-3 visits instead of 11 for 21 samples. The bounds
+  // test per sample only where an end is outside the image (it is convex).
+  const double ay = std::abs(dp.y()), ax = std::abs(dp.x());
+  const double k_rows = ay > 0 ? 1.0 / ay : 1e9, k_cols = ax > 0 ? 8.0 / ax : 1e9;
+  const int stride = static_cast<int>(std::clamp(std::min(k_rows, k_cols), 1.0, 64.0));
+  const auto inside = [&](double x, double y) { return x >= 0.0 && y >= 0.0 && x <= xmax && y <= ymax; };
+  const Vec2 p1 = p0 + static_cast<double>(n - 1) * dp;
+  const bool all_inside = inside(p0.x(), p0.y()) && inside(p1.x(), p1.y());
   for (int i = 0; i < n; i = (i + stride < n || i == n - 1) ? i + stride : n - 1) {
     const double x = p0.x() + i * dp.x(), y = p0.y() + i * dp.y();
-    if (!(x >= 0.0 && y >= 0.0 && x <= xmax && y <= ymax)) continue;
+    if (!all_inside && !inside(x, y)) continue;
     const uchar* a = bgr.data + static_cast<std::size_t>(y) * row + 3 * static_cast<std::size_t>(x);
     __builtin_prefetch(a);
     __builtin_prefetch(a + row);

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "shipland/vision/shape.hpp"
 
@@ -165,11 +167,18 @@ int Detector::Impl::extract_marks(int n_zones) {
     if (split_hist) {
       std::array<int, 256>* h = sub.data();
       int x = 0;
-      for (; x + 4 <= work_cols; x += 4) {
-        ++h[4 * l[x]][g[x]];
-        ++h[4 * l[x + 1] + 1][g[x + 1]];
-        ++h[4 * l[x + 2] + 2][g[x + 2]];
-        ++h[4 * l[x + 3] + 3][g[x + 3]];
+      for (; x + 8 <= work_cols; x += 8) {
+        // vspeed6: pixels outside every zone (label 0) only ever counted into zone_hist[0], which
+        // nothing reads (now left at zero): eight such pixels at a time are skipped.
+        std::uint64_t eight;
+        std::memcpy(&eight, l + x, sizeof eight);
+        if (eight == 0) continue;
+        for (int k = 0; k < 8; k += 4) {
+          ++h[4 * l[x + k]][g[x + k]];
+          ++h[4 * l[x + k + 1] + 1][g[x + k + 1]];
+          ++h[4 * l[x + k + 2] + 2][g[x + k + 2]];
+          ++h[4 * l[x + k + 3] + 3][g[x + k + 3]];
+        }
       }
       for (; x < work_cols; ++x) ++h[4 * l[x]][g[x]];
       continue;
@@ -178,7 +187,7 @@ int Detector::Impl::extract_marks(int n_zones) {
     for (int x = 0; x < work_cols; ++x) ++hist[l[x]][g[x]];
   }
   if (split_hist && !reuse)
-    for (int z = 0; z <= n_zones; ++z) {
+    for (int z = 1; z <= n_zones; ++z) {  // (zone 0, outside every zone, is never read)
       const std::size_t k = 4 * static_cast<std::size_t>(z);
       for (int v = 0; v < 256; ++v) {
         const std::size_t i = static_cast<std::size_t>(v);
