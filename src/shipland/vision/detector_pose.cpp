@@ -168,8 +168,12 @@ bool Detector::Impl::measure_edge(const cv::Mat& bgr, const Vec2& a, const Vec2&
       // the same result as the whole profile below.
       bool flip = false;
       if (!bright_inside) {
-        sample_profile_part(bgr, p0, dp, 0, 1, dark, profile.data());
-        sample_profile_part(bgr, p0, dp, np - 1, np, dark, profile.data());
+        // vspeed6: the two ends in one call, as the samples 0 and 1 of the profile p0 + i (np - 1) dp
+        // (the same positions: 1 x ((np - 1) dp) = (np - 1) dp exactly).
+        std::array<double, 2> ends{};
+        sample_profile_part(bgr, p0, dp * static_cast<double>(np - 1), 0, 2, dark, ends.data());
+        profile[0] = ends[0];
+        profile[static_cast<std::size_t>(np - 1)] = ends[1];
         const double in = profile[0], outside = profile[static_cast<std::size_t>(np - 1)];
         out.brighter_inside_votes += in < outside ? -1 : 1;
         flip = in < outside;

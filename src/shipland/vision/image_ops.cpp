@@ -246,11 +246,14 @@ void set_simd_avx2_enabled(bool on) { g_use_avx2 = on && cpu_has_avx2(); }
 namespace {
 
 // vspeed5: the lumas x 16384 (sample_profile_part's fixed point: B 1868 + G 9617 + R 4899) of the
-// 2 x 2 cell whose top-left pixel is at `a` (the row below at a + row), as floats [l00, l01, l10,
-// l11]: the same integers, so the same floats. Reads 8 bytes per row where that stays inside the
-// image's last byte `end`, else copies the 6 it needs.
-[[gnu::target("avx2"), gnu::always_inline]] inline __m128 cell_lumas_avx2(const uchar* a, std::size_t row,
-                                                                         const uchar* end) {
+// 2 x 2 cell whose top-left pixel is at `a` (the row below at a + row), before their last sum:
+// [BG00 R00 BG01 R01 | BG10 R10 BG11 R11] (B 1868 + G 9617 and R 4899 + 0 per pixel, int32; the
+// top row's two pixels in the low lane, the bottom row's in the high lane). Reads 8 bytes per row
+// where that stays inside the image's last byte `end`, else copies the 6 it needs.
+// (vspeed6: the pairs' last sum, the conversion to float and the transposition now happen for
+// two and four cells at once in sample_profile_part_avx2.)
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256i cell_pairs_avx2(const uchar* a, std::size_t row,
+                                                                          const uchar* end) {
   __m128i q;
   if (a + row + 8 <= end) {
     q = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(a)),
@@ -262,25 +265,29 @@ namespace {
     q = _mm_load_si128(reinterpret_cast<const __m128i*>(t));
   }
   // [B G R 0] per pixel (the top row's two, then the bottom row's), in 16 bits; the pairs' products
-  // (B 1868 + G 9617, R 4899 + 0) in 32 bits, then each pixel's two pairs added.
+  // (B 1868 + G 9617, R 4899 + 0) in 32 bits.
   const __m128i sel = _mm_setr_epi8(0, 1, 2, -1, 3, 4, 5, -1, 8, 9, 10, -1, 11, 12, 13, -1);
   const __m256i bgr16 = _mm256_cvtepu8_epi16(_mm_shuffle_epi8(q, sel));
   const __m256i weights = _mm256_setr_epi16(1868, 9617, 4899, 0, 1868, 9617, 4899, 0, 1868, 9617, 4899, 0, 1868, 9617,
                                             4899, 0);
-  const __m256i pairs = _mm256_madd_epi16(bgr16, weights);  // [BG00 R00 BG01 R01 | BG10 R10 BG11 R11]
-  const __m256i sums = _mm256_hadd_epi32(pairs, pairs);       // [l00 l01 l00 l01 | l10 l11 l10 l11]
-  return _mm_cvtepi32_ps(_mm_unpacklo_epi64(_mm256_castsi256_si128(sums), _mm256_extracti128_si256(sums, 1)));
+  return _mm256_madd_epi16(bgr16, weights);
 }
 
 // sample_profile_part four samples at a time: the positions in double (p0 + i dp), their cells and
-// float weights, the four cells' lumas transposed to one vector per corner, the bilinear blend in
-// float with the same operations in the same order (no FMA in this target), then to double. A
-// last group of fewer than four repeats the last sample in its unused lanes (inside the image).
+// float weights, the four cells' lumas (integers, then floats: the same values), the bilinear
+// blend in float with the same operations in the same order (no FMA in this target), then to
+// double. A last group of fewer than four repeats the last sample in its unused lanes (inside the
+// image). vspeed6: two cells' pair sums added by one hadd (hadd(A, B) = [A00 A01 B00 B01 | A10 A11
+// B10 B11]), converted to float together, and one shuffle per corner pair gives [l00 | l10] and
+// [l01 | l11] of the four samples: the top and bottom rows blended in one 256-bit step. The cells'
+// byte offsets y0 row + 3 x0 in 32-bit lanes (images under 2^31 bytes).
 [[gnu::target("avx2")]] void sample_profile_part_avx2(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int i0,
                                                       int i1, bool dark_marks, double* out) {
   const uchar* data = bgr.data;
   const std::size_t row = bgr.step[0];
   const uchar* end = data + static_cast<std::size_t>(bgr.rows - 1) * row + 3 * static_cast<std::size_t>(bgr.cols);
+  const bool offsets32 = static_cast<std::size_t>(bgr.rows) * row < (std::size_t{1} << 31);
+  const __m128i row32 = _mm_set1_epi32(static_cast<int>(offsets32 ? row : 0));
   const __m256d px = _mm256_set1_pd(p0.x()), py = _mm256_set1_pd(p0.y());
   const __m256d dx = _mm256_set1_pd(dp.x()), dy = _mm256_set1_pd(dp.y());
   const __m128 scale = _mm_set1_ps(1.0f / 16384.0f);
@@ -291,16 +298,25 @@ namespace {
     const __m128i x0 = _mm256_cvttpd_epi32(x), y0 = _mm256_cvttpd_epi32(y);  // x, y >= 0: truncation = floor
     const __m128 ax = _mm256_cvtpd_ps(_mm256_sub_pd(x, _mm256_cvtepi32_pd(x0)));
     const __m128 ay = _mm256_cvtpd_ps(_mm256_sub_pd(y, _mm256_cvtepi32_pd(y0)));
-    alignas(16) int xs[4], ys[4];
-    _mm_store_si128(reinterpret_cast<__m128i*>(xs), x0);
-    _mm_store_si128(reinterpret_cast<__m128i*>(ys), y0);
     const uchar* a[4];  // (no lambda: it would not inherit this function's target)
-    for (int k = 0; k < 4; ++k) a[k] = data + static_cast<std::size_t>(ys[k]) * row + 3 * static_cast<std::size_t>(xs[k]);
-    __m128 l00 = cell_lumas_avx2(a[0], row, end), l01 = cell_lumas_avx2(a[1], row, end);
-    __m128 l10 = cell_lumas_avx2(a[2], row, end), l11 = cell_lumas_avx2(a[3], row, end);
-    _MM_TRANSPOSE4_PS(l00, l01, l10, l11);  // now each holds one corner of the four samples
-    const __m128 top = _mm_add_ps(l00, _mm_mul_ps(ax, _mm_sub_ps(l01, l00)));
-    const __m128 bottom = _mm_add_ps(l10, _mm_mul_ps(ax, _mm_sub_ps(l11, l10)));
+    if (offsets32) {
+      alignas(16) int off[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(off),
+                      _mm_add_epi32(_mm_mullo_epi32(y0, row32), _mm_add_epi32(x0, _mm_add_epi32(x0, x0))));
+      for (int k = 0; k < 4; ++k) a[k] = data + off[k];
+    } else {
+      alignas(16) int xs[4], ys[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(xs), x0);
+      _mm_store_si128(reinterpret_cast<__m128i*>(ys), y0);
+      for (int k = 0; k < 4; ++k) a[k] = data + static_cast<std::size_t>(ys[k]) * row + 3 * static_cast<std::size_t>(xs[k]);
+    }
+    const __m256 P = _mm256_cvtepi32_ps(_mm256_hadd_epi32(cell_pairs_avx2(a[0], row, end), cell_pairs_avx2(a[1], row, end)));
+    const __m256 Q = _mm256_cvtepi32_ps(_mm256_hadd_epi32(cell_pairs_avx2(a[2], row, end), cell_pairs_avx2(a[3], row, end)));
+    const __m256 c0 = _mm256_shuffle_ps(P, Q, _MM_SHUFFLE(2, 0, 2, 0));  // [l00 of the 4 | l10 of the 4]
+    const __m256 c1 = _mm256_shuffle_ps(P, Q, _MM_SHUFFLE(3, 1, 3, 1));  // [l01 | l11]
+    const __m256 ax2 = _mm256_set_m128(ax, ax);
+    const __m256 tb = _mm256_add_ps(c0, _mm256_mul_ps(ax2, _mm256_sub_ps(c1, c0)));  // [top | bottom]
+    const __m128 top = _mm256_castps256_ps128(tb), bottom = _mm256_extractf128_ps(tb, 1);
     const __m128 v = _mm_mul_ps(_mm_add_ps(top, _mm_mul_ps(ay, _mm_sub_ps(bottom, top))), scale);
     __m256d vd = _mm256_cvtps_pd(v);
     if (dark_marks) vd = _mm256_sub_pd(_mm256_set1_pd(255.0), vd);
