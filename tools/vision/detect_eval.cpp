@@ -108,6 +108,7 @@ int main(int argc, char** argv) {
       else if (a == "--max-ring-ellipticity") params.verify_ring_max_ellipticity = std::stod(argv[++i]);  // vcont: relative
       else if (a == "--ring-shape") params.verify_ring_shape = std::stoi(argv[++i]) != 0;  // vcont: 0 = off
       else if (a == "--notch-min-lines") params.verify_notch_min_lines = std::stoi(argv[++i]);  // vcont: 0 = the notch rule off
+      else if (a == "--notch-paint") params.verify_notch_paint = std::stoi(argv[++i]) != 0;  // vcont: 0 = the paint check off
       else if (a == "--max-anisotropy") params.max_mark_dilation_anisotropy_px = std::stod(argv[++i]);  // lead: px; 1e9 = no gate
       else return std::fprintf(stderr, "detect_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {

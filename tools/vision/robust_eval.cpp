@@ -111,6 +111,8 @@ int main(int argc, char** argv) {
   double max_ring_ell = -1;               // vcont: verify_ring_max_ellipticity (--no-ring-shape: the check off)
   bool no_ring_shape = false;
   int notch_min_lines = -1;  // vcont: verify_notch_min_lines (0: the rule off)
+  int notch_paint_min = -1;  // vcont: verify_notch_paint_min_points (--no-notch-paint: the check off)
+  bool no_notch_paint = false;
   int occ_min_covered = -1, occ_pairs_min = -1, occ_h_min = -1;  // vocc
   double occ_max_rms = -1;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
@@ -149,6 +151,10 @@ int main(int argc, char** argv) {
       no_ring_shape = true;
       continue;
     }
+    if (a == "--no-notch-paint") {  // vcont: without the paint-in-the-notch check (notch_paint_ok)
+      no_notch_paint = true;
+      continue;
+    }
     if (a == "--no-occluded") {  // vocc: without the occluded-H rules (occluded_edges_covered)
       no_occluded = true;
       continue;
@@ -162,7 +168,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-sparse-h] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-sparse-h] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -185,6 +191,7 @@ int main(int argc, char** argv) {
       else if (a == "--negative-effect") negative_effect = argv[++i];
       else if (a == "--max-ring-ellipticity") max_ring_ell = std::stod(argv[++i]);
       else if (a == "--notch-min-lines") notch_min_lines = std::stoi(argv[++i]);  // vcont: verify_notch_min_lines (0: off)
+      else if (a == "--notch-paint-min") notch_paint_min = std::stoi(argv[++i]);  // vcont: verify_notch_paint_min_points
       else if (a == "--max-anisotropy") max_aniso = std::stod(argv[++i]);  // lead: max_mark_dilation_anisotropy_px
       else if (a == "--max-square-bias") max_bias = std::stod(argv[++i]);  // lead: max_square_edge_bias_px
       else if (a == "--occluded-min-covered") occ_min_covered = std::stoi(argv[++i]);  // vocc: occluded_edge_min_covered
@@ -235,6 +242,8 @@ int main(int argc, char** argv) {
   if (max_ring_ell > 0) params.verify_ring_max_ellipticity = max_ring_ell;
   if (no_ring_shape) params.verify_ring_shape = false;
   if (notch_min_lines >= 0) params.verify_notch_min_lines = notch_min_lines;
+  if (notch_paint_min >= 0) params.verify_notch_paint_min_points = notch_paint_min;
+  if (no_notch_paint) params.verify_notch_paint = false;
   if (max_bias > 0) params.max_square_edge_bias_px = max_bias;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
@@ -322,7 +331,7 @@ int main(int argc, char** argv) {
                      name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, angle_err_deg, d.decimation, d.bar_marks,
                      d.ring_fallback, d.partial_pose, d.square_outline, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
                      d.h_lines_measured, d.h_lines_inconsistent, rej.c_str());
-        std::fprintf(stderr, "    square bias %.3f px, mark dilation %.3f (anisotropy %.3f) px, ring ellipticity %.4f +- %.4f scale %.4f (%d probes), notch lines %d\n", d.square_edge_bias_px, d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.ring_ellipticity, d.ring_ellipticity_sigma, d.ring_scale_error, d.ring_shape_probes, d.h_notch_lines);
+        std::fprintf(stderr, "    square bias %.3f px, mark dilation %.3f (anisotropy %.3f) px, ring ellipticity %.4f +- %.4f scale %.4f (%d probes), notch lines %d, notch points %d paint %d\n", d.square_edge_bias_px, d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.ring_ellipticity, d.ring_ellipticity_sigma, d.ring_scale_error, d.ring_shape_probes, d.h_notch_lines, d.h_notch_points, d.h_notch_paint);
       }
       if (d.detected && !ok) {
         ++t.reasons["WRONG POSE"];
@@ -379,7 +388,7 @@ int main(int argc, char** argv) {
       if (d.detected && verbose) {  // lead: which decoys the frame holds
         std::string kinds;
         for (const std::string& k : rr.decoys) kinds += " " + k;
-        std::fprintf(stderr, "negative %05d: decoys%s, mark dilation %.3f (anisotropy %.3f) px, square bias %.3f px, ring ellipticity %.4f +- %.4f scale %.4f (%d probes), notch lines %d\n", n, kinds.c_str(), d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.square_edge_bias_px, d.ring_ellipticity, d.ring_ellipticity_sigma, d.ring_scale_error, d.ring_shape_probes, d.h_notch_lines);
+        std::fprintf(stderr, "negative %05d: decoys%s, mark dilation %.3f (anisotropy %.3f) px, square bias %.3f px, ring ellipticity %.4f +- %.4f scale %.4f (%d probes), notch lines %d, notch points %d paint %d\n", n, kinds.c_str(), d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.square_edge_bias_px, d.ring_ellipticity, d.ring_ellipticity_sigma, d.ring_scale_error, d.ring_shape_probes, d.h_notch_lines, d.h_notch_points, d.h_notch_paint);
       }
       if (d.detected && verbose)
         std::fprintf(stderr, "negative %05d: FALSE POSITIVE (dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d)\n", n,

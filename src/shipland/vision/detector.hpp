@@ -105,6 +105,10 @@ struct Detection {
   // vcont: of a square-outline partial pose, the H's notch edges (the bars' inner sides, the
   // crossbar's edges; of 6) measured as lines about the pose's (else 0).
   int h_notch_lines = 0;
+  // vcont: ... and its notch's grid points with a verdict (paint or bare pad), and of them paint
+  // (DetectorParams::verify_notch_paint; else 0).
+  int h_notch_points = 0;
+  int h_notch_paint = 0;
   std::array<int, kLevelCount> rejections{};  ///< candidates rejected at each level this frame
   StageTimes times;
 };

@@ -391,6 +391,9 @@ struct Detector::Impl {
   std::array<bool, 12> h_edge_covered{};
   std::array<int, 12> h_edge_pairs_ok{}, h_edge_pairs_covered{}, h_edge_pairs_bad{};
   int last_h_lines_covered = 0;  // the last edge_consistency_ok's edges set aside as covered
+  // vcont: paint in the H's notch where a square-outline partial pose puts it (partial_pose.cpp):
+  // false if the pose fails; `seen` grid points with a verdict, `paint` of them paint.
+  bool notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen, int& paint) const;
   int last_h_lines_occluded = 0;  // vocc: ... of them, those set aside by the occluded rule alone (params occluded_edges_covered)
   // The ring's shape against the pose (robust.cpp ring_shape_ok), and what its last call measured
   // (copied to the Detection that is accepted).

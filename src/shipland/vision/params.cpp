@@ -124,6 +124,21 @@ void DetectorParams::check() const {
           verify_ring_shape_min_probes, "6..32 probes");
   require(verify_notch_min_lines >= 0 && verify_notch_min_lines <= 6, "verify_notch_min_lines", verify_notch_min_lines,
           "0..6 edges");  // vcont
+  require(std::isfinite(verify_notch_paint_step_frac) && verify_notch_paint_step_frac >= 0.1 && verify_notch_paint_step_frac <= 1.0,
+          "verify_notch_paint_step_frac", verify_notch_paint_step_frac, "in [0.1, 1] strokes");
+  require(std::isfinite(verify_notch_paint_edge_frac) && verify_notch_paint_edge_frac >= 0 && verify_notch_paint_edge_frac < 0.5,
+          "verify_notch_paint_edge_frac", verify_notch_paint_edge_frac, "in [0, 0.5) strokes");
+  require(std::isfinite(verify_notch_paint_edge_px) && verify_notch_paint_edge_px >= 0, "verify_notch_paint_edge_px",
+          verify_notch_paint_edge_px, ">= 0 px");
+  require(std::isfinite(verify_notch_paint_white_frac) && verify_notch_paint_white_frac > 0 && verify_notch_paint_white_frac <= 1,
+          "verify_notch_paint_white_frac", verify_notch_paint_white_frac, "in (0, 1] of the mark's contrast");
+  require(std::isfinite(verify_notch_paint_grey_frac) && verify_notch_paint_grey_frac > 0 &&
+              verify_notch_paint_grey_frac < verify_notch_paint_white_frac,
+          "verify_notch_paint_grey_frac", verify_notch_paint_grey_frac, "in (0, verify_notch_paint_white_frac)");
+  require(std::isfinite(verify_notch_paint_colour_frac) && verify_notch_paint_colour_frac > 0, "verify_notch_paint_colour_frac",
+          verify_notch_paint_colour_frac, "> 0 of the mark's contrast");
+  require(verify_notch_paint_min_points >= 1, "verify_notch_paint_min_points", verify_notch_paint_min_points, ">= 1 point");
+  fraction(verify_notch_paint_max_frac, "verify_notch_paint_max_frac");
   require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
   // vocc
   require(std::isfinite(square_complete_min_frac) && square_complete_min_frac >= 0 && square_complete_min_frac < square_complete_max_frac,

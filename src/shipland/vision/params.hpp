@@ -341,6 +341,28 @@ struct DetectorParams {
   /// with 1-6 such lines; the 6 decoys under dirt taken for the helipad in 5000-frame streams (seeds
   /// 5, 11, 13): 0 each. docs/vision.md "Robustness".
   int verify_notch_min_lines = 1;
+  /// Paint in the H's notch against every square-outline partial pose (partial_pose.cpp
+  /// notch_paint_ok): on a grid verify_notch_paint_step_frac strokes apart over the canonical notch
+  /// (inside the H's box, outside its stroke, farther than max(verify_notch_paint_edge_frac strokes,
+  /// verify_notch_paint_edge_px px) from its outline), a point is paint if it lies at least
+  /// verify_notch_paint_white_frac of the mark's contrast above the ground and its colour is the
+  /// ring's paint (each BGR channel within max(min_verify_contrast, verify_notch_paint_colour_frac
+  /// x the contrast): a light occluder of another colour is no paint), bare pad if within
+  /// verify_notch_paint_grey_frac of the contrast of the ground, else no verdict (dirt, a shadow, a
+  /// dark occluder). Levels and colour: the medians of the ring's centre-line samples that beat
+  /// both partners, and of those partners. The pose fails if at least
+  /// verify_notch_paint_min_points points are paint and they are more than
+  /// verify_notch_paint_max_frac of the points with a verdict: a fat-stroked or fat-crossbar H puts
+  /// paint where the canonical notch is bare. Measured: docs/vision.md "Robustness".
+  bool verify_notch_paint = true;
+  double verify_notch_paint_step_frac = 0.25;
+  double verify_notch_paint_edge_frac = 0.2;
+  double verify_notch_paint_edge_px = 1.5;
+  double verify_notch_paint_white_frac = 0.6;
+  double verify_notch_paint_grey_frac = 0.15;
+  double verify_notch_paint_colour_frac = 0.15;
+  int verify_notch_paint_min_points = 2;
+  double verify_notch_paint_max_frac = 0.1;
 
   // --- vocc: more square-outline hypotheses, tried only when the quads above gave no pose ---
   /// Each side of a quad is also taken for an occluder's edge (a strip of the pad hidden along it,

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 
 #include "shipland/vision/detector_impl.hpp"
 #include "shipland/vision/reconstruction.hpp"
@@ -112,6 +113,117 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
   // vocc: a square-outline pose under an occluder: no pair seen contradicts it (occluded_pairs_min_support).
   const bool occluded = square_check && params.occluded_edges_covered && n_ok >= params.occluded_pairs_min_support && seen == n_ok;
   return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && (n_ok >= min_all * n || sparse || occluded);
+}
+
+// vcont: paint in the H's notch where a square-outline partial pose puts it (params
+// verify_notch_paint*). Such a pose is fixed by the square's sides and the ring, which an odd-H
+// decoy (render's odd_h: the same square and ring, an H of other proportions) shares with the
+// helipad; a fat-stroked or fat-crossbar H puts its paint where the canonical notch is bare pad. On
+// a grid (verify_notch_paint_step_frac strokes apart) over the canonical notch (inside the H's box,
+// outside its stroke, farther than max(verify_notch_paint_edge_frac strokes, verify_notch_paint_edge_px
+// px) from its outline: pose error, blur), a point is paint if it is at least
+// verify_notch_paint_white_frac of the mark's contrast above the ground and its colour is the
+// ring's paint (each channel within verify_notch_paint_colour_frac of the contrast: a light
+// occluder of another colour is no paint), bare if within verify_notch_paint_grey_frac of the
+// ground; anything else (dirt, a shadow, a dark occluder) has no verdict. The levels and the colour
+// are the ring's centre-line samples that beat both partners (medians). The pose fails if at
+// least verify_notch_paint_min_points points are paint and they are more than
+// verify_notch_paint_max_frac of the points with a verdict. Fixed arrays only (no allocation).
+bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen, int& paint) const {
+  seen = paint = 0;
+  if (!params.verify_notch_paint) return true;
+  const auto& g = params.helipad;
+  const bool dark = params.polarity == Polarity::kDarkMarks;
+  const double c_min = params.min_verify_contrast * 255.0, ratio = params.verify_local_ratio;
+  const double S = g.size_m, st = g.h_stroke_frac * S;
+  const auto px = [&](double x, double y, Vec2& uv) { return camera.project(T * Vec3(x, y, 0), uv); };
+  const auto sample = [&](double x, double y) {
+    Vec2 uv;
+    if (!px(x, y, uv)) return -1.0;
+    return sample_intensity(bgr, uv, dark);
+  };
+  // Bilinear BGR at uv (inside: sample_intensity >= 0 there).
+  const auto colour = [&](const Vec2& uv) {
+    const int x0 = static_cast<int>(uv.x()), y0 = static_cast<int>(uv.y());
+    const double ax = uv.x() - x0, ay = uv.y() - y0;
+    const cv::Vec3b& p00 = bgr.at<cv::Vec3b>(y0, x0);
+    const cv::Vec3b& p01 = bgr.at<cv::Vec3b>(y0, x0 + 1);
+    const cv::Vec3b& p10 = bgr.at<cv::Vec3b>(y0 + 1, x0);
+    const cv::Vec3b& p11 = bgr.at<cv::Vec3b>(y0 + 1, x0 + 1);
+    Vec3 c;
+    for (int k = 0; k < 3; ++k)
+      c(k) = (1 - ay) * ((1 - ax) * p00[k] + ax * p01[k]) + ay * ((1 - ax) * p10[k] + ax * p11[k]);
+    return c;
+  };
+  const double r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * S;
+  const double half_w = 0.5 * (g.ring_outer_frac - g.ring_inner_frac) * S;
+  const double off = half_w + std::min(0.5 * st, 0.5 * (0.5 - g.ring_outer_frac) * S);
+  std::array<double, 32> mark_v{};
+  std::array<std::array<double, 32>, 3> mark_c{};
+  std::array<double, 64> ground_v{};
+  int n_mark = 0, n_ground = 0;
+  for (int j = 0; j < 32; ++j) {
+    const double phi = 2.0 * std::numbers::pi * (j + 0.25) / 32;
+    const double c = std::cos(phi), s = std::sin(phi);
+    Vec2 uv;
+    if (!px(r_mid * c, r_mid * s, uv)) continue;
+    const double m = sample_intensity(bgr, uv, dark);
+    const double g0 = sample((r_mid - off) * c, (r_mid - off) * s), g1 = sample((r_mid + off) * c, (r_mid + off) * s);
+    if (m < 0 || g0 < 0 || g1 < 0) continue;
+    const double hi = std::max(g0, g1);
+    if (m - hi < std::max(c_min, ratio * hi)) continue;
+    const Vec3 col = colour(uv);
+    for (std::size_t k = 0; k < 3; ++k) mark_c[k][static_cast<std::size_t>(n_mark)] = col(static_cast<int>(k));
+    mark_v[static_cast<std::size_t>(n_mark++)] = m;
+    ground_v[static_cast<std::size_t>(n_ground++)] = g0;
+    ground_v[static_cast<std::size_t>(n_ground++)] = g1;
+  }
+  if (n_mark < 8) return true;
+  const auto median = [](double* v, int n) {
+    std::nth_element(v, v + n / 2, v + n);
+    return v[n / 2];
+  };
+  const double level_mark = median(mark_v.data(), n_mark), level_ground = median(ground_v.data(), n_ground);
+  Vec3 paint_bgr;
+  for (std::size_t k = 0; k < 3; ++k) paint_bgr(static_cast<int>(k)) = median(mark_c[k].data(), n_mark);
+  const double contrast = level_mark - level_ground;
+  if (!(contrast >= c_min)) return true;
+  const double colour_tol = std::max(c_min, params.verify_notch_paint_colour_frac * contrast);
+  // The stroke in px at the H's centre (the smaller of its two directions), for the band left out
+  // along the outline.
+  Vec2 u0, ux, uy;
+  if (!px(0, 0, u0) || !px(st, 0, ux) || !px(0, st, uy)) return true;
+  const double stroke_px = std::min((ux - u0).norm(), (uy - u0).norm());
+  if (!(stroke_px > 0)) return true;
+  const double band = std::max(params.verify_notch_paint_edge_frac, params.verify_notch_paint_edge_px / stroke_px) * st;
+  const double step = params.verify_notch_paint_step_frac * st;
+  const double xo = 0.5 * g.h_height_frac * S, yo = 0.5 * g.h_width_frac * S, yi = yo - st, xc = 0.5 * g.h_crossbar_frac * S;
+  // The notch: |y| < yi, xc < |x| < xo; a point's distance to the H's outline is the least of its
+  // distances to the bars' inner sides (|y| = yi), the crossbar's edges (|x| = xc, where |y| < yi)
+  // and, at the notch's open end, the bars' ends' corners.
+  const int nx = static_cast<int>(xo / step), ny = static_cast<int>(yi / step);
+  for (int i = -nx; i <= nx; ++i)
+    for (int k = -ny; k <= ny; ++k) {
+      const double x = i * step, y = k * step, ax = std::abs(x), ay = std::abs(y);
+      if (!(ax > xc + band && ax < xo && ay < yi - band)) continue;
+      Vec2 uv;
+      if (!px(x, y, uv)) continue;
+      const double v = sample_intensity(bgr, uv, dark);
+      if (v < 0) continue;
+      const double t = (v - level_ground) / contrast;
+      const bool grey = std::abs(t) <= params.verify_notch_paint_grey_frac;
+      bool white = false;
+      if (t >= params.verify_notch_paint_white_frac) {
+        const Vec3 d = colour(uv) - paint_bgr;
+        white = d.cwiseAbs().maxCoeff() <= colour_tol;
+      }
+      if (!white && !grey) continue;
+      ++seen;
+      paint += white;
+    }
+  VQ_LOG("  NP: notch seen %d paint %d (levels %.0f/%.0f)\n", seen, paint, level_ground, level_mark);
+  return !(paint >= params.verify_notch_paint_min_points &&
+           paint > params.verify_notch_paint_max_frac * seen);
 }
 
 // The homography deck (metres) -> undistorted px of a pose: K [r1 r2 t].
@@ -279,6 +391,7 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   if (square_check) {
     for (const int e : {3, 4, 5, 9, 10, 11}) det.h_notch_lines += h_edges[static_cast<std::size_t>(e)].ok;
     if (det.h_notch_lines < params.verify_notch_min_lines) return done(kLevelModelCheck);
+    if (!notch_paint_ok(bgr, T, det.h_notch_points, det.h_notch_paint)) return done(kLevelModelCheck);
   }
   det.covariance = fit.covariance;
   det.pose_chi2_per_dof = fit.chi2_per_dof;

@@ -260,6 +260,15 @@ TEST(PartialPose, BadPartialPoseParametersAreInputErrors) {
   EXPECT_THROW(p.check(), InputError);
   p.verify_notch_min_lines = -1;
   EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.verify_notch_paint_grey_frac = 0.7;  // not below verify_notch_paint_white_frac
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.verify_notch_paint_min_points = 0;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.verify_notch_paint_step_frac = std::nan("");
+  EXPECT_THROW(p.check(), InputError);
 }
 
 // vcont: the ring's shape against the pose (robust.cpp ring_shape_ok). robust_eval's negative 2785
@@ -406,8 +415,45 @@ TEST(NotchRule, AContaminatedHelipadWithOneNotchEdgeSeenIsStillFound) {
   EXPECT_TRUE(d.partial_pose);
   EXPECT_LE(d.h_corners_refined, 3);
   EXPECT_EQ(d.h_notch_lines, 1);
+  EXPECT_EQ(d.h_notch_paint, 0);
+  EXPECT_GE(d.h_notch_points, 10);
   EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth));
   EXPECT_FALSE(det_two.detect(img).detected);
+}
+
+// vcont: paint in the notch (verify_notch_paint). robust_eval --per-case 0 --negatives 5000 --seed
+// 17 --negative-effect contamination, negative 1030: an odd-H decoy of fat strokes under dirt whose
+// square-outline partial pose has one notch edge measured (the notch rule passes it) but the
+// ring's paint, in the ring's colour, where the canonical notch is bare pad. Refused by the check;
+// with it off, taken for the helipad.
+TEST(NotchRule, AFatStrokedDecoyWithANotchEdgeIsRefusedForThePaintInItsNotch) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams off;
+  off.verify_notch_paint = false;
+  DetectorParams measured;  // the check's counts, never refusing
+  measured.verify_notch_paint_min_points = 1000000;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp), det_measured(measured, camera, mlp);
+  Rng rng(17, 99);  // robust_eval's negatives stream
+  render::FrameSpec spec;
+  for (int n = 0; n <= 1030; ++n) {
+    spec = random_view_in(rng, 2.0, 10.0);
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+    spec.scene.dirt_blobs = 6;
+  }
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  ASSERT_EQ(r.decoys.size(), 1u);
+  EXPECT_EQ(r.decoys[0], "odd_h");
+  EXPECT_TRUE(det_off.detect(img).detected);
+  const Detection d = det_measured.detect(img);
+  ASSERT_TRUE(d.detected);
+  EXPECT_TRUE(d.square_outline);
+  EXPECT_GE(d.h_notch_lines, 1);
+  EXPECT_GE(d.h_notch_paint, 4 * DetectorParams{}.verify_notch_paint_min_points);
+  EXPECT_FALSE(det.detect(img).detected);
 }
 
 }  // namespace
