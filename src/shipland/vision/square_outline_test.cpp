@@ -281,8 +281,12 @@ TEST(SquareOutline, TheOccludedRuleStillRefusesALetterInARingUnderDirt) {
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   DetectorParams no_gate;
   no_gate.occluded_max_corner_rms_px = 100.0;
+  no_gate.verify_notch_paint = false;  // vcont: the notch's paint refuses this decoy too
   EXPECT_FALSE(Detector(DetectorParams{}, camera, mlp).detect(img).detected);
   EXPECT_TRUE(Detector(no_gate, camera, mlp).detect(img).detected);  // the stream is the one meant
+  DetectorParams gate_only;  // vcont: the corner-RMS gate refuses it without the notch's paint
+  gate_only.verify_notch_paint = false;
+  EXPECT_FALSE(Detector(gate_only, camera, mlp).detect(img).detected);
 }
 
 TEST(SquareOutline, BadSquareParametersAreInputErrors) {
