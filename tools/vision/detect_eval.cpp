@@ -107,6 +107,8 @@ int main(int argc, char** argv) {
       else if (a == "--max-square-bias") params.max_square_edge_bias_px = std::stod(argv[++i]);  // lead: px; 1e9 = no gate
       else if (a == "--max-ring-ellipticity") params.verify_ring_max_ellipticity = std::stod(argv[++i]);  // vcont: relative
       else if (a == "--ring-shape") params.verify_ring_shape = std::stoi(argv[++i]) != 0;  // vcont: 0 = off
+      else if (a == "--foreign-colour") params.foreign_colour_covered = std::stoi(argv[++i]) != 0;  // vocc: 0 = off
+      else if (a == "--open-quads") params.square_open_quads = std::stoi(argv[++i]) != 0;  // vocc: 0 = off
       else if (a == "--max-anisotropy") params.max_mark_dilation_anisotropy_px = std::stod(argv[++i]);  // lead: px; 1e9 = no gate
       else return std::fprintf(stderr, "detect_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {

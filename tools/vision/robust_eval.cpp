@@ -4,7 +4,7 @@
 // (the paper's threshold or the bar-test fallback), the rejections per level of the tree and the
 // reasons of the misses, and the time per frame of each path; then negatives with decoys.
 //   build/tools/vision/robust_eval [--per-case 200] [--negatives 1000] [--seed 7] [--baseline]
-//                                  [--cases shadows,contamination,...] [--dump DIR] [--out FILE]
+//                                  [--cases shadows,contamination,...] [--dump DIR] [--dump-max N] [--out FILE]
 // --baseline runs the detector as before the robustness work (no bar-test pass, global model
 // check), so before/after come from the same frames in one binary.
 #include <algorithm>
@@ -103,6 +103,9 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 7;
   bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, no_square_bias = false;
   bool no_complete = false, no_band = false, no_occluded = false;  // vocc
+  int dump_max = 20;                                                 // vocc: --dump-max N missed frames per case
+  bool no_open_quads = false;                                        // vocc: --no-open-quads (square_open_quads off)
+  bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
   double sq_bad = -1, sq_cov = -1, sq_rms = -1, sq_yaw_all = -1;
   std::string negative_effect;
@@ -148,6 +151,14 @@ int main(int argc, char** argv) {
       no_ring_shape = true;
       continue;
     }
+    if (a == "--no-foreign-colour") {  // vocc: without the foreign-colour rule (foreign_colour_covered)
+      no_foreign = true;
+      continue;
+    }
+    if (a == "--no-open-quads") {  // vocc: without the U quads of the square outline (square_open_quads)
+      no_open_quads = true;
+      continue;
+    }
     if (a == "--no-occluded") {  // vocc: without the occluded-H rules (occluded_edges_covered)
       no_occluded = true;
       continue;
@@ -161,7 +172,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-sparse-h] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-foreign-colour] [--no-sparse-h] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -171,6 +182,7 @@ int main(int argc, char** argv) {
       else if (a == "--seed") seed = std::stoull(argv[++i]);
       else if (a == "--cases") cases_arg = argv[++i];
       else if (a == "--dump") dump = argv[++i];
+      else if (a == "--dump-max") dump_max = std::stoi(argv[++i]);
       else if (a == "--max-rms") max_rms = std::stod(argv[++i]);
       else if (a == "--line-max") line_max = std::stod(argv[++i]);
       else if (a == "--bad-lines") bad_lines = std::stod(argv[++i]);
@@ -222,6 +234,8 @@ int main(int argc, char** argv) {
   if (no_complete) params.square_complete_sides = false;
   if (no_band) params.square_pad_band = false;
   if (no_occluded) params.occluded_edges_covered = false;
+  if (no_open_quads) params.square_open_quads = false;
+  if (no_foreign) params.foreign_colour_covered = false;
   if (no_sparse_h) params.sparse_h_evidence = false;
   if (occ_min_covered >= 0) params.occluded_edge_min_covered = occ_min_covered;
   if (occ_pairs_min >= 0) params.occluded_pairs_min_support = occ_pairs_min;
@@ -334,7 +348,7 @@ int main(int argc, char** argv) {
           cv::imwrite(fmt::format("{}/WRONG_{}_{:03d}.png", dump, name, n), img);
         }
       }
-      if (!dump.empty() && !ok && dumped < 20) {
+      if (!dump.empty() && !ok && dumped < dump_max) {
         io::ensure_directory(dump);
         cv::imwrite(fmt::format("{}/{}_{:03d}.png", dump, name, n), img);
         if (!detector.debug().marks.empty())

@@ -56,6 +56,9 @@ struct RingCandidate {
 
 // Bilinear intensity (0..255, marks bright) of a BGR image at a full-resolution pixel; < 0 outside.
 double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks);
+// vocc: the colour of a BGR image at a full-resolution pixel, bilinear: max - min of its three
+// channels (DN; 0 for grey); < 0 outside.
+double sample_chroma(const cv::Mat& bgr, const Vec2& uv);
 
 // vspeed: out[i] = sample_intensity(bgr, p0 + i dp, dark_marks) for i < n, one bounds test per segment.
 void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark_marks, double* out);
@@ -381,6 +384,7 @@ struct Detector::Impl {
     int n = 0;
     std::array<double, kMax> in{}, out{};
     std::array<std::int8_t, kMax> edge{}, verdict{};
+    std::array<double, kMax> chroma_in{}, chroma_out{};  // vocc: colour (sample_chroma) of each side
   };
   bool h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edge, EdgePairs& ep) const;
   // Set by partial_pose for its final pose: H edges whose pairs show dirt and no contradiction

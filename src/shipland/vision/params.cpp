@@ -129,6 +129,10 @@ void DetectorParams::check() const {
   require(std::isfinite(square_complete_max_frac) && square_complete_max_frac <= 2.0, "square_complete_max_frac", square_complete_max_frac, "<= 2");
   require(std::isfinite(square_band_above_pad) && square_band_above_pad > 0 && square_band_above_pad <= 4.0, "square_band_above_pad",
           square_band_above_pad, "(0, 4]");
+  require(std::isfinite(square_open_min_depth_frac) && square_open_min_depth_frac > 0 && square_open_min_depth_frac <= 1.0,
+          "square_open_min_depth_frac", square_open_min_depth_frac, "(0, 1]");
+  require(std::isfinite(foreign_chroma_margin_dn) && foreign_chroma_margin_dn > 0 && foreign_chroma_margin_dn <= 255.0,
+          "foreign_chroma_margin_dn", foreign_chroma_margin_dn, "(0, 255] DN");
   require(std::isfinite(occluded_max_corner_rms_px) && occluded_max_corner_rms_px > 0, "occluded_max_corner_rms_px", occluded_max_corner_rms_px, "> 0 px");
   require(occluded_h_min_support >= 3 && occluded_h_min_support <= 21, "occluded_h_min_support", occluded_h_min_support, "3..21 samples");
   require(occluded_edge_min_covered >= 1 && occluded_edge_min_covered <= 8, "occluded_edge_min_covered", occluded_edge_min_covered, "1..8 pairs");

@@ -346,6 +346,21 @@ struct DetectorParams {
   /// square_band_above_pad x (pad mean - deck mean) (at least the marks' contrast).
   bool square_pad_band = true;
   double square_band_above_pad = 0.5;
+  /// An outline with no quad of 4 sides but 3 runs in a U (two sides and the one joining them;
+  /// the fourth side hidden, e.g. under a light bar that merges with the pad's mask, whose own
+  /// edges run on beyond the pad): the U's open ends close it provisionally, and only its
+  /// completion from the 3 sides (square_complete_sides, on that side alone) is tried. Each arm
+  /// must reach square_open_min_depth_frac of the base (working px / working px).
+  bool square_open_quads = true;
+  double square_open_min_depth_frac = 0.15;
+  /// A foreign colour is covered (the partial pose's H-edge pairs, partial_pose.cpp h_edge_pairs):
+  /// a pair that does not support the pose, one of whose two samples is more coloured (max - min
+  /// of B, G, R) than the supporting pairs' inside and outside (the marks' and the pad's colour,
+  /// medians) by more than foreign_chroma_margin_dn, has something over it that is neither mark
+  /// nor pad (an occluder as light as the marks, which otherwise reads as "paint on both sides"),
+  /// and counts as covered instead of against the pose.
+  bool foreign_colour_covered = true;
+  double foreign_chroma_margin_dn = 12.0;
   /// The square-outline poses' H under an occluder (partial_pose.cpp, robust.cpp's H-edge test;
   /// only where partial_pose starts from the square's outline): (1) an H edge whose line lies off
   /// the pose but whose pairs at the pose show something over it that is neither pad nor mark

@@ -61,6 +61,10 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
       ep.out[i] = vo;
       ep.edge[i] = static_cast<std::int8_t>(e);
       ep.verdict[i] = vi - vo >= std::max(c_min, ratio * vo) ? 1 : 0;
+      if (params.foreign_colour_covered) {  // vocc
+        ep.chroma_in[i] = sample_chroma(bgr, ui);
+        ep.chroma_out[i] = sample_chroma(bgr, uo);
+      }
     }
   }
   std::array<double, EdgePairs::kMax> gl{}, ml{};
@@ -75,6 +79,20 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
   std::nth_element(ml.begin(), ml.begin() + n_ok / 2, ml.begin() + n_ok);
   const double ground = gl[static_cast<std::size_t>(n_ok / 2)], mark = ml[static_cast<std::size_t>(n_ok / 2)];
   const double tol = std::max(c_min, ratio * ground);
+  // vocc: the marks' and the pad's colour (medians over the supporting pairs); a sample more
+  // coloured than both by foreign_chroma_margin_dn is foreign (an occluder).
+  double chroma_limit = std::numeric_limits<double>::infinity();
+  if (params.foreign_colour_covered) {
+    int k = 0;
+    for (int i = 0; i < ep.n; ++i)
+      if (ep.verdict[static_cast<std::size_t>(i)] > 0) {
+        gl[static_cast<std::size_t>(k)] = ep.chroma_out[static_cast<std::size_t>(i)];
+        ml[static_cast<std::size_t>(k++)] = ep.chroma_in[static_cast<std::size_t>(i)];
+      }
+    std::nth_element(gl.begin(), gl.begin() + k / 2, gl.begin() + k);
+    std::nth_element(ml.begin(), ml.begin() + k / 2, ml.begin() + k);
+    chroma_limit = std::max(gl[static_cast<std::size_t>(k / 2)], ml[static_cast<std::size_t>(k / 2)]) + params.foreign_chroma_margin_dn;
+  }
   for (int i = 0; i < ep.n; ++i) {
     auto& v = ep.verdict[static_cast<std::size_t>(i)];
     if (v > 0) continue;
@@ -82,7 +100,8 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
     const bool dark_inside = vi <= ground - tol;
     const bool flat = std::abs(vi - vo) < std::max(c_min, ratio * std::max(vi, vo));
     const bool at_level = std::abs(vi - ground) < tol || std::abs(vi - mark) < c_min;
-    v = (dark_inside || (flat && !at_level)) ? 0 : -1;
+    const bool foreign = ep.chroma_in[static_cast<std::size_t>(i)] > chroma_limit || ep.chroma_out[static_cast<std::size_t>(i)] > chroma_limit;
+    v = (dark_inside || (flat && !at_level) || foreign) ? 0 : -1;
   }
   return true;
 }

@@ -4,6 +4,7 @@
 // mark is brighter than the ground on BOTH sides of its stroke, whatever the illumination level,
 // while a straight shadow edge has darker ground on one side only.
 #include <algorithm>
+#include <limits>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -185,6 +186,11 @@ struct EvidenceScratch {
   int n_contra = 0;
   std::array<double, 64> mark_value{};    // vquad: intensity of each supporting sample: the marks' level
   int n_mark = 0;
+  // vocc: colours (sample_chroma, DN): of the supporting samples and their partners (the marks'
+  // and the pad's), and the most coloured of each flat and each contradicting sample's places.
+  std::array<double, 64> mark_chroma{}, flat_chroma{}, contra_chroma{};
+  std::array<double, 128> ground_chroma{};
+  int n_mark_chroma = 0, n_ground_chroma = 0;
 };
 
 // A flat sample is "covered" (dirt, an occluder) only if it does not look like the bare pad: one
@@ -199,9 +205,22 @@ struct EvidenceScratch {
 // vquad (marklike_contradicts, the partial pose's check): a flat sample within c_min of the marks'
 // level (the median of the supporting samples) shows mark paint where the pose puts ground beside
 // a mark (an H of other proportions: a fat stroke), and counts against the pose too.
+//
+// vocc (chroma_margin > 0: foreign_colour_covered): a flat or contradicting sample one of whose
+// places is more coloured than the marks and the pad (the medians of the supporting samples and
+// their partners) by chroma_margin has something foreign over it (an occluder as light as the
+// marks reads as paint on both sides): it counts as covered.
 void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min, double ratio, bool bare_contradicts,
-                             bool dark_covered, bool marklike_contradicts) {
+                             bool dark_covered, bool marklike_contradicts, double chroma_margin) {
   if (sc.n_ground == 0) return;
+  double chroma_limit = std::numeric_limits<double>::infinity();
+  if (chroma_margin > 0 && sc.n_mark_chroma > 0 && sc.n_ground_chroma > 0) {
+    double* mc = sc.mark_chroma.data();
+    double* gc = sc.ground_chroma.data();
+    std::nth_element(mc, mc + sc.n_mark_chroma / 2, mc + sc.n_mark_chroma);
+    std::nth_element(gc, gc + sc.n_ground_chroma / 2, gc + sc.n_ground_chroma);
+    chroma_limit = std::max(mc[sc.n_mark_chroma / 2], gc[sc.n_ground_chroma / 2]) + chroma_margin;
+  }
   double* g = sc.ground.data();
   std::nth_element(g, g + sc.n_ground / 2, g + sc.n_ground);
   const double level = g[sc.n_ground / 2];
@@ -216,6 +235,7 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
     if (slot >= 0) e.h_verdicts[static_cast<std::size_t>(slot)] = c;
   };
   for (int i = 0; i < sc.n_flat; ++i) {
+    if (sc.flat_chroma[i] > chroma_limit) continue;  // vocc: foreign: stays covered
     const bool bare = bare_contradicts && std::abs(sc.flat_value[i] - level) < tol;
     const bool marklike = marklike_contradicts && std::abs(sc.flat_value[i] - mark_level) < c_min;
     if (bare || marklike) {
@@ -223,9 +243,8 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
       mark(sc.flat_slot[i], '-');
     }
   }
-  if (dark_covered)
-    for (int i = 0; i < sc.n_contra; ++i)
-      if (sc.contra_value[i] <= level - tol) {
+  for (int i = 0; i < sc.n_contra; ++i)
+    if ((dark_covered && sc.contra_value[i] <= level - tol) || sc.contra_chroma[i] > chroma_limit) {
         (sc.contra_is_h[i] ? e.h_covered : e.r_covered) += 1;
         mark(sc.contra_slot[i], '0');
       }
@@ -247,11 +266,26 @@ int judge(double m, const double* g, int n, double c_min, double ratio, Beats&& 
   return hi - lo < std::max(c_min, ratio * hi) ? 0 : -1;
 }
 
-template <class Sample>
+// vocc: `chroma(x, y)` the colour at a deck point (sample_chroma), used where chroma_margin > 0.
+template <class Sample, class Chroma>
 LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double ratio, bool with_ring, bool bare_contradicts,
-                             bool dark_covered, bool marklike_contradicts, Sample&& sample) {
+                             bool dark_covered, bool marklike_contradicts, double chroma_margin, Sample&& sample, Chroma&& chroma) {
   LocalEvidence e;
   EvidenceScratch sc;
+  // vocc: the colours of a sample's place (x, y) and its partners' (px, py), if used.
+  const auto colours = [&](int verdict, double x, double y, const double* px, const double* py, int np) {
+    if (!(chroma_margin > 0)) return;
+    const double cm = chroma(x, y);
+    double c_max = cm;
+    for (int i = 0; i < np; ++i) {
+      const double cg = chroma(px[i], py[i]);
+      c_max = std::max(c_max, cg);
+      if (verdict > 0 && sc.n_ground_chroma < static_cast<int>(sc.ground_chroma.size())) sc.ground_chroma[sc.n_ground_chroma++] = cg;
+    }
+    if (verdict > 0 && sc.n_mark_chroma < static_cast<int>(sc.mark_chroma.size())) sc.mark_chroma[sc.n_mark_chroma++] = cm;
+    if (verdict == 0 && sc.n_flat > 0) sc.flat_chroma[sc.n_flat - 1] = c_max;
+    if (verdict < 0 && sc.n_contra > 0) sc.contra_chroma[sc.n_contra - 1] = c_max;
+  };
   // Records a judged sample for the bare-ground test; returns its verdict.
   const auto note = [&](int verdict, double m, const double* gs, int np, bool is_h, int slot = -1) {
     if (verdict == 0 && sc.n_flat < static_cast<int>(sc.flat_value.size())) {
@@ -299,6 +333,10 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
       }
       const int slot = (side > 0 ? 0 : 9) + i;
       const int v = note(judge(m, gs, np, c_min, ratio, beats), m, gs, np, true, slot);
+      {
+        const double px[2] = {x, x}, py[2] = {side * (yb + st), side * (yb - st)};
+        colours(v, x, side * yb, px, py, np);
+      }
       e.h_verdicts[static_cast<std::size_t>(slot)] = mark_of(v);
       count_h(v);
     }
@@ -310,11 +348,15 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     const double gs[2] = {sample(xc + 0.5 * st, y), sample(-xc - 0.5 * st, y)};
     if (m < 0 || gs[0] < 0 || gs[1] < 0) continue;
     const int v = note(judge(m, gs, 2, c_min, ratio, beats), m, gs, 2, true, 18 + k);
+    {
+      const double px[2] = {xc + 0.5 * st, -xc - 0.5 * st}, py[2] = {y, y};
+      colours(v, 0.0, y, px, py, 2);
+    }
     e.h_verdicts[static_cast<std::size_t>(18 + k)] = mark_of(v);
     count_h(v);
   }
   if (!with_ring) {
-    reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts);
+    reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin);
     return e;
   }
   // The ring: 32 samples on its centre circle, partners inside and outside it.
@@ -328,11 +370,15 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     const double gs[2] = {sample((r_mid - off) * c, (r_mid - off) * s), sample((r_mid + off) * c, (r_mid + off) * s)};
     if (m < 0 || gs[0] < 0 || gs[1] < 0) continue;
     const int v = note(judge(m, gs, 2, c_min, ratio, beats), m, gs, 2, false);
+    {
+      const double px[2] = {(r_mid - off) * c, (r_mid + off) * c}, py[2] = {(r_mid - off) * s, (r_mid + off) * s};
+      colours(v, r_mid * c, r_mid * s, px, py, 2);
+    }
     ++e.r_n;
     e.r_ok += v > 0;
     e.r_covered += v == 0;
   }
-  reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts);
+  reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin);
   return e;
 }
 
@@ -374,10 +420,16 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   const LocalEvidence e = local_evidence(params.helipad, params.min_verify_contrast * 255.0, params.verify_local_ratio, true,
                                          params.verify_covered_not_bare, params.verify_dark_is_covered,
                                          partial_check && params.partial_marklike_contradicts,
+                                         params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0,
                                          [&](double x, double y) {
                                            Vec2 uv;
                                            if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
                                            return sample_intensity(bgr, uv, dark);
+                                         },
+                                         [&](double x, double y) {  // vocc
+                                           Vec2 uv;
+                                           if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
+                                           return sample_chroma(bgr, uv);
                                          });
   VQ_LOG("  LC: h %d/%d cov %d  r %d/%d cov %d  [%.9s|%.9s|%.3s]\n", e.h_ok, e.h_n, e.h_covered, e.r_ok, e.r_n, e.r_covered,
          e.h_verdicts.data(), e.h_verdicts.data() + 9, e.h_verdicts.data() + 18);
@@ -752,11 +804,12 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
     Rphi << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
     const Eigen::Matrix2d A = Rth * D * Rphi;
     const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
-                                            params.verify_covered_not_bare, params.verify_dark_is_covered, false,
+                                            params.verify_covered_not_bare, params.verify_dark_is_covered, false, 0.0,
                                             [&](double x, double y) {
                                               const Vec2 q = c + A * Vec2(x, y);
                                               return sample_gray(gray_open, q.x(), q.y());
-                                            });
+                                            },
+                                            [](double, double) { return 0.0; });
     if (ev.h_n >= 10 && ev.h_ok > best_ok) {
       best_ok = ev.h_ok;
       best_n = ev.h_n;
@@ -964,6 +1017,8 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   };
   detail::OutlineLimits lim;
   lim.min_support_frac = params.square_min_support;
+  lim.open_quads = params.square_open_quads && params.square_complete_sides;  // vocc: U quads, completed only
+  lim.open_min_depth_frac = params.square_open_min_depth_frac;
   const auto sq = g.square_corners_D();
   const auto deck = g.h_corners_D();
   const bool dark = params.polarity == Polarity::kDarkMarks;
@@ -972,7 +1027,9 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // handedness in the image's u, v), the four sides measured (the outline is at working
   // resolution), each within the outline's uncertainty; a side not measured keeps the outline's
   // line. `measured`: bit k set if side k (corner k -> k + 1) was measured.
-  const auto refine_quad = [&](const std::array<Vec2, 4>& qw, std::array<Vec2, 4>& cr, unsigned& measured) {
+  // vocc: `open_side` (>= 0 for a U quad: its provisional side, in qw's numbering) is renumbered
+  // with the corners and its measured bit cleared (an occluder's edge, not the square's).
+  const auto refine_quad = [&](const std::array<Vec2, 4>& qw, std::array<Vec2, 4>& cr, unsigned& measured, int& open_side) {
     std::array<Vec2, 4> c;
     for (int k = 0; k < 4; ++k)
       c[static_cast<std::size_t>(k)] = undistorted_px(full_from_working(
@@ -984,7 +1041,10 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       a_deck += p.x() * p1.y() - p1.x() * p.y();
       a_img += u.x() * u1.y() - u1.x() * u.y();
     }
-    if (a_deck * a_img < 0) std::swap(c[1], c[3]);
+    if (a_deck * a_img < 0) {
+      std::swap(c[1], c[3]);  // side k (corner k -> k + 1) becomes side 3 - k
+      if (open_side >= 0) open_side = 3 - open_side;
+    }
     Vec2 centre = Vec2::Zero();
     for (const Vec2& p : c) centre += 0.25 * p;
     double side_px = 0;
@@ -1014,6 +1074,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
         }
       }
     }
+    if (open_side >= 0) measured &= ~(1u << open_side);
     bool ok = true;
     for (int k = 0; k < 4 && ok; ++k)  // corner k joins side k - 1 and side k
       ok = intersect_lines(lc[static_cast<std::size_t>((k + 3) % 4)], ld[static_cast<std::size_t>((k + 3) % 4)], lc[static_cast<std::size_t>(k)],
@@ -1045,7 +1106,9 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       const Mat3& Hu = h.Hu;
       const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
                                               params.verify_covered_not_bare, params.verify_dark_is_covered, false,
-                                              [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); });
+                                              params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0,  // vocc
+                                              [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); },
+                                              [&](double x, double y) { return sample_chroma(bgr, image_px(apply_homography(Hu, Vec2(x, y)))); });
       VQ_LOG("  SQ: outline %d quad %d/%d sides %x yaw %d: h %d/%d cov %d\n", o, qi, variant, measured, r, ev.h_ok, ev.h_n, ev.h_covered);
       // vcont: with the 4 sides measured, sparse H evidence may decide the yaw (sparse_h_supports).
       const bool sparse_ok = (measured & 0xFu) == 0xFu && params.sparse_h_evidence &&
@@ -1062,10 +1125,11 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // square_complete_min_frac of the side (else the quad is the square already) and less than
   // square_complete_max_frac.
   const Mat3 K = camera.K(), K_inv = K.inverse();
-  const auto add_completions = [&](const std::array<Vec2, 4>& cr, int o, int qi, unsigned measured) {
+  const auto add_completions = [&](const std::array<Vec2, 4>& cr, int o, int qi, unsigned measured, int only_side) {
     double side_px = 0;
     for (int k = 0; k < 4; ++k) side_px += 0.25 * (cr[static_cast<std::size_t>((k + 1) % 4)] - cr[static_cast<std::size_t>(k)]).norm();
     for (int j = 0; j < 4; ++j) {
+      if (only_side >= 0 && j != only_side) continue;  // vocc: a U quad: its open side only
       const unsigned others = 0xFu & ~(1u << j);
       if ((measured & others) != others) continue;
       std::array<Vec2, 4> v;
@@ -1114,6 +1178,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     std::array<Vec2, 4> cr;
     unsigned measured = 0;
     int o = 0, qi = 0;
+    int open_side = -1;  // vocc: >= 0 for a U quad (completed on that side only)
   };
   std::array<RefinedQuad, kMaxQuads> done;
   int n_done = 0;
@@ -1125,14 +1190,16 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     if (nq == 0) VQ_LOG("  SQ: outline %d area %.0f: no quad\n", o, outl[static_cast<std::size_t>(o)].first);
     for (int qi = 0; qi < nq; ++qi) {
       RefinedQuad& rq = done[static_cast<std::size_t>(n_done)];
-      if (!refine_quad(quads[static_cast<std::size_t>(qi)].corners, rq.cr, rq.measured)) {
+      rq.open_side = quads[static_cast<std::size_t>(qi)].open_side;
+      if (!refine_quad(quads[static_cast<std::size_t>(qi)].corners, rq.cr, rq.measured, rq.open_side)) {
         VQ_LOG("  SQ: outline %d quad %d: refined corners moved too far\n", o, qi);
         continue;
       }
       rq.o = o;
       rq.qi = qi;
       ++n_done;
-      add_yaws(rq.cr, o, qi, -1, rq.measured);
+      if (rq.open_side < 0) add_yaws(rq.cr, o, qi, -1, rq.measured);
+      else VQ_LOG("  SQ: outline %d quad %d: a U, open side %d, sides %x\n", o, qi, rq.open_side, rq.measured);
     }
   }
   if (try_poses()) return true;
@@ -1142,7 +1209,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   n_hyp = 0;
   if (params.square_complete_sides)
     for (int i = 0; i < n_done; ++i) add_completions(done[static_cast<std::size_t>(i)].cr, done[static_cast<std::size_t>(i)].o, done[static_cast<std::size_t>(i)].qi,
-                                                     done[static_cast<std::size_t>(i)].measured);
+                                                     done[static_cast<std::size_t>(i)].measured, done[static_cast<std::size_t>(i)].open_side);
   for (int band = 0; band < 2 && params.square_pad_band && any_band; ++band) {
     n_out = trace_outlines(band);
     for (int o = 0; o < n_out; ++o) {
@@ -1152,9 +1219,10 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       for (int qi = 0; qi < nq; ++qi) {
         std::array<Vec2, 4> cr;
         unsigned measured = 0;
-        if (!refine_quad(quads[static_cast<std::size_t>(qi)].corners, cr, measured)) continue;
-        add_yaws(cr, 100 * (band + 1) + o, qi, -1, measured);
-        if (params.square_complete_sides) add_completions(cr, 100 * (band + 1) + o, qi, measured);
+        int open_side = quads[static_cast<std::size_t>(qi)].open_side;
+        if (!refine_quad(quads[static_cast<std::size_t>(qi)].corners, cr, measured, open_side)) continue;
+        if (open_side < 0) add_yaws(cr, 100 * (band + 1) + o, qi, -1, measured);
+        if (params.square_complete_sides) add_completions(cr, 100 * (band + 1) + o, qi, measured, open_side);
       }
     }
   }

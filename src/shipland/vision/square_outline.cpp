@@ -23,6 +23,7 @@ struct Run {
 
 constexpr int kMaxVertices = 48;
 constexpr int kMaxCandidates = 10;
+constexpr int kMaxOpenCandidates = 16;  // vocc: for the U quads
 
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -140,23 +141,29 @@ int quads_from_outline(const std::vector<cv::Point>& poly, cv::Size image, const
     r.chord = (P(r.last) - P(r.first)).norm();
     r.fitted = true;
   }
-  // Candidates: the longest fitted runs, kept in the chain's order.
-  std::array<int, kMaxCandidates> cand{};
-  int nc = 0;
-  for (int k = 0; k < m; ++k)
-    if (runs[static_cast<std::size_t>(k)].fitted) {
-      const auto len_of = [&](int j) { return runs[static_cast<std::size_t>(j)].last - runs[static_cast<std::size_t>(j)].first; };
-      if (nc < kMaxCandidates) {
-        cand[static_cast<std::size_t>(nc++)] = k;
-        continue;
+  // Candidates: the longest fitted runs (at most `cap`), kept in the chain's order.
+  const auto candidates = [&](int cap, std::array<int, kMaxOpenCandidates>& out) {
+    int count = 0;
+    const auto len_of = [&](int j) { return runs[static_cast<std::size_t>(j)].last - runs[static_cast<std::size_t>(j)].first; };
+    for (int k = 0; k < m; ++k)
+      if (runs[static_cast<std::size_t>(k)].fitted) {
+        if (count < cap) {
+          out[static_cast<std::size_t>(count++)] = k;
+          continue;
+        }
+        int shortest = 0;  // replace the shortest kept if this one is longer (order restored below)
+        for (int q = 1; q < count; ++q)
+          if (len_of(out[static_cast<std::size_t>(q)]) < len_of(out[static_cast<std::size_t>(shortest)])) shortest = q;
+        if (len_of(k) > len_of(out[static_cast<std::size_t>(shortest)])) out[static_cast<std::size_t>(shortest)] = k;
       }
-      int shortest = 0;  // replace the shortest kept if this one is longer (order restored below)
-      for (int q = 1; q < nc; ++q)
-        if (len_of(cand[static_cast<std::size_t>(q)]) < len_of(cand[static_cast<std::size_t>(shortest)])) shortest = q;
-      if (len_of(k) > len_of(cand[static_cast<std::size_t>(shortest)])) cand[static_cast<std::size_t>(shortest)] = k;
-    }
-  std::sort(cand.begin(), cand.begin() + nc);
-  if (nc < 4) return 0;
+    std::sort(out.begin(), out.begin() + count);
+    return count;
+  };
+  std::array<int, kMaxOpenCandidates> cand{}, cand_u{};
+  const int nc = candidates(kMaxCandidates, cand);
+  // vocc: the U quads look among more runs: a light bar merged with the pad adds its own long edges.
+  const int nu = lim.open_quads ? candidates(kMaxOpenCandidates, cand_u) : 0;
+  if (nc < 4 && nu < 3) return 0;
   // The chain's orientation (sign of its shoelace area).
   double area2 = 0;
   for (int i = 0; i < nv; ++i) {
@@ -166,6 +173,50 @@ int quads_from_outline(const std::vector<cv::Point>& poly, cv::Size image, const
   const double orient = area2 >= 0 ? 1.0 : -1.0;
   std::array<double, kMaxOutlineQuads> len_of_quad{};
   int n_quads = 0;
+  // Kept among the best kMaxOutlineQuads (by chain length on the sides), a near-duplicate (every
+  // corner within 3 px) only if better than the one it duplicates.
+  const auto keep = [&](const std::array<Vec2, 4>& q, double on_sides, double perim, int open_side) {
+    int dup = -1;
+    for (int i = 0; i < n_quads && dup < 0; ++i) {
+      bool same = true;
+      for (int s = 0; s < 4 && same; ++s) same = (quads[static_cast<std::size_t>(i)].corners[static_cast<std::size_t>(s)] - q[static_cast<std::size_t>(s)]).norm() < 3.0;
+      if (same) dup = i;
+    }
+    int slot = dup;
+    if (slot >= 0 && on_sides <= len_of_quad[static_cast<std::size_t>(slot)]) return;
+    if (slot < 0) {
+      if (n_quads < kMaxOutlineQuads) {
+        slot = n_quads++;
+      } else {
+        slot = 0;
+        for (int i = 1; i < n_quads; ++i)
+          if (len_of_quad[static_cast<std::size_t>(i)] < len_of_quad[static_cast<std::size_t>(slot)]) slot = i;
+        if (on_sides <= len_of_quad[static_cast<std::size_t>(slot)]) return;
+      }
+    }
+    quads[static_cast<std::size_t>(slot)] = {q, on_sides / perim, open_side};
+    len_of_quad[static_cast<std::size_t>(slot)] = on_sides;
+  };
+  // Convex, with the chain's orientation; no side much shorter than the longest. Returns the perimeter (0: not).
+  const auto convex_perimeter = [&](const std::array<Vec2, 4>& q) {
+    double perim = 0, max_side = 0, min_side = 1e300;
+    for (int s = 0; s < 4; ++s) {
+      const Vec2 e0 = q[static_cast<std::size_t>(s)] - q[static_cast<std::size_t>((s + 3) % 4)];
+      const Vec2 e1 = q[static_cast<std::size_t>((s + 1) % 4)] - q[static_cast<std::size_t>(s)];
+      if (!(orient * cross2(e0, e1) > 0)) return 0.0;
+      perim += e1.norm();
+      max_side = std::max(max_side, e1.norm());
+      min_side = std::min(min_side, e1.norm());
+    }
+    return min_side < 0.2 * max_side ? 0.0 : perim;
+  };
+  // Run r lies on the side from c0 to c1 (its trimmed ends within run_off_side_frac of the side beyond its corners).
+  const auto on_side = [&](const Run& r, const Vec2& c0, const Vec2& c1) {
+    const Vec2 e = c1 - c0;
+    const double L2 = e.squaredNorm();
+    const double t0 = (r.p_first - c0).dot(e) / L2, t1 = (r.p_last - c0).dot(e) / L2;
+    return std::min(t0, t1) >= -lim.run_off_side_frac && std::max(t0, t1) <= 1.0 + lim.run_off_side_frac;
+  };
   for (int a = 0; a < nc; ++a)
     for (int b = a + 1; b < nc; ++b)
       for (int c = b + 1; c < nc; ++c)
@@ -202,29 +253,34 @@ int quads_from_outline(const std::vector<cv::Point>& poly, cv::Size image, const
             on_sides += r.chord;
           }
           if (!ok || on_sides < lim.min_support_frac * perim) continue;
-          // Kept among the best kMaxOutlineQuads (by chain length on the sides), a near-duplicate
-          // (every corner within 3 px) only if better than the one it duplicates.
-          int dup = -1;
-          for (int i = 0; i < n_quads && dup < 0; ++i) {
-            bool same = true;
-            for (int s = 0; s < 4 && same; ++s) same = (quads[static_cast<std::size_t>(i)].corners[static_cast<std::size_t>(s)] - q[static_cast<std::size_t>(s)]).norm() < 3.0;
-            if (same) dup = i;
-          }
-          int slot = dup;
-          if (slot >= 0 && on_sides <= len_of_quad[static_cast<std::size_t>(slot)]) continue;
-          if (slot < 0) {
-            if (n_quads < kMaxOutlineQuads) {
-              slot = n_quads++;
-            } else {
-              slot = 0;
-              for (int i = 1; i < n_quads; ++i)
-                if (len_of_quad[static_cast<std::size_t>(i)] < len_of_quad[static_cast<std::size_t>(slot)]) slot = i;
-              if (on_sides <= len_of_quad[static_cast<std::size_t>(slot)]) continue;
-            }
-          }
-          quads[static_cast<std::size_t>(slot)] = {q, on_sides / perim};
-          len_of_quad[static_cast<std::size_t>(slot)] = on_sides;
+          keep(q, on_sides, perim, -1);
         }
+  // vocc: no quad of 4 runs: U quads of 3 (two arms and the base joining them; the fourth side
+  // hidden, e.g. under a light bar whose edges run on beyond the pad). In the chain's cyclic order
+  // A -> B -> C, corners A.B and B.C; the arms' far ends (A's first point, C's last, on their
+  // lines) close the U provisionally: side 2 (corner 2 -> 3) is the open side.
+  if (n_quads == 0 && lim.open_quads && nu >= 3)
+    for (int a = 0; a < nu; ++a)
+      for (int b = a + 1; b < nu; ++b)
+        for (int c = b + 1; c < nu; ++c)
+          for (int rot = 0; rot < 3; ++rot) {
+            const std::array<int, 3> t = {cand_u[static_cast<std::size_t>(a)], cand_u[static_cast<std::size_t>(b)], cand_u[static_cast<std::size_t>(c)]};
+            const Run& A = runs[static_cast<std::size_t>(t[static_cast<std::size_t>(rot)])];
+            const Run& B = runs[static_cast<std::size_t>(t[static_cast<std::size_t>((rot + 1) % 3)])];
+            const Run& C = runs[static_cast<std::size_t>(t[static_cast<std::size_t>((rot + 2) % 3)])];
+            std::array<Vec2, 4> q;
+            if (!intersect(A, B, q[0]) || !intersect(B, C, q[1])) continue;
+            q[2] = C.c + (C.p_last - C.c).dot(C.d) * C.d;
+            q[3] = A.c + (A.p_first - A.c).dot(A.d) * A.d;
+            const double perim = convex_perimeter(q);
+            if (!(perim > 0)) continue;
+            const double base = (q[1] - q[0]).norm();
+            if ((q[2] - q[1]).norm() < lim.open_min_depth_frac * base || (q[3] - q[0]).norm() < lim.open_min_depth_frac * base) continue;
+            if (!on_side(A, q[3], q[0]) || !on_side(B, q[0], q[1]) || !on_side(C, q[1], q[2])) continue;
+            const double on_sides = A.chord + B.chord + C.chord;
+            if (on_sides < lim.min_support_frac * perim) continue;
+            keep(q, on_sides, perim, 2);
+          }
   // The most supported first.
   for (int i = 1; i < n_quads; ++i)
     for (int j = i; j > 0 && len_of_quad[static_cast<std::size_t>(j)] > len_of_quad[static_cast<std::size_t>(j - 1)]; --j) {

@@ -34,6 +34,8 @@ struct OutlineLimits {
   double min_support_frac = 0.45;   ///< the 4 runs must cover this fraction of the quad's perimeter
   double run_off_side_frac = 0.12;  ///< a run may reach this fraction of its side beyond the side's corners
   double border_margin_px = 1.5;    ///< a run within this of the image border lies on the border
+  bool open_quads = false;            ///< vocc: with no 4-run quad, U quads (3 runs; see OutlineQuad::open_side)
+  double open_min_depth_frac = 0.15;  ///< vocc: a U's arms at least this fraction of its base
 };
 
 /// One quad of an outline: its corners (in the chain's cyclic order; corner q joins side q and
@@ -41,6 +43,10 @@ struct OutlineLimits {
 struct OutlineQuad {
   std::array<Vec2, 4> corners{};
   double support = 0;
+  /// vocc: -1 for a quad of 4 runs; for a U of 3 runs (only with OutlineLimits::open_quads, and
+  /// only when the outline has no quad of 4), the side (corner k -> k + 1) that closes the U
+  /// between its arms' far ends: not a side of the square, to be completed from the other three.
+  int open_side = -1;
 };
 constexpr int kMaxOutlineQuads = 4;
 

@@ -285,6 +285,91 @@ TEST(SquareOutline, TheOccludedRuleStillRefusesALetterInARingUnderDirt) {
   EXPECT_TRUE(Detector(no_gate, camera, mlp).detect(img).detected);  // the stream is the one meant
 }
 
+// vocc: occluded frames of robust_eval --seed 7 (occlusion_25) that only the foreign-colour rule
+// finds (foreign_colour_covered: a light, coloured occluder over part of the H, which reads as mark
+// paint on both sides of the H's edges and counted against the pose), each to within 0.1 deg. The
+// same frames in grey (the occluder's colour gone, its levels kept) give the rule no evidence and
+// are refused: it sets aside only what is affirmatively foreign, not more of what reads as paint.
+TEST(SquareOutline, ColouredOccludersOverTheHAreCovered) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  DetectorParams off;
+  off.foreign_colour_covered = false;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector with(DetectorParams{}, camera, mlp), without(off, camera, mlp);
+  cv::Mat img, grey, grey_bgr;
+  for (const int index : {4, 114, 158, 166}) {
+    const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
+    const Detection d = with.detect(img);
+    ASSERT_TRUE(d.detected) << "frame " << index;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
+    EXPECT_LE(angle_error_deg(d, truth), 0.1) << "frame " << index;
+    EXPECT_FALSE(without.detect(img).detected) << "frame " << index;
+    cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(grey, grey_bgr, cv::COLOR_GRAY2BGR);
+    EXPECT_FALSE(with.detect(grey_bgr).detected) << "frame " << index << " in grey";
+  }
+}
+
+// vocc: occluded frames of robust_eval --seed 3 (occlusion_25) that only the U quads find
+// (square_open_quads: the pad's outline with 3 sides in a U, its fourth under a bar), each to
+// within 0.1 deg; none of them with the U quads off.
+TEST(SquareOutline, APadWithOneSideUnderABarIsCompletedFromItsUOfThreeSides) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  DetectorParams off;
+  off.square_open_quads = false;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector with(DetectorParams{}, camera, mlp), without(off, camera, mlp);
+  cv::Mat img;
+  for (const int index : {15, 56, 58}) {
+    const auto truth = robust_eval_frame(renderer, 3, 6, index, occluder, img);
+    const Detection d = with.detect(img);
+    ASSERT_TRUE(d.detected) << "frame " << index;
+    EXPECT_TRUE(d.square_outline) << "frame " << index;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
+    EXPECT_LE(angle_error_deg(d, truth), 0.1) << "frame " << index;
+    EXPECT_FALSE(without.detect(img).detected) << "frame " << index;
+  }
+}
+
+// vocc: a U of three runs from an outline with no quad of four (a square whose fourth side runs
+// under a bright bar to the image's edge): its open side is side 2, between the arms' far ends;
+// without open_quads there is no quad.
+TEST(SquareOutline, AnOutlineWithThreeSidesGivesAUQuad) {
+  const cv::Size size(320, 240);
+  // The square (60,40)-(200,40)-(200,180)-(60,180) with its bottom under a bar y 150-200 that
+  // runs to both image edges: the union's outline has the square's top and the upper parts of its
+  // sides, the rest the bar's edges and the image border.
+  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
+  cv::rectangle(m, cv::Point(60, 40), cv::Point(200, 180), cv::Scalar(255), cv::FILLED);
+  cv::rectangle(m, cv::Point(0, 150), cv::Point(319, 200), cv::Scalar(255), cv::FILLED);
+  std::vector<std::vector<cv::Point>> cs;
+  cv::findContours(m, cs, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  ASSERT_EQ(cs.size(), 1u);
+  detail::OutlineLimits lim;
+  detail::OutlineScratch sc;
+  std::array<detail::OutlineQuad, detail::kMaxOutlineQuads> quads;
+  EXPECT_EQ(detail::quads_from_outline(cs[0], size, lim, sc, quads), 0);
+  lim.open_quads = true;
+  const int n = detail::quads_from_outline(cs[0], size, lim, sc, quads);
+  ASSERT_GE(n, 1);
+  // The U: corners 0 and 1 the square's top corners (in the chain's order), 2 and 3 the arms' ends
+  // near the bar (other U's of the bar's edges may come too: the marks decide).
+  bool found = false;
+  for (int i = 0; i < n; ++i) {
+    const auto& q = quads[static_cast<std::size_t>(i)];
+    EXPECT_EQ(q.open_side, 2);
+    const double top = worst_corner_error({q.corners[0], q.corners[1], q.corners[0], q.corners[1]}, {Vec2(60, 40), Vec2(200, 40)});
+    // The arms' ends at the bar, less the run's trimmed eighth.
+    const bool arms_end_at_bar = q.corners[2].y() > 120 && q.corners[2].y() < 152 && q.corners[3].y() > 120 && q.corners[3].y() < 152;
+    found = found || (top < 2.0 && arms_end_at_bar);
+  }
+  EXPECT_TRUE(found);
+}
+
 TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   DetectorParams p;
   p.square_max_outlines = -1;
@@ -315,6 +400,12 @@ TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   EXPECT_THROW(p.check(), InputError);
   p = DetectorParams{};
   p.occluded_h_min_support = 22;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_open_min_depth_frac = 0;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.foreign_chroma_margin_dn = std::nan("");
   EXPECT_THROW(p.check(), InputError);
 }
 
