@@ -102,7 +102,7 @@ struct Detection {
   double ring_ellipticity = 0.0;       ///< the ring's ellipticity against the pose's, relative
   double ring_ellipticity_sigma = 0.0; ///< its standard error (the probes' scatter about the fit)
   double ring_scale_error = 0.0;       ///< the ring's mean radius against the pose's, relative
-  // vcont: of a square-outline partial pose, the H's notch edges (the bars' inner sides, the
+  // vcont: of a partial pose (lead: every partial pose, not only square-outline ones), the H's notch edges (the bars' inner sides, the
   // crossbar's edges; of 6) measured as lines about the pose's (else 0).
   int h_notch_lines = 0;
   // vcont: ... and its notch's grid points with a verdict (paint or bare pad), and of them paint

@@ -329,8 +329,7 @@ struct DetectorParams {
   double verify_ring_shape_ground_ratio = 0.25;
   double verify_ring_shape_outlier_px = 0.3;
   int verify_ring_shape_min_probes = 12;
-  /// A pose from the heliport square's outline (square-outline partial poses, partial_pose.cpp)
-  /// must have at least this many of the H's 6 notch edges (the bars' inner sides, the crossbar's
+  /// A partial pose (partial_pose.cpp; square-outline or not) must have at least this many of the H's 6 notch edges (the bars' inner sides, the crossbar's
   /// two edges) measured as lines (the last round's search: a few px about the pose's edge; the
   /// H-edge test checks them against the pose) (0 = no such rule). The
   /// square and the ring fix the pose; an odd-H decoy shares them with the helipad, and under dirt
@@ -339,9 +338,12 @@ struct DetectorParams {
   /// edges lies where the canonical notch's are. Measured (robust_eval --per-case 200, seeds
   /// 3/7/11, contamination, occlusion_25, shadows): 463 correct square-outline partial poses, each
   /// with 1-6 such lines; the 6 decoys under dirt taken for the helipad in 5000-frame streams (seeds
-  /// 5, 11, 13): 0 each. docs/vision.md "Robustness".
+  /// 5, 11, 13): 0 each. Applied to every partial pose, not only square-outline ones, since the
+  /// fat-stroked decoy of seed 23 (negative 3615) came through a partial pose from the H's corners
+  /// and the ring with 0 notch lines; the 41 correct partial poses without the square's outline of
+  /// robust_eval --per-case 200 --seed 7 (same cases) have 2-6. docs/vision.md "Robustness".
   int verify_notch_min_lines = 1;
-  /// Paint in the H's notch against every square-outline partial pose (partial_pose.cpp
+  /// Paint in the H's notch against every partial pose (partial_pose.cpp
   /// notch_paint_ok): on a grid verify_notch_paint_step_frac strokes apart over the canonical notch
   /// (inside the H's box, outside its stroke, farther than max(verify_notch_paint_edge_frac strokes,
   /// verify_notch_paint_edge_px px) from its outline), a point is paint if it lies at least

@@ -134,8 +134,8 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
   return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && (n_ok >= min_all * n || sparse || occluded);
 }
 
-// vcont: paint in the H's notch where a square-outline partial pose puts it (params
-// verify_notch_paint*). Such a pose is fixed by the square's sides and the ring, which an odd-H
+// vcont: paint in the H's notch where a partial pose puts it (params verify_notch_paint*; every
+// partial pose since the lead's change, see below). A square-outline pose is fixed by the square's sides and the ring, which an odd-H
 // decoy (render's odd_h: the same square and ring, an H of other proportions) shares with the
 // helipad; a fat-stroked or fat-crossbar H puts its paint where the canonical notch is bare pad. On
 // a grid (verify_notch_paint_step_frac strokes apart) over the canonical notch (inside the H's box,
@@ -402,16 +402,18 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity())) return done(kLevelModelCheck);
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
   if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);
-  // vcont: a pose from the square's outline needs a notch edge of the H where the pose puts it
-  // (params verify_notch_min_lines): outline edges 3-5 and 9-11 (h_corners_D: the bars' inner
-  // sides and the crossbar's edges) measured as lines by the last round, whose search is a few px
-  // about the pose's edge; the test above has checked them against the pose.
+  // vcont: a partial pose needs a notch edge of the H where the pose puts it (params
+  // verify_notch_min_lines): outline edges 3-5 and 9-11 (h_corners_D: the bars' inner sides and
+  // the crossbar's edges) measured as lines by the last round, whose search is a few px about the
+  // pose's edge; the test above has checked them against the pose. Then no paint in the notch.
+  // lead: both for every partial pose, not only square-outline ones: a fat-stroked decoy under
+  // dirt (robust_eval --seed 23 --negative-effect contamination, negative 3615) came through a
+  // partial pose from 2 refined H corners and the ring with no notch edge; the correct partial
+  // poses without the square's outline measured 2-6 notch edges and no paint (seed 7, 41 poses).
   det.h_notch_lines = 0;
-  if (square_check) {
-    for (const int e : {3, 4, 5, 9, 10, 11}) det.h_notch_lines += h_edges[static_cast<std::size_t>(e)].ok;
-    if (det.h_notch_lines < params.verify_notch_min_lines) return done(kLevelModelCheck);
-    if (!notch_paint_ok(bgr, T, det.h_notch_points, det.h_notch_paint)) return done(kLevelModelCheck);
-  }
+  for (const int e : {3, 4, 5, 9, 10, 11}) det.h_notch_lines += h_edges[static_cast<std::size_t>(e)].ok;
+  if (det.h_notch_lines < params.verify_notch_min_lines) return done(kLevelModelCheck);
+  if (!notch_paint_ok(bgr, T, det.h_notch_points, det.h_notch_paint)) return done(kLevelModelCheck);
   det.covariance = fit.covariance;
   det.pose_chi2_per_dof = fit.chi2_per_dof;
   det.edge_sigma_px = sigma_h;

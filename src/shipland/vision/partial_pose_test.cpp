@@ -67,13 +67,19 @@ TEST(PartialPose, OccludedHelipadsWithHiddenHCornersAreFound) {
 TEST(PartialPose, OddHDecoysThatFitHalfTheEdgesAreRejectedByTheEdgeTest) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
-  DetectorParams loose;
+  // The notch rules (verify_notch_*) refuse these decoys too since they hold for every partial
+  // pose: off in both detectors below, so that the edge test alone is what is shown.
+  DetectorParams edge_only;
+  edge_only.verify_notch_min_lines = 0;
+  edge_only.verify_notch_paint = false;
+  DetectorParams loose = edge_only;
   loose.partial_edge_test = false;
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Detector det_edge(edge_only, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_loose(loose, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Rng rng(31, 7);
   cv::Mat img;
-  int found = 0, found_loose = 0;
+  int found = 0, found_edge = 0, found_loose = 0;
   for (int n = 0; n < 120; ++n) {
     render::FrameSpec spec = random_view_in(rng, 2.0, 6.0);
     spec.scene.helipad = false;
@@ -81,9 +87,11 @@ TEST(PartialPose, OddHDecoysThatFitHalfTheEdgesAreRejectedByTheEdgeTest) {
     spec.scene.decoy_kinds = {render::DecoyKind::kOddH};
     renderer.render(spec, img);
     found += det.detect(img).detected;
+    found_edge += det_edge.detect(img).detected;
     found_loose += det_loose.detect(img).detected;
   }
   EXPECT_GE(found_loose, 3);  // the decoys the test is about are in the stream
+  EXPECT_EQ(found_edge, 0);
   EXPECT_EQ(found, 0);
 }
 
@@ -390,6 +398,41 @@ TEST(NotchRule, TheFatStrokedDecoyUnderDirtOfRobustEvalsSeed5IsRefusedForWantOfA
   EXPECT_TRUE(without.square_outline);
   EXPECT_TRUE(without.partial_pose);
   EXPECT_EQ(without.h_notch_lines, 0);
+  EXPECT_FALSE(det.detect(img).detected);
+}
+
+// lead: the notch rule holds for every partial pose, not only square-outline ones. robust_eval
+// --per-case 0 --negatives 5000 --seed 23 --negative-effect contamination, negative 3615: a
+// fat-stroked odd-H decoy under dirt found by a partial pose from the H's corners and the ring (not
+// the square's outline), with no notch edge of the H measured. Refused by the rule; with it off,
+// taken for the helipad (the notch's paint check, which now also sees it, off in both).
+TEST(NotchRule, ADecoyUnderDirtFoundWithoutTheSquaresOutlineIsRefusedForWantOfANotchEdge) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams lines_only;
+  lines_only.verify_notch_paint = false;
+  DetectorParams off = lines_only;
+  off.verify_notch_min_lines = 0;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector det(DetectorParams{}, camera, mlp), det_lines(lines_only, camera, mlp), det_off(off, camera, mlp);
+  Rng rng(23, 99);  // robust_eval's negatives stream
+  render::FrameSpec spec;
+  for (int n = 0; n <= 3615; ++n) {
+    spec = random_view_in(rng, 2.0, 10.0);
+    spec.scene.helipad = false;
+    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+    spec.scene.dirt_blobs = 6;
+  }
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  ASSERT_EQ(r.decoys.size(), 1u);
+  EXPECT_EQ(r.decoys[0], "odd_h");
+  const Detection without = det_off.detect(img);
+  ASSERT_TRUE(without.detected);
+  EXPECT_TRUE(without.partial_pose);
+  EXPECT_FALSE(without.square_outline);
+  EXPECT_EQ(without.h_notch_lines, 0);
+  EXPECT_FALSE(det_lines.detect(img).detected);
   EXPECT_FALSE(det.detect(img).detected);
 }
 
