@@ -383,17 +383,17 @@ int main(int argc, char** argv) {
   }
   if (negatives > 0) {
     Rng rng(seed, 99);
+    using vision::testing::NegativeEffect;
+    const NegativeEffect neg_effect = negative_effect == "contamination" ? NegativeEffect::kContamination
+                                      : negative_effect == "occlusion"   ? NegativeEffect::kOcclusion
+                                                                         : NegativeEffect::kNone;
     int fp = 0;
     std::vector<double> times;
     io::Progress progress("robust_eval: negatives", static_cast<std::size_t>(negatives));
     for (int n = 0; n < negatives; ++n) {
-      render::FrameSpec spec = vision::testing::random_view_in(rng, 2.0, 10.0);
-      spec.scene.helipad = false;
-      spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
       // vsquare: the first decoy (where the heliport would be) under dirt or an occluder, as the
-      // helipad is in the contamination and occlusion cases.
-      if (negative_effect == "contamination") spec.scene.dirt_blobs = 6;
-      if (negative_effect == "occlusion") spec.effects.occlusion_fraction = 0.25;
+      // helipad is in the contamination and occlusion cases (the stream is the tests' too).
+      const render::FrameSpec spec = vision::testing::next_robust_eval_negative(rng, neg_effect);
       const auto rr = renderer.render(spec, img);
       const double c0 = cpu_ms();
       const vision::Detection d = detector.detect(img);

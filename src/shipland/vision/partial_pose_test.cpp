@@ -293,14 +293,7 @@ TEST(RingShape, TheOddHDecoyOfRobustEvalsSeed3NegativesUnderDirtIsRefusedByItsRi
   no_check.verify_ring_shape = false;
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_no_check(no_check, camera, MlpClassifier::load(MlpClassifier::default_path()));
-  Rng rng(3, 99);  // robust_eval's negatives stream
-  render::FrameSpec spec;
-  for (int n = 0; n <= 2785; ++n) {
-    spec = random_view_in(rng, 2.0, 10.0);
-    spec.scene.helipad = false;
-    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
-    spec.scene.dirt_blobs = 6;
-  }
+  const render::FrameSpec spec = testing::robust_eval_negative(3, 2785, testing::NegativeEffect::kContamination);
   cv::Mat img;
   const auto r = renderer.render(spec, img);
   ASSERT_EQ(r.decoys.size(), 3u);
@@ -381,14 +374,7 @@ TEST(NotchRule, TheFatStrokedDecoyUnderDirtOfRobustEvalsSeed5IsRefusedForWantOfA
   off.verify_notch_min_lines = 0;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
-  Rng rng(5, 99);  // robust_eval's negatives stream
-  render::FrameSpec spec;
-  for (int n = 0; n <= 3136; ++n) {
-    spec = random_view_in(rng, 2.0, 10.0);
-    spec.scene.helipad = false;
-    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
-    spec.scene.dirt_blobs = 6;
-  }
+  const render::FrameSpec spec = testing::robust_eval_negative(5, 3136, testing::NegativeEffect::kContamination);
   cv::Mat img;
   const auto r = renderer.render(spec, img);
   ASSERT_EQ(r.decoys.size(), 1u);
@@ -415,14 +401,7 @@ TEST(NotchRule, ADecoyUnderDirtFoundWithoutTheSquaresOutlineIsRefusedForWantOfAN
   off.verify_notch_min_lines = 0;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   Detector det(DetectorParams{}, camera, mlp), det_lines(lines_only, camera, mlp), det_off(off, camera, mlp);
-  Rng rng(23, 99);  // robust_eval's negatives stream
-  render::FrameSpec spec;
-  for (int n = 0; n <= 3615; ++n) {
-    spec = random_view_in(rng, 2.0, 10.0);
-    spec.scene.helipad = false;
-    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
-    spec.scene.dirt_blobs = 6;
-  }
+  const render::FrameSpec spec = testing::robust_eval_negative(23, 3615, testing::NegativeEffect::kContamination);
   cv::Mat img;
   const auto r = renderer.render(spec, img);
   ASSERT_EQ(r.decoys.size(), 1u);
@@ -478,14 +457,7 @@ TEST(NotchRule, AFatStrokedDecoyWithANotchEdgeIsRefusedForThePaintInItsNotch) {
   measured.verify_notch_paint_min_points = 1000000;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp), det_measured(measured, camera, mlp);
-  Rng rng(17, 99);  // robust_eval's negatives stream
-  render::FrameSpec spec;
-  for (int n = 0; n <= 1030; ++n) {
-    spec = random_view_in(rng, 2.0, 10.0);
-    spec.scene.helipad = false;
-    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
-    spec.scene.dirt_blobs = 6;
-  }
+  const render::FrameSpec spec = testing::robust_eval_negative(17, 1030, testing::NegativeEffect::kContamination);
   cv::Mat img;
   const auto r = renderer.render(spec, img);
   ASSERT_EQ(r.decoys.size(), 1u);

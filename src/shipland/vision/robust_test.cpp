@@ -196,9 +196,7 @@ TEST(Robust, DecoysOfOtherHProportionsFailTheEdgeConsistencyTest) {
   cv::Mat img;
   int found = 0, found_loose = 0;
   for (int n = 0; n <= 220; ++n) {
-    render::FrameSpec spec = random_view_in(rng, 2.0, 10.0);
-    spec.scene.helipad = false;
-    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+    const render::FrameSpec spec = testing::next_robust_eval_negative(rng, testing::NegativeEffect::kNone);
     if (n < 219) continue;
     renderer.render(spec, img);
     found += det.detect(img).detected;
@@ -220,13 +218,7 @@ TEST(Robust, AnOddHDecoyIsRefusedByTheMarksDilationAnisotropy) {
   no_gate.verify_ring_shape = false;  // vcont: the ring's shape check refuses this decoy too
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_no_gate(no_gate, camera, MlpClassifier::load(MlpClassifier::default_path()));
-  Rng rng(11, 99);  // robust_eval's negatives stream
-  render::FrameSpec spec;
-  for (int n = 0; n <= 903; ++n) {
-    spec = random_view_in(rng, 2.0, 10.0);
-    spec.scene.helipad = false;
-    spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
-  }
+  const render::FrameSpec spec = testing::robust_eval_negative(11, 903, testing::NegativeEffect::kNone);
   cv::Mat img;
   const auto r = renderer.render(spec, img);
   ASSERT_EQ(r.decoys, std::vector<std::string>{"odd_h"});

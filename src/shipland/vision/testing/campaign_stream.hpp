@@ -3,6 +3,7 @@
 // order, from the same Rng. Header-only, like truth_check.hpp.
 #pragma once
 
+#include <cstdint>
 #include <numbers>
 
 #include "shipland/core/random.hpp"
@@ -45,6 +46,29 @@ inline render::FrameSpec random_view_between(Rng& rng, double lo_sizes, double h
   const double roll = rng.uniform(0, 2 * std::numbers::pi);
   spec.T_C_D = render::look_at_pad(dist * spec.geometry.size_m, tilt, az, roll);
   spec.seed = rng.next_u64();
+  return spec;
+}
+
+/// What robust_eval's negatives put on their first decoy (where the heliport would be), as the
+/// helipad has in its contamination and occlusion cases (`--negative-effect`).
+enum class NegativeEffect { kNone, kContamination, kOcclusion };
+
+/// The next frame of robust_eval's negatives stream (Rng(seed, 99) for `--seed seed`): a view at
+/// 2-10 sizes without the helipad, 1-4 decoys, the first under 6 dirt blobs or a 25% occluder.
+inline render::FrameSpec next_robust_eval_negative(Rng& rng, NegativeEffect effect) {
+  render::FrameSpec spec = random_view_in(rng, 2.0, 10.0);
+  spec.scene.helipad = false;
+  spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
+  if (effect == NegativeEffect::kContamination) spec.scene.dirt_blobs = 6;
+  if (effect == NegativeEffect::kOcclusion) spec.effects.occlusion_fraction = 0.25;
+  return spec;
+}
+
+/// robust_eval's negative number `index` (from 0, as `--verbose` prints it) at `--seed seed`.
+inline render::FrameSpec robust_eval_negative(std::uint64_t seed, int index, NegativeEffect effect) {
+  Rng rng(seed, 99);
+  render::FrameSpec spec;
+  for (int n = 0; n <= index; ++n) spec = next_robust_eval_negative(rng, effect);
   return spec;
 }
 
