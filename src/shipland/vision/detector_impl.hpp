@@ -56,6 +56,9 @@ struct RingCandidate {
 
 // Bilinear intensity (0..255, marks bright) of a BGR image at a full-resolution pixel; < 0 outside.
 double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks);
+// Bilinear B, G, R (0..255) of a BGR image at a full-resolution pixel; false outside (the same
+// bounds as sample_intensity).
+bool sample_bgr(const cv::Mat& bgr, const Vec2& uv, Vec3& bgr_out);
 // vocc: the colour of a BGR image at a full-resolution pixel, bilinear: max - min of its three
 // channels (DN; 0 for grey); < 0 outside.
 double sample_chroma(const cv::Mat& bgr, const Vec2& uv);

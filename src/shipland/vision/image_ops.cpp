@@ -31,21 +31,24 @@ double sample_intensity(const cv::Mat& bgr, const Vec2& uv, bool dark_marks) {
   return dark_marks ? 255.0 - v : v;
 }
 
-// vocc: max - min of the bilinear B, G, R at a full-resolution pixel (detector_impl.hpp).
-double sample_chroma(const cv::Mat& bgr, const Vec2& uv) {
+// Bilinear B, G, R at a full-resolution pixel (detector_impl.hpp).
+bool sample_bgr(const cv::Mat& bgr, const Vec2& uv, Vec3& bgr_out) {
   const double x = uv.x(), y = uv.y();
-  if (!(x >= 0.0 && y >= 0.0 && x <= bgr.cols - 1.001 && y <= bgr.rows - 1.001)) return -1.0;
+  if (!(x >= 0.0 && y >= 0.0 && x <= bgr.cols - 1.001 && y <= bgr.rows - 1.001)) return false;
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const double ax = x - x0, ay = y - y0;
   const cv::Vec3b &p00 = bgr.at<cv::Vec3b>(y0, x0), &p01 = bgr.at<cv::Vec3b>(y0, x0 + 1);
   const cv::Vec3b &p10 = bgr.at<cv::Vec3b>(y0 + 1, x0), &p11 = bgr.at<cv::Vec3b>(y0 + 1, x0 + 1);
-  double lo = 1e9, hi = -1e9;
-  for (int c = 0; c < 3; ++c) {
-    const double v = (1 - ay) * ((1 - ax) * p00[c] + ax * p01[c]) + ay * ((1 - ax) * p10[c] + ax * p11[c]);
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  return hi - lo;
+  for (int c = 0; c < 3; ++c)
+    bgr_out(c) = (1 - ay) * ((1 - ax) * p00[c] + ax * p01[c]) + ay * ((1 - ax) * p10[c] + ax * p11[c]);
+  return true;
+}
+
+// vocc: max - min of the bilinear B, G, R at a full-resolution pixel (detector_impl.hpp).
+double sample_chroma(const cv::Mat& bgr, const Vec2& uv) {
+  Vec3 c;
+  if (!sample_bgr(bgr, uv, c)) return -1.0;
+  return c.maxCoeff() - c.minCoeff();
 }
 
 // vspeed: the intensity profile along a segment, p_i = p0 + i dp for i < n (full-resolution

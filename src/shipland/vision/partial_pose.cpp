@@ -161,17 +161,10 @@ bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen
     if (!px(x, y, uv)) return -1.0;
     return sample_intensity(bgr, uv, dark);
   };
-  // Bilinear BGR at uv (inside: sample_intensity >= 0 there).
+  // Bilinear BGR at uv (inside: sample_intensity >= 0 there, the same bounds as sample_bgr's).
   const auto colour = [&](const Vec2& uv) {
-    const int x0 = static_cast<int>(uv.x()), y0 = static_cast<int>(uv.y());
-    const double ax = uv.x() - x0, ay = uv.y() - y0;
-    const cv::Vec3b& p00 = bgr.at<cv::Vec3b>(y0, x0);
-    const cv::Vec3b& p01 = bgr.at<cv::Vec3b>(y0, x0 + 1);
-    const cv::Vec3b& p10 = bgr.at<cv::Vec3b>(y0 + 1, x0);
-    const cv::Vec3b& p11 = bgr.at<cv::Vec3b>(y0 + 1, x0 + 1);
-    Vec3 c;
-    for (int k = 0; k < 3; ++k)
-      c(k) = (1 - ay) * ((1 - ax) * p00[k] + ax * p01[k]) + ay * ((1 - ax) * p10[k] + ax * p11[k]);
+    Vec3 c = Vec3::Zero();
+    sample_bgr(bgr, uv, c);
     return c;
   };
   const double r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * S;
