@@ -62,6 +62,11 @@ bool sample_bgr(const cv::Mat& bgr, const Vec2& uv, Vec3& bgr_out);
 // vocc: the colour of a BGR image at a full-resolution pixel, bilinear: max - min of its three
 // channels (DN; 0 for grey); < 0 outside.
 double sample_chroma(const cv::Mat& bgr, const Vec2& uv);
+// vocc (foreign_colour_covered): the colour (sample_chroma, DN) above which a sample has something
+// foreign over it: the larger of the marks' and the pad's colours (the medians of `mark` and
+// `ground`, the supporting samples' and their partners') + margin_dn; infinity unless both have
+// samples. Reorders both arrays.
+double foreign_chroma_limit(double* mark, int n_mark, double* ground, int n_ground, double margin_dn);
 
 // vspeed: out[i] = sample_intensity(bgr, p0 + i dp, dark_marks) for i < n, one bounds test per segment.
 void sample_profile(const cv::Mat& bgr, const Vec2& p0, const Vec2& dp, int n, bool dark_marks, double* out);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
@@ -49,6 +50,14 @@ double sample_chroma(const cv::Mat& bgr, const Vec2& uv) {
   Vec3 c;
   if (!sample_bgr(bgr, uv, c)) return -1.0;
   return c.maxCoeff() - c.minCoeff();
+}
+
+// vocc: the foreign-colour limit of both evidence paths (detector_impl.hpp).
+double foreign_chroma_limit(double* mark, int n_mark, double* ground, int n_ground, double margin_dn) {
+  if (n_mark <= 0 || n_ground <= 0) return std::numeric_limits<double>::infinity();
+  std::nth_element(mark, mark + n_mark / 2, mark + n_mark);
+  std::nth_element(ground, ground + n_ground / 2, ground + n_ground);
+  return std::max(mark[n_mark / 2], ground[n_ground / 2]) + margin_dn;
 }
 
 // vspeed: the intensity profile along a segment, p_i = p0 + i dp for i < n (full-resolution

@@ -90,9 +90,7 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
         gl[static_cast<std::size_t>(k)] = ep.chroma_out[static_cast<std::size_t>(i)];
         ml[static_cast<std::size_t>(k++)] = ep.chroma_in[static_cast<std::size_t>(i)];
       }
-    std::nth_element(gl.begin(), gl.begin() + k / 2, gl.begin() + k);
-    std::nth_element(ml.begin(), ml.begin() + k / 2, ml.begin() + k);
-    chroma_limit = std::max(gl[static_cast<std::size_t>(k / 2)], ml[static_cast<std::size_t>(k / 2)]) + params.foreign_chroma_margin_dn;
+    chroma_limit = foreign_chroma_limit(ml.data(), k, gl.data(), k, params.foreign_chroma_margin_dn);
   }
   for (int i = 0; i < ep.n; ++i) {
     auto& v = ep.verdict[static_cast<std::size_t>(i)];

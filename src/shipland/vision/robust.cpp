@@ -213,14 +213,10 @@ struct EvidenceScratch {
 void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min, double ratio, bool bare_contradicts,
                              bool dark_covered, bool marklike_contradicts, double chroma_margin) {
   if (sc.n_ground == 0) return;
-  double chroma_limit = std::numeric_limits<double>::infinity();
-  if (chroma_margin > 0 && sc.n_mark_chroma > 0 && sc.n_ground_chroma > 0) {
-    double* mc = sc.mark_chroma.data();
-    double* gc = sc.ground_chroma.data();
-    std::nth_element(mc, mc + sc.n_mark_chroma / 2, mc + sc.n_mark_chroma);
-    std::nth_element(gc, gc + sc.n_ground_chroma / 2, gc + sc.n_ground_chroma);
-    chroma_limit = std::max(mc[sc.n_mark_chroma / 2], gc[sc.n_ground_chroma / 2]) + chroma_margin;
-  }
+  const double chroma_limit =
+      chroma_margin > 0
+          ? foreign_chroma_limit(sc.mark_chroma.data(), sc.n_mark_chroma, sc.ground_chroma.data(), sc.n_ground_chroma, chroma_margin)
+          : std::numeric_limits<double>::infinity();
   double* g = sc.ground.data();
   std::nth_element(g, g + sc.n_ground / 2, g + sc.n_ground);
   const double level = g[sc.n_ground / 2];
