@@ -230,26 +230,13 @@ int quads_from_outline(const std::vector<cv::Point>& poly, cv::Size image, const
           bool ok = true;
           for (int s = 0; s < 4 && ok; ++s) ok = intersect(*R[static_cast<std::size_t>(s)], *R[static_cast<std::size_t>((s + 1) % 4)], q[static_cast<std::size_t>(s)]);
           if (!ok) continue;
-          // Convex, with the chain's orientation; no side much shorter than the longest.
-          double perim = 0, max_side = 0, min_side = 1e300;
-          for (int s = 0; s < 4 && ok; ++s) {
-            const Vec2 e0 = q[static_cast<std::size_t>(s)] - q[static_cast<std::size_t>((s + 3) % 4)];
-            const Vec2 e1 = q[static_cast<std::size_t>((s + 1) % 4)] - q[static_cast<std::size_t>(s)];
-            ok = orient * cross2(e0, e1) > 0;
-            perim += e1.norm();
-            max_side = std::max(max_side, e1.norm());
-            min_side = std::min(min_side, e1.norm());
-          }
-          if (!ok || min_side < 0.2 * max_side) continue;
+          const double perim = convex_perimeter(q);
+          if (!(perim > 0)) continue;
           // Each run lies on its side: side s runs from corner s - 1 to corner s.
           double on_sides = 0;
           for (int s = 0; s < 4 && ok; ++s) {
-            const Vec2 c0 = q[static_cast<std::size_t>((s + 3) % 4)], c1 = q[static_cast<std::size_t>(s)];
-            const Vec2 e = c1 - c0;
-            const double L2 = e.squaredNorm();
             const Run& r = *R[static_cast<std::size_t>(s)];
-            const double t0 = (r.p_first - c0).dot(e) / L2, t1 = (r.p_last - c0).dot(e) / L2;
-            ok = std::min(t0, t1) >= -lim.run_off_side_frac && std::max(t0, t1) <= 1.0 + lim.run_off_side_frac;
+            ok = on_side(r, q[static_cast<std::size_t>((s + 3) % 4)], q[static_cast<std::size_t>(s)]);
             on_sides += r.chord;
           }
           if (!ok || on_sides < lim.min_support_frac * perim) continue;
