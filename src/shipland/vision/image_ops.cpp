@@ -440,6 +440,37 @@ template <int R>
   }
   return x;
 }
+
+// vspeed7: one working row of the decimation by 2 (both rows of each 2 x 2 block), as
+// decimate_row_planar<2, 2>, 32 blocks (64 source pixels, 192 bytes per row) per iteration: the
+// same shuffles as decimate_row4_avx2 (16 pixels per 128-bit lane = 8 blocks), adjacent pairs
+// summed (maddubs: one block row), the two rows added, then (sum + 2) >> 2 in 16-bit lanes, as the
+// scalar code rounds. Returns the number of blocks done (a multiple of 32); the caller does the rest.
+[[gnu::target("avx2")]] int decimate_row2_avx2(const uchar* r0, const uchar* r1, int w, uchar* b, uchar* g, uchar* r) {
+  const __m256i ones8 = _mm256_set1_epi8(1), two = _mm256_set1_epi16(2);
+  __m256i m[3][3];
+  for (int ch = 0; ch < 3; ++ch)
+    for (int j = 0; j < 3; ++j)
+      m[ch][j] = _mm256_broadcastsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(kDeinterleave3.mask[static_cast<std::size_t>(ch)][static_cast<std::size_t>(j)].data())));
+  uchar* const out[3] = {b, g, r};
+  int x = 0;
+  for (; x + 32 <= w; x += 32) {
+    const std::size_t off = 6 * static_cast<std::size_t>(x);
+    // Lanes: a0 = [blocks 0-7 | 8-15], a1 = [16-23 | 24-31] of row 0; b0, b1 of row 1.
+    const Avx2Group a0 = load_group_avx2(r0 + off), a1 = load_group_avx2(r0 + off + 96);
+    const Avx2Group b0 = load_group_avx2(r1 + off), b1 = load_group_avx2(r1 + off + 96);
+    for (int ch = 0; ch < 3; ++ch) {
+      const __m256i s0 = _mm256_add_epi16(pairs_avx2(a0, m[ch], ones8), pairs_avx2(b0, m[ch], ones8));
+      const __m256i s1 = _mm256_add_epi16(pairs_avx2(a1, m[ch], ones8), pairs_avx2(b1, m[ch], ones8));
+      const __m256i q0 = _mm256_srli_epi16(_mm256_add_epi16(s0, two), 2);
+      const __m256i q1 = _mm256_srli_epi16(_mm256_add_epi16(s1, two), 2);
+      // packus works per lane: [0-7, 16-23 | 8-15, 24-31] -> the 64-bit quarters reordered to 0-31.
+      const __m256i p8 = _mm256_permute4x64_epi64(_mm256_packus_epi16(q0, q1), 0xD8);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out[ch] + x), p8);
+    }
+  }
+  return x;
+}
 #endif
 
 constexpr int kFusedMaxWidth = 4096;  // source pixels per row handled by fused_preprocess
@@ -469,6 +500,18 @@ void decimate_row_planar(const cv::Mat& src, int y, int w, std::uint16_t* col, u
       b[x] = static_cast<uchar>((s[0] + kHalf) >> kShift);
       g[x] = static_cast<uchar>((s[1] + kHalf) >> kShift);
       r[x] = static_cast<uchar>((s[2] + kHalf) >> kShift);
+    }
+    return;
+  }
+  if constexpr (kSimd && D == 2 && R == 2) {  // vspeed7: the AVX2 path, then the rest
+    const uchar* r0 = src.ptr<uchar>(y * 2);
+    const uchar* r1 = src.ptr<uchar>(y * 2 + 1);
+    for (int x = decimate_row2_avx2(r0, r1, w, b, g, r); x < w; ++x) {
+      const uchar* p = r0 + 6 * x;
+      const uchar* q = r1 + 6 * x;
+      b[x] = static_cast<uchar>((p[0] + p[3] + q[0] + q[3] + kHalf) >> kShift);
+      g[x] = static_cast<uchar>((p[1] + p[4] + q[1] + q[4] + kHalf) >> kShift);
+      r[x] = static_cast<uchar>((p[2] + p[5] + q[2] + q[5] + kHalf) >> kShift);
     }
     return;
   }
@@ -596,12 +639,14 @@ void fused_avx2(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat&
   fused_preprocess_fixed<D, R, true>(src, dark, t, gray, zone);
 }
 
-// The wrapper of one (D, R): AVX2 when enabled, at decimation 4 only (640 x 480 frames: step 1
-// 0.149 -> 0.068 ms; at decimation 8, 1920 x 1080, the AVX2 instance measured ~20% slower than
-// the SSE2 one, bench_vision BM_Detect1920x1080SquarePixels 0.82-0.87 -> 1.00-1.05 ms CPU).
+// The wrapper of one (D, R): AVX2 when enabled, at decimation 4 (640 x 480 frames: step 1
+// 0.149 -> 0.068 ms) and 2 x 2 blocks (vspeed7: with decimate_row2_avx2; the peer views found at
+// decimation 2, 9 and 15, 0.332 / 0.366 -> 0.314 / 0.343 ms CPU); at decimation 8, 1920 x 1080, the
+// AVX2 instance measured ~20% slower than the SSE2 one, bench_vision
+// BM_Detect1920x1080SquarePixels 0.82-0.87 -> 1.00-1.05 ms CPU.
 template <int D, int R>
 void fused_dispatch(const cv::Mat& src, bool dark, const ZoneColourTest& t, cv::Mat& gray, cv::Mat& zone) {
-  if (D == 4 && g_use_avx2) fused_avx2<D, R>(src, dark, t, gray, zone);
+  if ((D == 4 || (D == 2 && R == 2)) && g_use_avx2) fused_avx2<D, R>(src, dark, t, gray, zone);
   else fused_sse2<D, R>(src, dark, t, gray, zone);
 }
 
