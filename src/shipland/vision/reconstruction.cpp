@@ -1,6 +1,7 @@
 #include "shipland/vision/reconstruction.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -29,6 +30,58 @@ Mat3 normalising_transform(const Vec2* p, int n) {
   return T;
 }
 
+
+// vspeed7: a 9 x 9 symmetric positive definite matrix's Cholesky factor L (M = L L^T, in the lower
+// triangle of a) and inverse iteration with it (homography_dlt).
+struct Chol9 {
+  double a[9][9];
+  bool factor() {
+    for (int j = 0; j < 9; ++j) {
+      double d = a[j][j];
+      for (int k = 0; k < j; ++k) d -= a[j][k] * a[j][k];
+      if (!(d > 0)) return false;
+      const double l = std::sqrt(d);
+      a[j][j] = l;
+      for (int i = j + 1; i < 9; ++i) {
+        double s = a[i][j];
+        for (int k = 0; k < j; ++k) s -= a[i][k] * a[j][k];
+        a[i][j] = s / l;
+      }
+    }
+    return true;
+  }
+  void solve(double* x) const {  // x <- M^-1 x
+    for (int i = 0; i < 9; ++i) {
+      double s = x[i];
+      for (int k = 0; k < i; ++k) s -= a[i][k] * x[k];
+      x[i] = s / a[i][i];
+    }
+    for (int i = 8; i >= 0; --i) {
+      double s = x[i];
+      for (int k = i + 1; k < 9; ++k) s -= a[k][i] * x[k];
+      x[i] = s / a[i][i];
+    }
+  }
+  // The unit eigenvector of M's smallest eigenvalue after `solves` inverse iterations from a fixed
+  // start (made orthogonal to the unit vector `away`, if given). False if it vanishes.
+  bool smallest(double* x, int solves, const double* away = nullptr) const {
+    for (int k = 0; k < 9; ++k) x[k] = 1.0 + 0.125 * k;  // not orthogonal to any eigenvector in practice
+    for (int it = 0; it < solves; ++it) {
+      if (away) {
+        double p = 0;
+        for (int k = 0; k < 9; ++k) p += x[k] * away[k];
+        for (int k = 0; k < 9; ++k) x[k] -= p * away[k];
+      }
+      solve(x);
+      double n2 = 0;
+      for (int k = 0; k < 9; ++k) n2 += x[k] * x[k];
+      if (!(n2 > 0) || !std::isfinite(n2)) return false;
+      const double inv = 1.0 / std::sqrt(n2);
+      for (int k = 0; k < 9; ++k) x[k] *= inv;
+    }
+    return true;
+  }
+};
 }  // namespace
 
 bool homography_dlt(const Vec2* xy, const Vec2* uv, int n, Mat3& H) {
@@ -44,11 +97,44 @@ bool homography_dlt(const Vec2* xy, const Vec2* uv, int n, Mat3& H) {
     r2 << b.z() * a.x(), b.z() * a.y(), b.z() * a.z(), 0, 0, 0, -b.x() * a.x(), -b.x() * a.y(), -b.x() * a.z();
     AtA += r1 * r1.transpose() + r2 * r2.transpose();
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> es(AtA);
-  if (es.info() != Eigen::Success) return false;
-  const Eigen::Matrix<double, 9, 1> h = es.eigenvectors().col(0);
-  // Degenerate configurations (collinear points) leave two near-zero eigenvalues.
-  if (es.eigenvalues()(1) <= 1e-12 * std::max(1.0, es.eigenvalues()(8))) return false;
+  // vspeed7: the eigenvectors by inverse iteration (a symmetric eigen-solver's Householder
+  // tridiagonalisation and QR sweeps took ~5% of a 640 x 480 frame: four homographies per
+  // detection). M = AtA + delta I (delta = 1e-13 x its largest diagonal, which lies between
+  // lambda_8 / 9 and lambda_8) is factored once (Cholesky); each solve multiplies the smallest
+  // eigenvalue's direction by (lambda_1 + delta) / (lambda_0 + delta) relative to any other
+  // (~1e11 for 4 points, where lambda_0 = 0; ~1e4-1e6 for 12 noisy points): four solves give it to
+  // rounding. Degenerate configurations (collinear points) leave two near-zero eigenvalues:
+  // lambda_1 is the smallest with h deflated (M + scale h h^T), from three more solves and its
+  // Rayleigh quotient (which converges from above, fastest where lambda_1 is near zero).
+  // Where a factor fails (a non-positive pivot) the eigen-solver decides, as before.
+  const double scale = std::max(1.0, AtA.diagonal().maxCoeff());
+  Eigen::Matrix<double, 9, 1> h;
+  bool solved = false;
+  {
+    Chol9 M;
+    for (int c = 0; c < 9; ++c)
+      for (int r = 0; r < 9; ++r) M.a[r][c] = AtA(r, c) + (r == c ? 1e-13 * scale : 0.0);
+    std::array<double, 9> x{}, v1{};
+    if (M.factor() && M.smallest(x.data(), 8)) {
+      Chol9 D;
+      for (int c = 0; c < 9; ++c)
+        for (int r = 0; r < 9; ++r) D.a[r][c] = AtA(r, c) + (r == c ? 1e-13 * scale : 0.0) + scale * x[static_cast<std::size_t>(r)] * x[static_cast<std::size_t>(c)];
+      if (D.factor() && D.smallest(v1.data(), 5, x.data())) {
+        double q = 0;
+        for (int r = 0; r < 9; ++r)
+          for (int c = 0; c < 9; ++c) q += v1[static_cast<std::size_t>(r)] * AtA(r, c) * v1[static_cast<std::size_t>(c)];
+        if (q <= 1e-12 * scale) return false;  // degenerate
+        for (int k = 0; k < 9; ++k) h(k) = x[static_cast<std::size_t>(k)];
+        solved = true;
+      }
+    }
+  }
+  if (!solved) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> es(AtA);
+    if (es.info() != Eigen::Success) return false;
+    h = es.eigenvectors().col(0);
+    if (es.eigenvalues()(1) <= 1e-12 * std::max(1.0, es.eigenvalues()(8))) return false;
+  }
   Mat3 Hn;
   Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
   H = Tb.inverse() * Hn * Ta;

@@ -1,8 +1,12 @@
 #include "shipland/vision/reconstruction.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "shipland/core/helipad.hpp"
@@ -50,6 +54,84 @@ TEST(Reconstruction, HomographyRoundTripsRandomPlaneMaps) {
   std::array<Vec2, 4> line{Vec2(0, 0), Vec2(1, 1), Vec2(2, 2), Vec2(3, 3)};
   Mat3 H;
   EXPECT_FALSE(homography_dlt(line.data(), line.data(), 4, H));
+}
+
+// vspeed7: homography_dlt's inverse iteration against the normalised DLT's smallest singular vector
+// from a symmetric eigen-solver (what it computed before), on exact and noisy correspondences of 4,
+// 8 and 12 points; configurations with three of four points collinear are degenerate.
+// gap = lambda_8 / lambda_1 of the normalised A^T A (the smallest singular vector's sensitivity).
+Mat3 reference_dlt(const std::vector<Vec2>& xy, const std::vector<Vec2>& uv, double& gap) {
+  const auto normalising = [](const std::vector<Vec2>& p) {
+    Vec2 c = Vec2::Zero();
+    for (const Vec2& q : p) c += q;
+    c /= static_cast<double>(p.size());
+    double d = 0;
+    for (const Vec2& q : p) d += (q - c).norm();
+    d /= static_cast<double>(p.size());
+    const double s = std::sqrt(2.0) / d;
+    Mat3 T;
+    T << s, 0, -s * c.x(), 0, s, -s * c.y(), 0, 0, 1;
+    return T;
+  };
+  const Mat3 Ta = normalising(xy), Tb = normalising(uv);
+  Eigen::Matrix<double, 9, 9> AtA = Eigen::Matrix<double, 9, 9>::Zero();
+  for (std::size_t i = 0; i < xy.size(); ++i) {
+    const Vec3 a = Ta * Vec3(xy[i].x(), xy[i].y(), 1.0), b = Tb * Vec3(uv[i].x(), uv[i].y(), 1.0);
+    Eigen::Matrix<double, 9, 1> r1, r2;
+    r1 << 0, 0, 0, -b.z() * a.x(), -b.z() * a.y(), -b.z() * a.z(), b.y() * a.x(), b.y() * a.y(), b.y() * a.z();
+    r2 << b.z() * a.x(), b.z() * a.y(), b.z() * a.z(), 0, 0, 0, -b.x() * a.x(), -b.x() * a.y(), -b.x() * a.z();
+    AtA += r1 * r1.transpose() + r2 * r2.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> es(AtA);
+  const Eigen::Matrix<double, 9, 1> h = es.eigenvectors().col(0);
+  gap = es.eigenvalues()(8) / (es.eigenvalues()(1) - es.eigenvalues()(0));
+  Mat3 Hn;
+  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
+  Mat3 H = Tb.inverse() * Hn * Ta;
+  return H / H(2, 2);
+}
+
+TEST(Reconstruction, HomographyIsTheNormalisedDltsLeastSquaresSolution) {
+  Rng rng(23, 0);
+  double worst = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Mat3 H0;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) H0(r, c) = rng.normal();
+    H0(2, 2) = 5.0;
+    H0(2, 0) *= 0.1;
+    H0(2, 1) *= 0.1;
+    const int n = trial % 3 == 0 ? 4 : trial % 3 == 1 ? 8 : 12;
+    const double noise = (trial / 3) % 2 == 0 ? 0.0 : 1e-3;  // in units of the image's spread
+    std::vector<Vec2> xy, uv;
+    for (int i = 0; i < n; ++i) {
+      xy.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1));
+      uv.push_back(apply_homography(H0, xy.back()) + noise * Vec2(rng.normal(), rng.normal()));
+    }
+    Mat3 H;
+    ASSERT_TRUE(homography_dlt(xy.data(), uv.data(), n, H));
+    double gap = 0;
+    const Mat3 R = reference_dlt(xy, uv, gap);
+    // Relative to the solution's own sensitivity to rounding (~1e-16 x gap, in either method).
+    const double rel = (H - R).norm() / R.norm() / gap;
+    worst = std::max(worst, rel);
+    EXPECT_LT(rel, 1e-12) << "trial " << trial << " n " << n << " gap " << gap;
+  }
+  std::printf("homography vs eigen-solver DLT: worst relative difference / gap %.2e\n", worst);
+  // Three of four points on a line, and all of twelve: degenerate.
+  const std::array<Vec2, 4> three{Vec2(0, 0), Vec2(1, 0.5), Vec2(2, 1), Vec2(0.3, 2)};
+  Mat3 Hs;
+  Hs << 20, 3, 10, -2, 18, 10, 0.01, 0.02, 1;
+  std::array<Vec2, 4> image;
+  for (int i = 0; i < 4; ++i) image[static_cast<std::size_t>(i)] = apply_homography(Hs, three[static_cast<std::size_t>(i)]);
+  Mat3 H;
+  EXPECT_FALSE(homography_dlt(three.data(), image.data(), 4, H));
+  std::array<Vec2, 12> line_xy, line_uv;
+  for (int i = 0; i < 12; ++i) {
+    line_xy[static_cast<std::size_t>(i)] = Vec2(0.1 * i, 0.2 * i - 0.5);
+    line_uv[static_cast<std::size_t>(i)] = Vec2(3.0 * i + 1.0, 7.0 * (i % 5));
+  }
+  EXPECT_FALSE(homography_dlt(line_xy.data(), line_uv.data(), 12, H));
 }
 
 TEST(Reconstruction, PaperEquationsRecoverThePoseFromExactSquareCorners) {
