@@ -123,6 +123,10 @@ TEST(CliDetect, BadInputExitsTwoWithAMessageNamingIt) {
   r = run_shipland("detect --helipad " + (dir / "pol.yaml").string() + " " + (dir / "pad.ppm").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "polarity")) << r.err;
+  io::write_text_file(dir / "fill.yaml", base + "zone_fill: everything\n");
+  r = run_shipland("detect --helipad " + (dir / "fill.yaml").string() + " " + (dir / "pad.ppm").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "zone_fill")) << r.err;
   r = run_shipland("detect --size-m -1 " + (dir / "pad.ppm").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "size_m")) << r.err;

@@ -68,6 +68,12 @@ void load_helipad_file(const std::filesystem::path& path, vision::DetectorParams
     else if (polarity == "dark_marks") p.polarity = vision::Polarity::kDarkMarks;
     else throw InputError(m.where("polarity") + ": expected bright_marks or dark_marks, got '" + polarity + "'");
   }
+  std::string zone_fill;  // step 2's fill of the zone blobs (DetectorParams::zone_fill_convex)
+  if (m.read("zone_fill", zone_fill)) {
+    if (zone_fill == "holes") p.zone_fill_convex = false;
+    else if (zone_fill == "convex_hull") p.zone_fill_convex = true;
+    else throw InputError(m.where("zone_fill") + ": expected holes or convex_hull, got '" + zone_fill + "'");
+  }
   m.finish();
   with_source(path.string(), [&] {
     p.helipad.check();
@@ -82,6 +88,7 @@ void read_detector_params(io::YamlMap& m, vision::DetectorParams& p) {
   m.read("opening_kernel_px", p.opening_kernel_px);
   m.read("zone_median_kernel_px", p.zone_median_kernel_px);
   m.read("min_zone_area_px", p.min_zone_area_px);
+  m.read("zone_fill_convex", p.zone_fill_convex);
   m.read("min_mark_contrast", p.min_mark_contrast);
   m.read("marks_median_kernel_px", p.marks_median_kernel_px);
   m.read("min_mark_area_px", p.min_mark_area_px);

@@ -107,6 +107,8 @@ int main(int argc, char** argv) {
   bool no_open_quads = false;                                        // vocc: --no-open-quads (square_open_quads off)
   bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
+  std::string look_name = "paper";                                   // lead: --look
+  int zone_hull = -1;                                                // lead: --zone-hull 1, --no-zone-hull 0, else the look's
   double sq_bad = -1, sq_cov = -1, sq_rms = -1, sq_yaw_all = -1;
   std::string negative_effect;
   std::optional<vision::RingEllipseFit> ring_fit;
@@ -170,6 +172,14 @@ int main(int argc, char** argv) {
       no_occluded = true;
       continue;
     }
+    if (a == "--zone-hull" || a == "--no-zone-hull") {  // lead: step 2 fills the zone blobs' convex hulls, or their holes only (zone_fill_convex)
+      zone_hull = a == "--zone-hull" ? 1 : 0;
+      continue;
+    }
+    if (a == "--look" && i + 1 < argc) {  // lead: the helipad's look (render::HelipadLook) for the positives
+      look_name = argv[++i];
+      continue;
+    }
     if (a == "--no-sparse-h") {  // lead: without vcont's sparse-H evidence rule (sparse_h_evidence)
       no_sparse_h = true;
       continue;
@@ -179,7 +189,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-foreign-colour] [--no-sparse-h] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--negative-effect contamination|occlusion] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -263,6 +273,20 @@ int main(int argc, char** argv) {
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
   if (sq_rms > 0) params.square_max_corner_rms_px = sq_rms;
   if (sq_yaw_all >= 0) params.square_min_h_fraction_all = sq_yaw_all;
+  // lead: the other looks, with the detector settings of their helipad files in data/vision/helipads
+  // (helideck_green.yaml's zone and convex fill; dark marks: the polarity).
+  render::HelipadLook look = render::HelipadLook::paper();
+  if (look_name == "helideck_green") {
+    look = render::HelipadLook::helideck_green();
+    params.zone_hsv = {90, 190, 0.25, 1.0, 0.06, 0.9};
+    params.zone_fill_convex = true;
+  } else if (look_name == "dark_on_light") {
+    look = render::HelipadLook::dark_on_light();
+    params.polarity = vision::Polarity::kDarkMarks;
+  } else if (look_name != "paper") {
+    return std::fprintf(stderr, "robust_eval: --look paper|helideck_green|dark_on_light\n"), 2;
+  }
+  if (zone_hull >= 0) params.zone_fill_convex = zone_hull == 1;
   if (!negative_effect.empty() && negative_effect != "contamination" && negative_effect != "occlusion")
     return std::fprintf(stderr, "robust_eval: --negative-effect contamination|occlusion\n"), 2;
   try {
@@ -297,6 +321,7 @@ int main(int argc, char** argv) {
   nlohmann::json result;
   result["baseline"] = baseline;
   result["seed"] = seed;
+  result["look"] = look_name;
   for (std::size_t ci = 0; ci < all_cases.size(); ++ci) {
     const auto& [name, apply] = all_cases[ci];
     if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), name) == wanted.end()) continue;
@@ -308,6 +333,7 @@ int main(int argc, char** argv) {
       spec.T_C_D = render::look_at_pad(rng.uniform(size_min, size_max) * spec.geometry.size_m, rng.uniform(0, 45) * kDeg,
                                        rng.uniform(0, 2 * std::numbers::pi), rng.uniform(0, 2 * std::numbers::pi));
       spec.seed = rng.next_u64();
+      spec.scene.look = look;
       apply(spec);
       const auto r = renderer.render(spec, img);
       const double c0 = cpu_ms();

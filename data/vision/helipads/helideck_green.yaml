@@ -19,3 +19,6 @@ zone_hsv:
   val_min: 0.06
   val_max: 0.9
 polarity: bright_marks
+# The deck around the pad is not of the pad's colour: fill each zone blob's convex hull, so that
+# marks beside an occluder or dirt on the pad's border stay in the zone (docs/vision.md).
+zone_fill: convex_hull

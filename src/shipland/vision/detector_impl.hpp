@@ -179,6 +179,16 @@ class ContourTracer {
 void fill_contour(const std::vector<cv::Point>& poly, cv::Mat& dst, uchar value, std::vector<double>& xs);
 // ---- end vfast
 
+/// lead: scratch of fill_convex_hull (grown only: no allocation once warm).
+struct HullScratch {
+  std::vector<int> row_min, row_max;   // per row of the border's span: its leftmost and rightmost vertex's x
+  std::vector<cv::Point> left, right;  // the hull's left and right chains, top to bottom
+};
+/// lead: sets to `value` every pixel of dst whose centre lies in the convex hull of the closed
+/// polygon `poly` (a traced outer border), its vertices included. O(vertices + rows), no
+/// allocation once warm.
+void fill_convex_hull(const std::vector<cv::Point>& poly, cv::Mat& dst, uchar value, HullScratch& sc);
+
 // The noise of one edge sample of a family of edges (the H's, or the square's sides): the pooled
 // scatter of their samples about their fitted lines, never below floor_px; the valid edges are
 // appended to obs.lines with that sigma (their count in *n_added if given). Returns the sigma (px).
@@ -242,6 +252,7 @@ struct Detector::Impl {
   int n_contours = 0;  // contours[0, n_contours) are this attempt's mark borders
   cv::Mat morph_tmp, morph_tmp2;
   std::vector<double> fill_xs;
+  detail::HullScratch hull_scratch;  // lead: step 2's convex fill (zone_fill_convex)
   std::vector<int> first_hole, next_hole;  // per border: its blob's first hole, the next hole of the same blob
   // The stores behind the working images (view_of), one per image.
   std::array<cv::Mat, 12> store;

@@ -16,6 +16,7 @@
 #include "shipland/render/rasterizer.hpp"
 #include "shipland/vision/detector_impl.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
+#include "shipland/vision/testing/scene_counts.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 namespace shipland::vision {
@@ -96,6 +97,7 @@ DetectorParams params_for(const render::HelipadLook& look) {
   if (look.h.luma() < look.pad.luma()) p.polarity = Polarity::kDarkMarks;
   if (look.pad.g > 1.5 * look.pad.r) {  // the green helideck: data/vision/helipads/helideck_green.yaml
     p.zone_hsv = {90, 190, 0.25, 1.0, 0.06, 0.9};
+    p.zone_fill_convex = true;  // as the file's zone_fill: convex_hull
   }
   return p;
 }
@@ -122,6 +124,26 @@ TEST(Detector, OtherLooksAndPolaritiesFromTheirHelipadSettings) {
         }
     EXPECT_EQ(found, total);
   }
+}
+
+// lead: a helideck (its zone colour is not the deck's) with an occluder over a quarter of it: where
+// the occluder reaches the pad's border, the marks beside it lie in a bay of the zone, which the
+// paper's hole fill leaves out and the convex fill (zone_fill_convex, helideck_green.yaml) keeps.
+TEST(Detector, AHelidecksConvexZoneFillKeepsTheMarksBesideAnOccluderOnItsBorder) {
+  const render::HelipadLook look = render::HelipadLook::helideck_green();
+  DetectorParams holes = params_for(look);
+  holes.zone_fill_convex = false;
+  DetectorParams hull = holes;
+  hull.zone_fill_convex = true;
+  const auto occluded = [&](render::FrameSpec& s) {
+    s.scene.look = look;
+    s.effects.occlusion_fraction = 0.25;
+  };
+  const auto before = testing::count_scenes(holes, 31, 60, occluded);
+  const auto after = testing::count_scenes(hull, 31, 60, occluded);
+  EXPECT_EQ(before.wrong, 0);
+  EXPECT_EQ(after.wrong, 0);
+  EXPECT_GE(after.correct, before.correct + 12) << before.correct << " -> " << after.correct;
 }
 
 TEST(Detector, LensDistortionFromTheCalibrationIsModelled) {

@@ -57,6 +57,16 @@ struct DetectorParams {
   // --- Step 2: heliport zone ---
   int zone_median_kernel_px = 3;        ///< median filter of the zone mask (odd, 1 = off)
   double min_zone_area_px = 600.0;      ///< zone blobs smaller than this (full-resolution px^2) are removed
+  /// lead: fill each zone blob's convex hull, not only its holes (the paper, and the default:
+  /// holes). For a pad whose colour differs from the deck's (a helideck: helipad file key
+  /// `zone_fill: convex_hull`, as data/vision/helipads/helideck_green.yaml): the heliport is
+  /// convex, and where an occluder or dirt not of the pad's colour reaches the pad's border, the
+  /// marks beside it lie in a bay of the zone, not a hole, which the paper's fill leaves out
+  /// (measured, robust_eval --look helideck_green --seed 7: 25 % occlusion 64 -> 145 of 200). Not
+  /// the default: where the deck is of the pad's colour (the canonical grey pad) the zone is the
+  /// whole deck and its hull takes in more (measured, detect_eval: 30 sizes 47 -> 45 %,
+  /// occlusion 83 -> 82 %).
+  bool zone_fill_convex = false;
 
   // --- Step 3: marks ---
   /// The marks threshold of each zone blob: Otsu's three-class thresholds of its intensity (deck,

@@ -94,8 +94,8 @@ void Detector::Impl::preprocess(const cv::Mat& bgr) {
 }
 
 // Step 2. Heliport zone: the HSV threshold of step 1 for the pad's colour, median + opening,
-// blobs with the small ones removed, filled; their union (labelled 1..n) is the candidate mask,
-// the marks included.
+// blobs with the small ones removed, filled (the paper: their holes; zone_fill_convex: their
+// convex hulls); their union (labelled 1..n) is the candidate mask, the marks included.
 int Detector::Impl::extract_zone() {
   if (params.zone_median_kernel_px == 3) {
     median3x3_binary(zone, zone_tmp);
@@ -124,7 +124,8 @@ int Detector::Impl::extract_zone() {
       zone_boxes.push_back({cv::boundingRect(c), area});
       continue;  // the zone-first pass needs the boxes only
     }
-    fill_contour(c, zone_labels, static_cast<uchar>(label), fill_xs);
+    if (params.zone_fill_convex) detail::fill_convex_hull(c, zone_labels, static_cast<uchar>(label), hull_scratch);
+    else fill_contour(c, zone_labels, static_cast<uchar>(label), fill_xs);
   }
   return label;
 }
