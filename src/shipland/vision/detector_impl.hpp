@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/quarter_test.hpp"
 #include "shipland/vision/square_outline.hpp"
 
 // Development trace of the robust pass's decisions in robust.cpp and partial_pose.cpp (off unless
@@ -384,6 +385,13 @@ struct Detector::Impl {
   detail::OutlineScratch sq_scratch;
   bool square_check = false;    // partial_pose runs from the square's outline
   bool square_relaxed = false;  // ... and measured the 4 sides: the square_* limits apply (params.hpp)
+  // vocc (quarter_test.cpp): the square's quarter turn decided by a dense test over the H's area
+  // and its complement, for a square-outline pose whose H is mostly hidden (fewer than
+  // partial_min_h_lines H lines). quarter_check: partial_pose runs in that mode (the square's 4
+  // sides and the ring fix the pose; the quarter test replaces the H's fraction limits).
+  bool quarter_check = false;
+  bool quarter_decides = false;  // ... and the partial pose measured the square's 4 sides: the H's evidence needs no fraction, only nothing seen against
+  bool quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coarse, detail::QuarterCounts& qc) const;
 
   // --- vcont (partial_pose.cpp, robust.cpp's verification): evidence under dirt ---
   // The H-edge pairs of a pose (h_edge_pairs): per pair its inside and outside intensity, its edge

@@ -274,14 +274,21 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     obs.clear();
     sigma_h = pooled_edges_into_obs(h_edges, params.pixel_sigma_floor_px, obs, &n_h);
     n_sq = 0;
+    double sigma_sq = 0;  // vocc
     if (params.use_square_edges) {
       measure_square_edges(bgr, Hu, side_px);
-      pooled_edges_into_obs(square_edges, params.pixel_sigma_floor_px, obs, &n_sq);
+      sigma_sq = pooled_edges_into_obs(square_edges, params.pixel_sigma_floor_px, obs, &n_sq);
     }
     n_ring = collect_ring_edges(bgr, Hu, ring_w_px);
+    // vocc: in quarter mode (quarter_test.cpp) the square's 4 sides and the ring fix the pose and
+    // the quarter test picks its quarter: the H's lines may be few or none (their noise then
+    // taken from the square's sides when fewer than partial_min_h_lines).
+    quarter_decides = quarter_check && n_sq == 4;
+    if (quarter_decides && n_h < params.partial_min_h_lines) sigma_h = std::max(sigma_h, sigma_sq);
     // Enough to fix the pose: H edges for the yaw (the ring is round, the square 90-degree
     // symmetric) and the ring's points or the square's sides for the rest.
-    if (n_h < params.partial_min_h_lines || n_ring + params.partial_ring_points_per_side * n_sq < params.partial_min_ring_points)
+    if ((n_h < params.partial_min_h_lines && !quarter_decides) ||
+        n_ring + params.partial_ring_points_per_side * n_sq < params.partial_min_ring_points)
       { VQ_LOG("  PP: round %d h %d sq %d ring %d corners %d\n", round, n_h, n_sq, n_ring, n_corners); return kLevelPose; }
     VQ_LOG("  PP: round %d h %d sq %d ring %d corners %d\n", round, n_h, n_sq, n_ring, n_corners);
     obs.edge_sigma_px = std::max(sigma_h, params.pixel_sigma_floor_px);
@@ -390,9 +397,17 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     h_edge_covered_valid = false;
     return status;
   };
-  if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity())) return done(kLevelModelCheck);
+  // vocc: in quarter mode, no H line left (none measured, or all set aside as covered) is no
+  // disagreement.
+  if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity()) && !(quarter_decides && last_h_lines == 0))
+    return done(kLevelModelCheck);
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
   if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);
+  // vocc: quarter mode: the quarter test at the final pose (quarter_test.hpp).
+  if (quarter_check) {
+    QuarterCounts qc;
+    if (!quarter_test(bgr, Hu, false, qc) || !quarter_accepts(qc)) return done(kLevelModelCheck);
+  }
   // vcont: a partial pose needs a notch edge of the H where the pose puts it (params
   // verify_notch_min_lines): outline edges 3-5 and 9-11 (h_corners_D: the bars' inner sides and
   // the crossbar's edges) measured as lines by the last round, whose search is a few px about the
@@ -403,7 +418,10 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // poses without the square's outline measured 2-6 notch edges and no paint (seed 7, 41 poses).
   det.h_notch_lines = 0;
   for (const int e : {3, 4, 5, 9, 10, 11}) det.h_notch_lines += h_edges[static_cast<std::size_t>(e)].ok;
-  if (det.h_notch_lines < params.verify_notch_min_lines) return done(kLevelModelCheck);
+  // vocc: with fewer than partial_min_h_lines H lines in quarter mode, the quarter test's
+  // complement (the notch among it) stands for the notch rule.
+  if (det.h_notch_lines < params.verify_notch_min_lines && !(quarter_decides && n_h < params.partial_min_h_lines))
+    return done(kLevelModelCheck);
   if (!notch_paint_ok(bgr, T, det.h_notch_points, det.h_notch_paint)) return done(kLevelModelCheck);
   det.covariance = fit.covariance;
   det.pose_chi2_per_dof = fit.chi2_per_dof;
@@ -412,7 +430,9 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   det.ring_edge_points = n_ring;
   {
     int np = 0, nok = 0, ncov = 0;
-    const bool edges_ok = !params.partial_edge_test || partial_edges_ok(bgr, T, np, nok, ncov);
+    bool edges_ok = !params.partial_edge_test || partial_edges_ok(bgr, T, np, nok, ncov);
+    // vocc: quarter mode (the quarter test decided): the pairs seen must all support the pose, >= 1 of them.
+    if (params.partial_edge_test && quarter_decides) edges_ok = np >= 24 && nok >= 1 && np - ncov == nok;
     VQ_LOG("  PE: pairs %d ok %d covered %d -> %d\n", np, nok, ncov, edges_ok);
     if (!edges_ok) return done(kLevelModelCheck);
   }

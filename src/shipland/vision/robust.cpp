@@ -442,7 +442,9 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   const bool h_enough = e.h_ok >= min_all * e.h_n ||
                         (square_relaxed && params.sparse_h_evidence && sparse_h_supports(e, params.sparse_h_min_support, params.sparse_max_contradictions)) ||
                         // vocc: a square-outline pose with part of the H under an occluder: none of the H's samples seen against it.
-                        (square_check && params.occluded_edges_covered && e.h_ok >= params.occluded_h_min_support && e.h_ok == h_seen);
+                        (square_check && params.occluded_edges_covered && e.h_ok >= params.occluded_h_min_support && e.h_ok == h_seen) ||
+                        // vocc: quarter mode (quarter_test.cpp decided the quarter): none of the H's samples seen against.
+                        (quarter_decides && e.h_ok == h_seen);
   return params.verify_allow_covered && ring_found && e.h_ok >= params.verify_local_h_fraction * h_seen &&
          e.r_ok >= need_ring * r_seen && h_enough && e.r_ok >= min_all * e.r_n;
 }
@@ -1166,7 +1168,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       reach(kLevelPose);
       square_check = true;
       const int status = partial_pose(bgr, Hu, diag_full, true, det);
-      square_check = square_relaxed = false;
+      square_check = square_relaxed = quarter_decides = false;
       if (status == kLevelCount) {
         det.square_outline = true;
         return true;
@@ -1232,7 +1234,38 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       }
     }
   }
-  return n_hyp > 0 && try_poses();
+  if (n_hyp > 0 && try_poses()) return true;
+  // vocc: last, the H mostly hidden (quarter_test.hpp): each quad of the pad's outline with its 4
+  // sides measured, at the quarter the dense quarter test picks (tried once per quad: both yaws
+  // are read from one grid at the first).
+  n_hyp = 0;
+  for (int i = 0; i < n_done && n_hyp < kMaxHyp; ++i) {
+    const RefinedQuad& rq = done[static_cast<std::size_t>(i)];
+    if (rq.open_side >= 0 || (rq.measured & 0xFu) != 0xFu) continue;
+    std::array<Vec2, 4> xy, uv;
+    Mat3 H0;
+    for (int k = 0; k < 4; ++k) {
+      xy[static_cast<std::size_t>(k)] = sq[static_cast<std::size_t>(k)].head<2>();
+      uv[static_cast<std::size_t>(k)] = rq.cr[static_cast<std::size_t>(k)];
+    }
+    if (!homography_dlt(xy.data(), uv.data(), 4, H0)) continue;
+    detail::QuarterCounts qc;
+    if (!quarter_test(bgr, H0, true, qc)) continue;
+    for (int q = 0; q < 2 && n_hyp < kMaxHyp; ++q) {
+      if (!detail::quarter_accepts(qc, q)) continue;
+      for (int k = 0; k < 4; ++k) uv[static_cast<std::size_t>(k)] = rq.cr[static_cast<std::size_t>((k + q) % 4)];
+      Hypothesis& h = hyp[static_cast<std::size_t>(n_hyp)];
+      if (!homography_dlt(xy.data(), uv.data(), 4, h.Hu)) continue;
+      h.h_ok = qc.paint_in[q];
+      VQ_LOG("  SQ: outline %d quad %d: quarter %d accepted (paint in %d, other against %d)\n", rq.o, rq.qi, q, qc.paint_in[q],
+             qc.contradictions(1 - q));
+      ++n_hyp;
+    }
+  }
+  quarter_check = true;
+  const bool found = n_hyp > 0 && try_poses();
+  quarter_check = false;
+  return found;
 }
 
 }  // namespace shipland::vision

@@ -2,6 +2,7 @@
 // traced outline with a corner cut off or a side broken, and render scenes with dirt or an
 // occluder over the H found from the square's outline, against the renderer's ground truth; grey
 // squares without an H refused.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -411,6 +412,68 @@ TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   p = DetectorParams{};
   p.foreign_chroma_margin_dn = std::nan("");
   EXPECT_THROW(p.check(), InputError);
+}
+
+
+// vocc: a paint-coloured blot of radius r_S x S drawn over a frame at deck (x, y) metres under the
+// true pose, in the ring's paint colour (the BGR at the 3/4 quantile of the ring's centre line).
+void paint_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTruth& truth, double x, double y, double r_S) {
+  const HelipadGeometry g;
+  const double S = g.size_m, r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * S;
+  std::vector<cv::Vec3b> ring;
+  for (int j = 0; j < 64; ++j) {
+    const double phi = 2.0 * std::numbers::pi * j / 64;
+    Vec2 uv;
+    if (!camera.project(truth.T_C_D * Vec3(r_mid * std::cos(phi), r_mid * std::sin(phi), 0), uv)) continue;
+    const cv::Point p(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+    if (p.x >= 0 && p.y >= 0 && p.x < img.cols && p.y < img.rows) ring.push_back(img.at<cv::Vec3b>(p));
+  }
+  ASSERT_GE(ring.size(), 8u);
+  std::sort(ring.begin(), ring.end(), [](const cv::Vec3b& a, const cv::Vec3b& b) { return a[0] + a[1] + a[2] < b[0] + b[1] + b[2]; });
+  const cv::Vec3b paint = ring[3 * ring.size() / 4];
+  std::vector<cv::Point> poly;
+  for (int j = 0; j < 32; ++j) {
+    const double phi = 2.0 * std::numbers::pi * j / 32;
+    Vec2 uv;
+    ASSERT_TRUE(camera.project(truth.T_C_D * Vec3(x + r_S * S * std::cos(phi), y + r_S * S * std::sin(phi), 0), uv));
+    poly.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+  }
+  cv::fillConvexPoly(img, poly, cv::Scalar(paint[0], paint[1], paint[2]), cv::LINE_AA);
+}
+
+// vocc: frames of robust_eval --seed 7 whose H is almost wholly hidden, with the square and the
+// ring whole: occlusion_25 (case 6) 51, 83, 157 (a blob over the H, a bar's end seen) and
+// contamination (case 7) 8, 29, 30 (the H under dirt). The quarter test (quarter_test.cpp) picks
+// the square's quarter; each is found with fewer H lines than partial_min_h_lines (no other path
+// takes such a pose), within 0.1 deg. A paint blot 0.08 S across inside the ring but outside the
+// canonical H (beyond a bar's outer side, where neither quarter's H has paint, as a decoy's stray
+// paint) makes each refused; a blot 0.05 S across on the pad's corner, outside the ring (where
+// the quarter test does not look), does not.
+TEST(SquareOutline, TheQuarterTestFindsAHiddenHsPoseAndRefusesPaintOutsideTheH) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  const DetectorParams params;
+  Detector detector(params, camera, mlp);
+  const double S = HelipadGeometry{}.size_m;
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  const auto dirt = [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; };
+  cv::Mat img, blotted;
+  for (const auto& [case_index, index] : std::vector<std::pair<int, int>>{{6, 51}, {6, 83}, {6, 157}, {7, 8}, {7, 29}, {7, 30}}) {
+    const auto truth = case_index == 6 ? robust_eval_frame(renderer, 7, 6, index, occluder, img) : robust_eval_frame(renderer, 7, 7, index, dirt, img);
+    const Detection d = detector.detect(img);
+    ASSERT_TRUE(d.detected) << "case " << case_index << " frame " << index;
+    EXPECT_TRUE(d.square_outline && d.partial_pose) << "case " << case_index << " frame " << index;
+    EXPECT_LT(d.h_lines_measured, params.partial_min_h_lines) << "case " << case_index << " frame " << index;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "case " << case_index << " frame " << index;
+    EXPECT_LE(angle_error_deg(d, truth), 0.1) << "case " << case_index << " frame " << index;
+    blotted = img.clone();
+    paint_blot(blotted, camera, truth, 0.0, 0.255 * S, 0.04);
+    EXPECT_FALSE(detector.detect(blotted).detected) << "case " << case_index << " frame " << index << ", paint outside the H";
+    blotted = img.clone();
+    paint_blot(blotted, camera, truth, 0.44 * S, 0.44 * S, 0.025);
+    EXPECT_TRUE(detector.detect(blotted).detected) << "case " << case_index << " frame " << index << ", paint on the pad's corner";
+  }
 }
 
 }  // namespace
