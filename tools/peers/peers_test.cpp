@@ -3,6 +3,7 @@
 // pose error in our deck frame (so a frame-convention slip or a wrong corner order would fail here).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/aruco.hpp>
@@ -16,6 +17,8 @@
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/render/rasterizer.hpp"
 #include "shipland/render/truth.hpp"
+#include "shipland/vision/detector.hpp"
+#include "shipland/vision/reconstruction.hpp"
 
 namespace shipland::peers {
 namespace {
@@ -199,6 +202,41 @@ TEST(PeerDetectors, RejectBadInput) {
   EXPECT_THROW(det.detect(cv::Mat()), InputError);
   const PeerDetection none = det.detect(cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 90, 90)));
   EXPECT_FALSE(none.found);
+}
+
+// vcont: frame 133 of the hard run's occlusion cell (`shipland_peers --paper-count 150 --no-long
+// --conditions occlusion`, seed 1: the cell's key 5, seed 5001): 7.4 sizes, tilt 4.4 deg, half the H
+// under a light-green blob. The ring fallback's 6 refined corners (one half of the H) predict the
+// square's sides too poorly for 3 of the 4 to be measured; the pose rested on the H's half, the ring
+// and one side: 4.66 deg off with a predicted sigma of 0.4-0.5 deg (NEES 124). With the sides
+// measured again at the fitted pose (square_edges_at_pose) all 4 are found and the pose is 0.1 deg off.
+TEST(PeerConditions, OcclusionFrame133TakesTheSquaresSidesMeasuredAtItsPose) {
+  const CameraModel camera = CameraModel::paper_default();
+  HelipadGeometry g;
+  g.size_m = 0.19;
+  const PoseRange paper{"paper", 2.0, 8.0, 45.0, 0.5, 134};
+  const std::vector<PoseSample> frames = sample_frames(paper, condition_by_name("occlusion"), camera, g.size_m, 1 + 1000 * 5);
+  ASSERT_EQ(frames.size(), 134u);
+  TargetRenderer renderer(camera, g, TagLook{});
+  cv::Mat img;
+  const render::GroundTruth truth = renderer.render(Target::kHelipad, frames[133], img);
+  vision::DetectorParams on, off;
+  on.helipad.size_m = off.helipad.size_m = g.size_m;
+  off.square_edges_at_pose = false;
+  const auto mlp = vision::MlpClassifier::load(vision::MlpClassifier::default_path());
+  const auto angle_deg = [&](const vision::Detection& d) {
+    const double a = pose_difference(d.T_C_D, truth.T_C_D).rotation_rad;
+    const double b = pose_difference(vision::rotated_180_about_deck_z(d.T_C_D), truth.T_C_D).rotation_rad;
+    return std::min(a, b) * 180.0 / 3.14159265358979;
+  };
+  const vision::Detection before = vision::Detector(off, camera, mlp).detect(img);
+  ASSERT_TRUE(before.detected);
+  EXPECT_LT(before.square_edges_used, 4);
+  EXPECT_GT(angle_deg(before), 2.0);
+  const vision::Detection after = vision::Detector(on, camera, mlp).detect(img);
+  ASSERT_TRUE(after.detected);
+  EXPECT_EQ(after.square_edges_used, 4);
+  EXPECT_LT(angle_deg(after), 0.3);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "shipland/vision/reconstruction.hpp"
@@ -657,6 +658,81 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
         if (fits[static_cast<std::size_t>(other)].cost < fits[static_cast<std::size_t>(best)].cost) best = other;
         det.mirror_cost_ratio = fits[static_cast<std::size_t>(best)].cost / std::max(1e-30, fits[static_cast<std::size_t>(1 - best)].cost);
         det.T_C_D_mirror = cand[static_cast<std::size_t>(1 - best)];
+      }
+    }
+    // vcont: the square's sides again where the fitted pose puts them, when the corners'
+    // homography (extrapolated from the H, e.g. one half of it under an occluder) missed some of
+    // them; the pose is refitted with the sides found and the ring's points at that pose. The
+    // refit is kept unless it moves the pose off the H's corners beyond verify_max_rms_px (where the
+    // corners alone no longer vouch for the pose: a shadow's edge along an H edge, which the sides
+    // then expose; the first fit's decision stands there).
+    const auto corner_rms = [&](const Pose& P) {
+      double ss = 0;
+      for (int k = 0; k < n_corners; ++k) {
+        Vec2 uv;
+        if (!camera.project(P * corner_D[static_cast<std::size_t>(k)], uv)) return std::numeric_limits<double>::infinity();
+        ss += (uv - corner_px[static_cast<std::size_t>(k)]).squaredNorm();
+      }
+      return std::sqrt(ss / (2.0 * std::max(1, n_corners)));
+    };
+    if (params.use_square_edges && params.square_edges_at_pose && n_square < 4) {
+      const std::array<EdgeFit, 4> kept_sides = square_edges;
+      const Mat3 Hp = homography_of_pose(cand[static_cast<std::size_t>(best)]);
+      const int n2 = measure_square_edges(bgr, Hp, side_px);
+      VQ_LOG("  SP: square sides at the pose %d -> %d\n", n_square, n2);
+      if (n2 > n_square) {
+        const std::array<Pose, 2> cand1 = cand;
+        const std::array<PoseFit, 2> fits1 = fits;
+        const std::array<bool, 2> ok1 = ok;
+        const int best1 = best, dropped1 = det.pose_outliers_dropped, ring1 = det.ring_edge_points;
+        const double ratio1 = det.mirror_cost_ratio;
+        const Pose mirror1 = det.T_C_D_mirror;
+        obs.clear();
+        pooled_edges_into_obs(h_edges, params.pixel_sigma_floor_px, obs);
+        pooled_edges_into_obs(square_edges, params.pixel_sigma_floor_px, obs);
+        det.ring_edge_points = collect_ring_edges(bgr, Hp, ring_w_px);
+        obs.edge_sigma_px = sigma_h;
+        obs.sigmas_known = true;
+        obs.estimate_dilation = params.estimate_dilation;
+        obs.robust_k_sigma = params.pose_robust_k_sigma;
+        const int other = 1 - best;
+        bool refit = refine_pose(camera, obs, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], params.pixel_sigma_floor_px);
+        if (refit && nc == 2 && ok[static_cast<std::size_t>(other)]) ok[static_cast<std::size_t>(other)] = refine_second(other, best);
+        if (refit) {
+          const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0,
+                                            params.edge_outlier_px, obs, fits[static_cast<std::size_t>(best)].square_bias_px);
+          det.pose_outliers_dropped += dropped;
+          if (dropped > 0) {
+            refit = refine_pose(camera, obs, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], params.pixel_sigma_floor_px);
+            if (refit && nc == 2 && ok[static_cast<std::size_t>(other)]) ok[static_cast<std::size_t>(other)] = refine_second(other, best);
+          }
+        }
+        if (refit && nc == 2 && ok[static_cast<std::size_t>(other)] && !(params.tracking && has_previous && det.mirror_cost_ratio > 0.5) &&
+            fits[static_cast<std::size_t>(other)].cost < fits[static_cast<std::size_t>(best)].cost)
+          best = other;
+        const double rms1 = corner_rms(cand1[static_cast<std::size_t>(best1)]);
+        const double rms2 = refit ? corner_rms(cand[static_cast<std::size_t>(best)]) : std::numeric_limits<double>::infinity();
+        VQ_LOG("  SP: corner rms %.3f -> %.3f\n", rms1, rms2);
+        if (refit && !(rms2 > params.verify_max_rms_px && rms2 > rms1)) {
+          n_square = n2;
+          det.square_edges_used = n2;
+          if (nc == 2 && ok[static_cast<std::size_t>(1 - best)]) {
+            det.mirror_cost_ratio = fits[static_cast<std::size_t>(best)].cost / std::max(1e-30, fits[static_cast<std::size_t>(1 - best)].cost);
+            det.T_C_D_mirror = cand[static_cast<std::size_t>(1 - best)];
+          }
+        } else {  // the first fit stands
+          cand = cand1;
+          fits = fits1;
+          ok = ok1;
+          best = best1;
+          det.pose_outliers_dropped = dropped1;
+          det.ring_edge_points = ring1;
+          det.mirror_cost_ratio = ratio1;
+          det.T_C_D_mirror = mirror1;
+          square_edges = kept_sides;
+        }
+      } else {
+        square_edges = kept_sides;
       }
     }
     T = cand[static_cast<std::size_t>(best)];

@@ -139,6 +139,12 @@ void DetectorParams::check() const {
           verify_notch_paint_colour_frac, "> 0 of the mark's contrast");
   require(verify_notch_paint_min_points >= 1, "verify_notch_paint_min_points", verify_notch_paint_min_points, ">= 1 point");
   fraction(verify_notch_paint_max_frac, "verify_notch_paint_max_frac");
+  // vcont (18 Dec): the off edges' second measurement
+  require(std::isfinite(verify_remeasure_half_px) && verify_remeasure_half_px >= 0.25 && verify_remeasure_half_px <= 4,
+          "verify_remeasure_half_px", verify_remeasure_half_px, "in [0.25, 4] px");
+  require(std::isfinite(verify_remeasure_window_px) && verify_remeasure_window_px >= 1 && verify_remeasure_window_px <= 4,
+          "verify_remeasure_window_px", verify_remeasure_window_px, "in [1, 4] px");
+  fraction(verify_remeasure_min_fraction, "verify_remeasure_min_fraction");
   require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
   // vocc
   require(std::isfinite(square_complete_min_frac) && square_complete_min_frac >= 0 && square_complete_min_frac < square_complete_max_frac,

@@ -365,6 +365,28 @@ struct DetectorParams {
   double verify_notch_paint_colour_frac = 0.15;
   int verify_notch_paint_min_points = 2;
   double verify_notch_paint_max_frac = 0.1;
+  /// vcont (18 Dec): the heliport square's sides measured again where the fitted pose puts them,
+  /// when the H corners' homography (its extrapolation to the square, poor when the corners are
+  /// those of one half of the H, the other under an occluder) found fewer than 4 of them; the pose
+  /// is refitted with the sides then found and the ring's points at the same pose (reconstruct,
+  /// detector_pose.cpp). The refit is kept unless it moves the pose off the H's corners beyond
+  /// verify_max_rms_px (and further than the first fit): there the first fit stands. Measured:
+  /// docs/vision.md "Pose accuracy".
+  bool square_edges_at_pose = true;
+  /// vcont (18 Dec): on a partial pose from the square's outline with its 4 sides measured
+  /// (square_relaxed: the square and the ring fix it), an H edge whose measured line lies off it (more than
+  /// verify_line_max_px RMS), none of whose pairs at the pose contradicts it, is measured again
+  /// on the pose's edge with a narrow search (+-verify_remeasure_half_px) and area window
+  /// (+-verify_remeasure_window_px): the steps of a dirt blob's border a few px beside the edge
+  /// (which the first measurement's wider window and search took for the edge) are no longer
+  /// reached, and a sample whose edge is under the dirt finds no step. The re-measured line is
+  /// kept if it has at least verify_remeasure_min_fraction of the first one's samples; the H-edge
+  /// test then judges it like any other line (an H of other proportions, whose edge lies off the
+  /// pose, stays off). Measured: docs/vision.md "Robustness".
+  bool verify_remeasure_off_edges = true;
+  double verify_remeasure_half_px = 1.0;
+  double verify_remeasure_window_px = 1.5;
+  double verify_remeasure_min_fraction = 0.5;
 
   // --- vocc: more square-outline hypotheses, tried only when the quads above gave no pose ---
   /// Each side of a quad is also taken for an occluder's edge (a strip of the pad hidden along it,

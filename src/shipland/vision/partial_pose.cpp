@@ -24,6 +24,17 @@ using namespace detail;
 
 namespace {
 
+// The RMS distance (px) of a measured line's samples to the pose's image of its deck edge (K: the
+// camera matrix; undistorted px): the H-edge test's measure (robust.cpp edge_consistency_ok).
+double line_rms_to_pose(const Mat3& K, const Pose& T, const LineObservation& L) {
+  const Vec3 a = K * (T.R * L.a_D + T.t), b = K * (T.R * L.b_D + T.t);
+  const Vec3 l = a.cross(b);
+  const double s = l.head<2>().norm();
+  if (!(s > 1e-300)) return std::numeric_limits<double>::infinity();
+  const Vec3 lh = l / s;
+  const double d = lh.head<2>().dot(L.centroid_px) + lh.z();
+  return std::sqrt((L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>())) / std::max(1, L.count));
+}
 
 }  // namespace
 
@@ -390,6 +401,39 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     h_edge_covered_valid = false;
     return status;
   };
+  // vcont: on a pose fixed by the square's 4 sides and the ring (square_relaxed), an H edge off
+  // the pose with no pair against it is measured again on the pose's edge, narrowly (params
+  // verify_remeasure_*): a dirt blob's border beside the edge, which the last round's wider search
+  // and area window took for the edge in part of its samples, is not reached then, and the samples
+  // whose edge is under the dirt find no step. The test below judges the new line like any other.
+  // (On poses with fewer sides a narrow search also pulls the lines of a pose 2 px off onto it:
+  // robust_eval seed 7 occlusion frame 93, 3 sides, 3.5 deg off, passed.)
+  if (params.verify_remeasure_off_edges && h_edge_covered_valid && square_relaxed) {
+    const Mat3 K = camera.K();
+    const Mat3 Hp = homography_of_pose(T);
+    for (std::size_t e = 0; e < 12; ++e) {
+      EdgeFit& ef = h_edges[e];
+      if (!ef.ok || h_edge_pairs_bad[e] != 0 || line_rms_to_pose(K, T, ef.line) <= params.verify_line_max_px) continue;
+      const Vec2 a = apply_homography(Hp, deck[e].head<2>()), b = apply_homography(Hp, deck[(e + 1) % 12].head<2>());
+      const double len = (b - a).norm();
+      if (len < 3.0) continue;
+      const Vec2 t = (b - a) / len;
+      const Vec2 nout(t.y(), -t.x());
+      const double half = params.verify_remeasure_half_px;
+      EdgeFit again;
+      const bool found = measure_edge(bgr, a, b, nout, half, params.verify_remeasure_window_px, std::min(0.45 * len, half + 1.5),
+                                      params.max_edge_samples, true, again);
+      VQ_LOG("  RM edge %zu: rms %.2f n %d -> %s rms %.2f n %d\n", e, line_rms_to_pose(K, T, ef.line), ef.line.count, found ? "found" : "none",
+             found ? line_rms_to_pose(K, T, [&] { LineObservation l = again.line; l.a_D = ef.line.a_D; l.b_D = ef.line.b_D; return l; }()) : 0.0,
+             found ? again.line.count : 0);
+      if (!found || again.line.count < params.verify_remeasure_min_fraction * ef.line.count) continue;
+      again.line.a_D = ef.line.a_D;
+      again.line.b_D = ef.line.b_D;
+      again.line.dilation_group = ef.line.dilation_group;
+      again.line.outward = nout;
+      ef = again;
+    }
+  }
   if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity())) return done(kLevelModelCheck);
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
   if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);

@@ -471,5 +471,34 @@ TEST(NotchRule, AFatStrokedDecoyWithANotchEdgeIsRefusedForThePaintInItsNotch) {
   EXPECT_FALSE(det.detect(img).detected);
 }
 
+// vcont: the off H edges measured again (verify_remeasure_off_edges). robust_eval --seed 7
+// contamination (case 7) frame 168: a square-outline pose with its 4 sides measured, 0.002 deg
+// off, whose H edges 7 and 9 were fitted partly along a dirt blob's border (1.39 and 1.58 px RMS
+// off the pose, their pairs all supporting it): refused by the H-edge test before; measured again
+// on the pose's edge they lie on it (0.24 and 0.83 px) and the frame is found.
+TEST(Remeasure, AContaminatedHelipadWhoseHEdgesFollowADirtBorderIsFound) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams off;
+  off.verify_remeasure_off_edges = false;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
+  Rng rng(7, 100 + 7);  // robust_eval's contamination case: 3-8 sizes
+  render::FrameSpec spec;
+  for (int n = 0; n <= 168; ++n) spec = random_view_in(rng, 3.0, 8.0);
+  spec.scene.dirt_blobs = 6;
+  cv::Mat img;
+  const auto truth = renderer.render(spec, img).truth;
+  EXPECT_FALSE(det_off.detect(img).detected);
+  const Detection d = det.detect(img);
+  ASSERT_TRUE(d.detected);
+  EXPECT_TRUE(d.partial_pose);
+  EXPECT_EQ(d.square_edges_used, 4);
+  EXPECT_LE(corner_error_px(d, truth), 0.01 * side_px(truth));
+  const Pose alt = rotated_180_about_deck_z(d.T_C_D);
+  const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
+  EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.05);
+}
+
 }  // namespace
 }  // namespace shipland::vision
