@@ -500,5 +500,27 @@ TEST(Remeasure, AContaminatedHelipadWhoseHEdgesFollowADirtBorderIsFound) {
   EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.05);
 }
 
+// vcont: a decoy whose off H edge is measured again stays refused. robust_eval --per-case 0
+// --negatives 5000 --seed 5 --negative-effect contamination, negative 1548 (an odd H and a letter
+// in a ring, under dirt): a square-outline pose with its 4 sides whose H edge lies 1.41 px (RMS)
+// off it with no pair against; measured again narrowly on the pose's edge it is still 1.36 px off
+// (the odd H's edge is elsewhere), so the H-edge test refuses the pose as before.
+TEST(Remeasure, AnOddHDecoyUnderDirtWhoseOffEdgeIsMeasuredAgainIsStillRefused) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  DetectorParams wide;  // the second measurement as wide as the first round's: no narrowing
+  wide.verify_remeasure_half_px = 4.0;
+  wide.verify_remeasure_window_px = 4.0;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector det(DetectorParams{}, camera, mlp), det_wide(wide, camera, mlp);
+  const render::FrameSpec spec = testing::robust_eval_negative(5, 1548, testing::NegativeEffect::kContamination);
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  ASSERT_GE(r.decoys.size(), 1u);
+  EXPECT_EQ(r.decoys[0], "odd_h");
+  EXPECT_FALSE(det.detect(img).detected);
+  EXPECT_FALSE(det_wide.detect(img).detected);
+}
+
 }  // namespace
 }  // namespace shipland::vision
