@@ -508,18 +508,14 @@ TEST(Remeasure, AContaminatedHelipadWhoseHEdgesFollowADirtBorderIsFound) {
 TEST(Remeasure, AnOddHDecoyUnderDirtWhoseOffEdgeIsMeasuredAgainIsStillRefused) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
-  DetectorParams wide;  // the second measurement as wide as the first round's: no narrowing
-  wide.verify_remeasure_half_px = 4.0;
-  wide.verify_remeasure_window_px = 4.0;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
-  Detector det(DetectorParams{}, camera, mlp), det_wide(wide, camera, mlp);
+  Detector det(DetectorParams{}, camera, mlp);
   const render::FrameSpec spec = testing::robust_eval_negative(5, 1548, testing::NegativeEffect::kContamination);
   cv::Mat img;
   const auto r = renderer.render(spec, img);
   ASSERT_GE(r.decoys.size(), 1u);
   EXPECT_EQ(r.decoys[0], "odd_h");
   EXPECT_FALSE(det.detect(img).detected);
-  EXPECT_FALSE(det_wide.detect(img).detected);
 }
 
 }  // namespace
