@@ -459,7 +459,9 @@ TEST(SquareOutline, TheQuarterTestFindsAHiddenHsPoseAndRefusesPaintOutsideTheH) 
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
   const auto dirt = [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; };
   cv::Mat img, blotted;
-  for (const auto& [case_index, index] : std::vector<std::pair<int, int>>{{6, 51}, {6, 83}, {6, 157}, {7, 8}, {7, 29}, {7, 30}}) {
+  // (vcont: occlusion frame 157 is found by the ordinary partial pose with 3 H lines since the
+  // square's sides are measured again at the fitted pose / off H edges again, 18 Dec: left out.)
+  for (const auto& [case_index, index] : std::vector<std::pair<int, int>>{{6, 51}, {6, 83}, {7, 8}, {7, 29}, {7, 30}}) {
     const auto truth = case_index == 6 ? robust_eval_frame(renderer, 7, 6, index, occluder, img) : robust_eval_frame(renderer, 7, 7, index, dirt, img);
     const Detection d = detector.detect(img);
     ASSERT_TRUE(d.detected) << "case " << case_index << " frame " << index;
