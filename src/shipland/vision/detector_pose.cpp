@@ -719,6 +719,9 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
           if (nc == 2 && ok[static_cast<std::size_t>(1 - best)]) {
             det.mirror_cost_ratio = fits[static_cast<std::size_t>(best)].cost / std::max(1e-30, fits[static_cast<std::size_t>(1 - best)].cost);
             det.T_C_D_mirror = cand[static_cast<std::size_t>(1 - best)];
+          } else {  // lead: no mirror solution of the refit (the first fit's is another pose's)
+            det.mirror_cost_ratio = 0;
+            det.T_C_D_mirror = cand[static_cast<std::size_t>(best)];
           }
         } else {  // the first fit stands
           cand = cand1;

@@ -262,6 +262,7 @@ Mat3 Detector::Impl::homography_of_pose(const Pose& T) const {
 int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, bool ring_found, Detection& det) {
   if (!params.partial_pose || params.pose_method != PoseMethod::kRefined) return kLevelPose;
   square_relaxed = false;
+  quarter_decides = false;  // lead: set per round below; not left over from an earlier call
   const auto& g = params.helipad;
   const auto deck = g.h_corners_D();
   const auto sq_D = g.square_corners_D();

@@ -118,7 +118,7 @@ bool Detector::Impl::quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coars
   if (n_mark < kRing / 2) return false;
   const double level_mark = median_of(mark_v.data(), n_mark), level_ground = median_of(ground_v.data(), n_ground);
   const double contrast = level_mark - level_ground;
-  if (!(contrast >= c_min)) return false;
+  if (!(contrast >= std::max(c_min, 1.0))) return false;  // lead: >= 1 DN, so t below is finite with min_verify_contrast 0
   Vec3 paint_bgr, ground_bgr;
   for (int k = 0; k < 3; ++k) {
     paint_bgr(k) = median_of(mark_c[static_cast<std::size_t>(k)].data(), n_mark);
