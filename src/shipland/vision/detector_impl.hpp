@@ -190,6 +190,11 @@ struct HullScratch {
 /// allocation once warm.
 void fill_convex_hull(const std::vector<cv::Point>& poly, cv::Mat& dst, uchar value, HullScratch& sc);
 
+/// The RMS distance (px) of a measured line's samples to the pose's image of its deck edge (K: the
+/// camera matrix; undistorted px): the H-edge test's measure (robust.cpp edge_consistency_ok);
+/// +infinity where the edge's image degenerates to a point.
+double line_rms_to_pose(const Mat3& K, const Pose& T, const LineObservation& L);
+
 // The noise of one edge sample of a family of edges (the H's, or the square's sides): the pooled
 // scatter of their samples about their fitted lines, never below floor_px; the valid edges are
 // appended to obs.lines with that sigma (their count in *n_added if given). Returns the sigma (px).

@@ -750,13 +750,9 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
       det.square_edge_bias_px = fits[static_cast<std::size_t>(best)].square_bias_px;
     }
     // The corners' RMS against the final pose (the consistency check of the edges' intersections).
-    double css = 0;
-    for (int k = 0; k < n_corners; ++k) {
-      Vec2 uv;
-      if (!camera.project(T * corner_D[static_cast<std::size_t>(k)], uv)) return kLevelPose;
-      css += (uv - corner_px[static_cast<std::size_t>(k)]).squaredNorm();
-    }
-    det.reprojection_rms_px = std::sqrt(css / (2.0 * std::max(1, n_corners)));
+    const double final_rms = corner_rms(T);
+    if (final_rms == std::numeric_limits<double>::infinity()) return kLevelPose;  // a corner not projected
+    det.reprojection_rms_px = final_rms;
     if (det.reprojection_rms_px > params.max_reprojection_rms_px) return kLevelPose;
     // lead: an implausible square edge bias (params.hpp) means a wrong scale, not a camera response.
     if (std::abs(det.square_edge_bias_px) > params.max_square_edge_bias_px) return kLevelPose;

@@ -385,6 +385,13 @@ struct Deinterleave3 {
 };
 constexpr Deinterleave3 kDeinterleave3{};
 
+// The deinterleave masks in both 128-bit lanes: m[ch][j] picks channel ch from register j.
+[[gnu::target("avx2")]] inline void load_deinterleave_masks_avx2(__m256i (&m)[3][3]) {
+  for (int ch = 0; ch < 3; ++ch)
+    for (int j = 0; j < 3; ++j)
+      m[ch][j] = _mm256_broadcastsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(kDeinterleave3.mask[static_cast<std::size_t>(ch)][static_cast<std::size_t>(j)].data())));
+}
+
 // The 96 bytes at p (8 blocks: 4 per 128-bit lane) as three registers.
 struct Avx2Group {
   __m256i v0, v1, v2;
@@ -411,9 +418,7 @@ template <int R>
   const __m256i half = _mm256_set1_epi32(R == 1 ? 2 : 4);
   const __m256i ones8 = _mm256_set1_epi8(1), ones16 = _mm256_set1_epi16(1);
   __m256i m[3][3];
-  for (int ch = 0; ch < 3; ++ch)
-    for (int j = 0; j < 3; ++j)
-      m[ch][j] = _mm256_broadcastsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(kDeinterleave3.mask[static_cast<std::size_t>(ch)][static_cast<std::size_t>(j)].data())));
+  load_deinterleave_masks_avx2(m);
   uchar* const out[3] = {b, g, r};
   int x = 0;
   for (; x + 16 <= w; x += 16) {
@@ -449,9 +454,7 @@ template <int R>
 [[gnu::target("avx2")]] int decimate_row2_avx2(const uchar* r0, const uchar* r1, int w, uchar* b, uchar* g, uchar* r) {
   const __m256i ones8 = _mm256_set1_epi8(1), two = _mm256_set1_epi16(2);
   __m256i m[3][3];
-  for (int ch = 0; ch < 3; ++ch)
-    for (int j = 0; j < 3; ++j)
-      m[ch][j] = _mm256_broadcastsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(kDeinterleave3.mask[static_cast<std::size_t>(ch)][static_cast<std::size_t>(j)].data())));
+  load_deinterleave_masks_avx2(m);
   uchar* const out[3] = {b, g, r};
   int x = 0;
   for (; x + 32 <= w; x += 32) {

@@ -22,22 +22,6 @@ namespace shipland::vision {
 
 using namespace detail;
 
-namespace {
-
-// The RMS distance (px) of a measured line's samples to the pose's image of its deck edge (K: the
-// camera matrix; undistorted px): the H-edge test's measure (robust.cpp edge_consistency_ok).
-double line_rms_to_pose(const Mat3& K, const Pose& T, const LineObservation& L) {
-  const Vec3 a = K * (T.R * L.a_D + T.t), b = K * (T.R * L.b_D + T.t);
-  const Vec3 l = a.cross(b);
-  const double s = l.head<2>().norm();
-  if (!(s > 1e-300)) return std::numeric_limits<double>::infinity();
-  const Vec3 lh = l / s;
-  const double d = lh.head<2>().dot(L.centroid_px) + lh.z();
-  return std::sqrt((L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>())) / std::max(1, L.count));
-}
-
-}  // namespace
-
 // The H's edges where the pose puts them: at `per_edge` points along each of the 12 outline
 // edges, the intensity partial_edge_offset_frac x the stroke inside the mark against as far outside
 // it. A pair supports the pose (+1) if the inside beats the outside by max(c_min, ratio x outside);

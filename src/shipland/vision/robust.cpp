@@ -449,6 +449,20 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
          e.r_ok >= need_ring * r_seen && h_enough && e.r_ok >= min_all * e.r_n;
 }
 
+namespace detail {
+
+double line_rms_to_pose(const Mat3& K, const Pose& T, const LineObservation& L) {
+  const Vec3 a = K * (T.R * L.a_D + T.t), b = K * (T.R * L.b_D + T.t);
+  const Vec3 l = a.cross(b);
+  const double s = l.head<2>().norm();
+  if (!(s > 1e-300)) return std::numeric_limits<double>::infinity();
+  const Vec3 lh = l / s;
+  const double d = lh.head<2>().dot(L.centroid_px) + lh.z();
+  return std::sqrt((L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>())) / std::max(1, L.count));
+}
+
+}  // namespace detail
+
 // The pose against the H's own measured edges (5a's lines, kept in h_edges): for each, its
 // samples' RMS distance (undistorted px) to the image of its deck line under T. A pose whose
 // H-corner RMS is within verify_max_rms_px passes; one above it (up to max_reprojection_rms_px)
@@ -465,13 +479,8 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
   for (const EdgeFit& ef : h_edges) {
     if (!ef.ok) continue;
     const LineObservation& L = ef.line;
-    const Vec3 a = K * (T.R * L.a_D + T.t), b = K * (T.R * L.b_D + T.t);
-    const Vec3 l = a.cross(b);
-    const double s = l.head<2>().norm();
-    if (!(s > 1e-300)) return false;
-    const Vec3 lh = l / s;
-    const double d = lh.head<2>().dot(L.centroid_px) + lh.z();
-    const double rms = std::sqrt((L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>())) / std::max(1, L.count));
+    const double rms = detail::line_rms_to_pose(K, T, L);
+    if (rms == std::numeric_limits<double>::infinity()) return false;  // the edge's image is a point
     const std::size_t e = static_cast<std::size_t>(&ef - h_edges.data());
     // vcont: an edge off the pose whose pairs at the pose show dirt and nothing against it, and
     // whose samples scatter about their own line (not a clean line shifted or turned: an H of
