@@ -240,6 +240,38 @@ Mat3 Detector::Impl::homography_of_pose(const Pose& T) const {
   return camera.K() * M;
 }
 
+
+namespace {
+
+// vcont: the pad's levels at a pose, from its H-edge pairs (h_edge_pairs' supporting pairs): the
+// ground (the median outside), the marks (the median inside), the contrast about the ground
+// (max(min_verify_contrast, verify_local_ratio x ground)) and the colour above which a place is
+// foreign (foreign_chroma_limit; infinite when foreign_colour_covered is off). Intensities in DN.
+struct PadLevels {
+  double ground = 0, mark = 0, tol = 0, c_min = 0, chroma_limit = std::numeric_limits<double>::infinity();
+};
+
+// vcont: whether the place uv_img (image px) reads as something over the pad, neither its ground
+// nor the marks' paint: more coloured than both (a coloured occluder: pale green, pink, lilac),
+// darker than the ground by the contrast (a dark one), or lighter than the ground and darker than
+// the paint by the contrast (a grey one). 1 yes, 0 no, -1 not seen.
+int over_pad(const cv::Mat& bgr, const Vec2& uv_img, bool dark, const PadLevels& lv) {
+  const double v = sample_intensity(bgr, uv_img, dark);
+  if (v < 0) return -1;
+  if (sample_chroma(bgr, uv_img) > lv.chroma_limit || v <= lv.ground - lv.tol) return 1;
+  return v >= lv.ground + lv.tol && v <= lv.mark - lv.c_min ? 1 : 0;
+}
+
+// vcont: the occluder-border test's fixed settings (partial_pose below). They are not in
+// DetectorParams yet (params.hpp's vcont block takes them in the next batched change of it).
+constexpr int kBorderMinPairsOk = 6;       // of EdgePairs::kMaxPerEdge (8) pairs at the pose: the H's step seen
+constexpr int kBorderMinPairsCovered = 4;  // ... or none supporting and this many covered: the H's edge hidden
+constexpr int kBorderPlaces = 5;           // places along the measured line (at 0, +-0.4, +-0.8 of its half length)
+constexpr int kBorderMinOver = 4;          // of them over the pad on one side
+constexpr double kBorderOffsetPx = 1.0;    // beyond partial_edge_offset_frac x the stroke, px, either side of the line
+
+}  // namespace
+
 // Returns kLevelCount on success (det filled as by reconstruct), else kLevelPose or
 // kLevelModelCheck. Hu: deck metres -> undistorted px, the first guess; diag_full: the H's
 // diagonal in full-resolution px (its scale).
@@ -371,6 +403,8 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // (covered) and none against the pose is set aside by the H-edge test when its line is off
   // (measure_edge fits part of it along a dirt blob's border).
   h_edge_covered_valid = false;
+  PadLevels levels;
+  bool have_levels = false;
   if (params.partial_dirty_edges_covered) {
     EdgePairs ep;
     h_edge_pairs_ok.fill(0);
@@ -384,6 +418,28 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
       }
       for (std::size_t e = 0; e < 12; ++e) h_edge_covered[e] = h_edge_pairs_bad[e] == 0 && h_edge_pairs_covered[e] >= 1;
       h_edge_covered_valid = true;
+      // vcont: the pad's levels for the occluder-border test below.
+      std::array<double, EdgePairs::kMax> gl{}, ml{}, gc{}, mc{};
+      int k = 0;
+      for (int i = 0; i < ep.n; ++i)
+        if (ep.verdict[static_cast<std::size_t>(i)] > 0) {
+          const auto j = static_cast<std::size_t>(k++);
+          gl[j] = ep.out[static_cast<std::size_t>(i)];
+          ml[j] = ep.in[static_cast<std::size_t>(i)];
+          gc[j] = ep.chroma_out[static_cast<std::size_t>(i)];
+          mc[j] = ep.chroma_in[static_cast<std::size_t>(i)];
+        }
+      if (k > 0) {  // h_edge_pairs returned true: at least one pair supports
+        std::nth_element(gl.begin(), gl.begin() + k / 2, gl.begin() + k);
+        std::nth_element(ml.begin(), ml.begin() + k / 2, ml.begin() + k);
+        levels.ground = gl[static_cast<std::size_t>(k / 2)];
+        levels.mark = ml[static_cast<std::size_t>(k / 2)];
+        levels.c_min = params.min_verify_contrast * 255.0;
+        levels.tol = std::max(levels.c_min, params.verify_local_ratio * levels.ground);
+        if (params.foreign_colour_covered)
+          levels.chroma_limit = foreign_chroma_limit(mc.data(), k, gc.data(), k, params.foreign_chroma_margin_dn);
+        have_levels = true;
+      }
     }
   }
   // Every measured H edge must agree with the pose (the test 5d applies above 0.8 px of corner
@@ -426,10 +482,59 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
       ef = again;
     }
   }
+  // vcont: an H edge off the pose measured along an occluder's border. Where an occluder (a bar,
+  // a disc) crosses the H or ends beside an H edge, the edge's search finds the occluder's border
+  // and fits its line along it, 1-3 px off the H's edge (robust_eval --seed 7 occlusion_25 frames
+  // 47 and 57: one such edge of 8, the poses 0.02 and 0.07 deg from the truth, refused by the
+  // H-edge test). Such a line is not the H's, and it is set aside (not measured) if
+  // (1) the pose's own edge shows the H's step at >= kBorderMinPairsOk of its 8 pairs and none
+  //     against it, or hides it wholly (none supporting, none against, >= kBorderMinPairsCovered
+  //     covered), and
+  // (2) one side of the measured line is something over the pad (over_pad: foreign colour, darker
+  //     than the pad, grey between pad and paint) at >= kBorderMinOver of kBorderPlaces places.
+  // An H of other proportions (a decoy) has paint and bare pad beside its shifted edge, and fails
+  // (2). (1) matters: seed 7 occlusion frame 93's pose, 3.5 deg off, has an off edge with a bar
+  // beside it and only 4 of its 8 pairs supporting; with (1) at 4 pairs it passed.
+  const auto set_aside_border_edges = [&]() {
+    int n_set_aside = 0;
+    const bool dark = params.polarity == Polarity::kDarkMarks;
+    const Mat3 K = camera.K();
+    const double off_px = params.partial_edge_offset_frac * stroke_px + kBorderOffsetPx;
+    for (std::size_t e = 0; e < 12; ++e) {
+      EdgeFit& ef = h_edges[e];
+      if (!ef.ok || h_edge_pairs_bad[e] != 0) continue;
+      const bool step_seen = h_edge_pairs_ok[e] >= kBorderMinPairsOk;
+      const bool hidden = h_edge_pairs_ok[e] == 0 && h_edge_pairs_covered[e] >= kBorderMinPairsCovered;
+      if (!(step_seen || hidden) || line_rms_to_pose(K, T, ef.line) <= params.verify_line_max_px) continue;
+      // The measured line's half length from its samples' spread along it (uniform: sqrt(3) x sd).
+      const double half_len = std::sqrt(3.0 * ef.d.dot(ef.line.scatter * ef.d) / std::max(1, ef.line.count));
+      const Vec2 nrm(-ef.d.y(), ef.d.x());
+      std::array<int, 2> over{};
+      for (int j = 0; j < kBorderPlaces; ++j) {
+        const double f = 0.8 * (2.0 * j / (kBorderPlaces - 1) - 1.0);
+        const Vec2 p = ef.line.centroid_px + ef.d * (f * half_len);
+        over[0] += over_pad(bgr, image_px(p + off_px * nrm), dark, levels) > 0;
+        over[1] += over_pad(bgr, image_px(p - off_px * nrm), dark, levels) > 0;
+      }
+      const bool border = over[0] >= kBorderMinOver || over[1] >= kBorderMinOver;
+      VQ_LOG("  OB edge %zu: rms %.2f n %d pairs ok %d cov %d: over %d %d of %d%s\n", e, line_rms_to_pose(K, T, ef.line),
+             ef.line.count, h_edge_pairs_ok[e], h_edge_pairs_covered[e], over[0], over[1], kBorderPlaces, border ? ": set aside" : "");
+      if (border) ef.ok = false;
+      n_set_aside += border;
+    }
+    return n_set_aside;
+  };
   // vocc: in quarter mode, no H line left (none measured, or all set aside as covered) is no
   // disagreement.
-  if (!edge_consistency_ok(T, std::numeric_limits<double>::infinity()) && !(quarter_decides && last_h_lines == 0))
-    return done(kLevelModelCheck);
+  const auto edges_agree = [&]() {
+    return edge_consistency_ok(T, std::numeric_limits<double>::infinity()) || (quarter_decides && last_h_lines == 0);
+  };
+  // vcont: the occluder-border edges are set aside only where the test refuses the pose with them
+  // counted (set aside always, a notch edge off by a border but tolerated by the test was lost to
+  // the notch rule below: robust_eval --seed 3 contamination frames 54 and 103).
+  bool agree = edges_agree();
+  if (!agree && have_levels && set_aside_border_edges() > 0) agree = edges_agree();
+  if (!agree) return done(kLevelModelCheck);
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
   if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);
   // vocc: quarter mode: the quarter test at the final pose (quarter_test.hpp).

@@ -475,7 +475,8 @@ TEST(NotchRule, AFatStrokedDecoyWithANotchEdgeIsRefusedForThePaintInItsNotch) {
 // contamination (case 7) frame 168: a square-outline pose with its 4 sides measured, 0.002 deg
 // off, whose H edges 7 and 9 were fitted partly along a dirt blob's border (1.39 and 1.58 px RMS
 // off the pose, their pairs all supporting it): refused by the H-edge test before; measured again
-// on the pose's edge they lie on it (0.24 and 0.83 px) and the frame is found.
+// on the pose's edge they lie on it (0.24 and 0.83 px) and the frame is found. (Since the
+// occluder-border rule it is found without the re-measure too, with fewer H lines: see below.)
 TEST(Remeasure, AContaminatedHelipadWhoseHEdgesFollowADirtBorderIsFound) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
@@ -489,9 +490,14 @@ TEST(Remeasure, AContaminatedHelipadWhoseHEdgesFollowADirtBorderIsFound) {
   spec.scene.dirt_blobs = 6;
   cv::Mat img;
   const auto truth = renderer.render(spec, img).truth;
-  EXPECT_FALSE(det_off.detect(img).detected);
+  const Detection d_off = det_off.detect(img);
   const Detection d = det.detect(img);
   ASSERT_TRUE(d.detected);
+  // Without the re-measure the occluder-border rule sets one of the two edges aside (the dirt is
+  // darker than the pad) and the pose passes with 6 H lines, 1 off (measured); with it both edges
+  // are measured on the pose: 7 lines, none off.
+  EXPECT_TRUE(!d_off.detected || d_off.h_lines_measured < d.h_lines_measured);
+  EXPECT_EQ(d.h_lines_inconsistent, 0);
   EXPECT_TRUE(d.partial_pose);
   EXPECT_EQ(d.square_edges_used, 4);
   EXPECT_LE(corner_error_px(d, truth), 0.01 * side_px(truth));
@@ -516,6 +522,88 @@ TEST(Remeasure, AnOddHDecoyUnderDirtWhoseOffEdgeIsMeasuredAgainIsStillRefused) {
   ASSERT_GE(r.decoys.size(), 1u);
   EXPECT_EQ(r.decoys[0], "odd_h");
   EXPECT_FALSE(det.detect(img).detected);
+}
+
+// vcont: the occluder-border rule (partial_pose.cpp, set_aside_border_edges). robust_eval --seed 7
+// occlusion_25 frames 47 (a pale green bar along the H's bars) and 57 (a dark disc against the
+// H): partial poses 0.02 and 0.07 deg from the truth whose H edges all agree with them but one,
+// fitted along the occluder's border 2.85 and 2.30 px off (its 8 pairs at the pose all show the H's
+// step); refused by the H-edge test before (main 19486fc), found with that edge set aside.
+TEST(OccluderBorder, OccludedHelipadsWithAnHEdgeFittedAlongTheOccludersBorderAreFound) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(7, 100 + 6);  // robust_eval's occlusion_25 case: 3-8 sizes
+  cv::Mat img;
+  int found = 0;
+  for (int n = 0; n <= 57; ++n) {
+    render::FrameSpec spec = random_view_in(rng, 3.0, 8.0);
+    if (n != 47 && n != 57) continue;
+    spec.effects.occlusion_fraction = 0.25;
+    const auto truth = renderer.render(spec, img).truth;
+    const Detection d = det.detect(img);
+    EXPECT_TRUE(d.detected) << "frame " << n << ": " << d.reason;
+    if (!d.detected) continue;
+    ++found;
+    EXPECT_TRUE(d.partial_pose) << n;
+    EXPECT_LE(corner_error_px(d, truth), 0.01 * side_px(truth)) << n;
+    const Pose alt = rotated_180_about_deck_z(d.T_C_D);
+    const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
+    EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.1) << n;
+  }
+  EXPECT_EQ(found, 2);
+}
+
+// vcont: the rule's first condition (the pose's own edge shows the H's step at >= 6 of its 8
+// pairs). robust_eval --seed 7 occlusion_25 frame 93: a partial pose 3.5 deg from the truth (2.3 px
+// at the square's corners) whose off H edge has a dark disc on one side of its measured line but
+// only 4 pairs supporting the pose (4 covered); with the condition at 4 pairs that edge was set
+// aside and the pose accepted (measured), with it at 6 the frame gives no pose this far off.
+TEST(OccluderBorder, APose3DegreesOffWhoseOffEdgeLiesBesideAnOccluderIsNotAccepted) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(7, 100 + 6);
+  render::FrameSpec spec;
+  for (int n = 0; n <= 93; ++n) spec = random_view_in(rng, 3.0, 8.0);
+  spec.effects.occlusion_fraction = 0.25;
+  cv::Mat img;
+  const auto truth = renderer.render(spec, img).truth;
+  const Detection d = det.detect(img);
+  if (d.detected) {
+    const Pose alt = rotated_180_about_deck_z(d.T_C_D);
+    const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
+    EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.5);
+  }
+}
+
+// vcont: a decoy on which the occluder-border rule acts stays refused, by the local 5d. robust_eval
+// --per-case 0 --negatives 5000 --seed 5 --negative-effect contamination, negative 1222: a lone H
+// (no ring) under dirt whose partial pose has 8 H lines, one 1.45 px off along a dirt blob's border
+// (7 of its 8 pairs support the pose); the rule sets that edge aside and the edge test passes
+// (measured), and the local 5d refuses the pose: none of the ring's samples seen supports it. With
+// the 5d's ring and covered fractions at 0 the decoy is accepted with the rule on (so the rule
+// did act on it) and refused with the pair rules off (partial_dirty_edges_covered: the edge test).
+TEST(OccluderBorder, ALoneHDecoyUnderDirtWhoseEdgeTheRuleSetsAsideIsRefusedByTheRingsEvidence) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  DetectorParams no_ring_evidence;
+  no_ring_evidence.verify_local_ring_fraction = 0;
+  no_ring_evidence.verify_local_ring_fraction_h_only = 0;
+  no_ring_evidence.verify_covered_min_fraction = 0;
+  no_ring_evidence.square_covered_min_fraction = 0;
+  DetectorParams no_ring_evidence_no_rule = no_ring_evidence;
+  no_ring_evidence_no_rule.partial_dirty_edges_covered = false;
+  Detector det(DetectorParams{}, camera, mlp), det_weak(no_ring_evidence, camera, mlp), det_weak_no_rule(no_ring_evidence_no_rule, camera, mlp);
+  const render::FrameSpec spec = testing::robust_eval_negative(5, 1222, testing::NegativeEffect::kContamination);
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  ASSERT_GE(r.decoys.size(), 1u);
+  EXPECT_EQ(r.decoys[0], "lone_h");
+  EXPECT_FALSE(det.detect(img).detected);
+  EXPECT_TRUE(det_weak.detect(img).detected);
+  EXPECT_FALSE(det_weak_no_rule.detect(img).detected);
 }
 
 }  // namespace

@@ -498,10 +498,10 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
       const bool occluded = !dirty && square_check && params.occluded_edges_covered &&
                             h_edge_pairs_covered[e] >= params.occluded_edge_min_covered;
       n_occluded += occluded;
-      VQ_LOG("  EC edge %zu: rms %.2f off %.2f own sd %.2f n %d pairs ok %d cov %d bad %d%s\n", e, rms, d, sd_own, L.count,
+      VQ_LOG("  EC edge %zu: rms %.2f own sd %.2f n %d pairs ok %d cov %d bad %d%s\n", e, rms, sd_own, L.count,
              h_edge_pairs_ok[e], h_edge_pairs_covered[e], h_edge_pairs_bad[e], dirty ? " covered" : (occluded ? " occluded" : ""));
     } else if (rms > params.verify_line_max_px) {
-      VQ_LOG("  EC edge %zu: rms %.2f off %.2f n %d pairs ok %d cov %d bad %d\n", e, rms, d, L.count, h_edge_pairs_ok[e],
+      VQ_LOG("  EC edge %zu: rms %.2f n %d pairs ok %d cov %d bad %d\n", e, rms, L.count, h_edge_pairs_ok[e],
              h_edge_pairs_covered[e], h_edge_pairs_bad[e]);
     }
     if (dirty) {
