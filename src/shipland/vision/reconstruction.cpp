@@ -430,13 +430,29 @@ class ResidualCamera {
   double fx_, fy_, cx_, cy_;
 };
 
+// vspeed8: the edge points' normalised image coordinates, constant over a fit: computed once per
+// refine_pose (the same values normalized_from_pixel gives in every evaluation) into a buffer on the
+// stack (no allocation); more points than kMaxEdgeXn are normalised in each evaluation, as before.
+constexpr std::size_t kMaxEdgeXn = 256;
+constexpr std::size_t kMaxStagedEdges = 128;  // for_each_residual's staged edge rows (buffer on the stack)
+struct EdgeXn {
+  std::array<Vec2, kMaxEdgeXn> xn;
+  const Vec2* data = nullptr;  // xn.data() once filled, else null
+  EdgeXn(const CameraModel& camera_model, const PoseObservations& obs) {
+    if (obs.edge_px.size() > kMaxEdgeXn) return;
+    const ResidualCamera camera(camera_model);
+    for (std::size_t i = 0; i < obs.edge_px.size(); ++i) xn[i] = camera.normalized_from_pixel(obs.edge_px[i]);
+    data = xn.data();
+  }
+};
+
 // Visits every residual (divided by its sigma) with its Jacobian row and group; returns false if a
-// point is behind the camera.
+// point is behind the camera. edge_xn: the edge points' normalised coordinates (EdgeXn), or null.
 // The fit's state: the pose, the marks' dilation tensor (a, b, c) (PoseFit::dilation_px) and the
 // square's edge bias (PoseFit::square_bias_px) in dil = (a, b, c, bias).
 template <typename Visit>
 bool for_each_residual(const CameraModel& camera_model, const PoseObservations& obs, const Pose& T, const Dil& dil,
-                       Visit&& visit) {
+                       const Vec2* edge_xn, Visit&& visit) {
   const ResidualCamera camera(camera_model);
   Eigen::Matrix<double, 2, 3> Jp;
   Vec2 uv;
@@ -454,9 +470,15 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
   const Vec3 e3_D = T.R.col(2);  // the deck normal in C
   const double plane_offset = e3_D.dot(T.t);
   const double we = 1.0 / obs.edge_sigma_px;
-  for (std::size_t i = 0; i < obs.edge_px.size(); ++i) {
+  // An edge point's row in three stages (vspeed8: with edge_xn, each stage runs over all points
+  // before the next: every stage is a chain of a division and a square root or two, which a
+  // whole row per point left waiting on each other; the stages of different points overlap. The
+  // same operations on the same values, the rows visited in the same order. A point that fails
+  // makes the whole evaluation fail either way).
+  // 1. The circle's point at the azimuth of the measured edge point through the deck plane.
+  const auto azimuth = [&](std::size_t i, Vec2& cs) {
     // Closest point of the deck circle to the measured edge point, through the deck plane.
-    const Vec2 xn = camera.normalized_from_pixel(obs.edge_px[i]);
+    const Vec2 xn = edge_xn ? edge_xn[i] : camera.normalized_from_pixel(obs.edge_px[i]);
     const Vec3 d(xn.x(), xn.y(), 1.0);
     const double den = e3_D.dot(d);
     if (std::abs(den) < 1e-12) return false;
@@ -465,22 +487,34 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
     // no atan2 / sin / cos per residual and iteration; phi is undefined only at the centre).
     const double r_D = std::sqrt(p_D.x() * p_D.x() + p_D.y() * p_D.y());
     const double cphi = r_D > 1e-300 ? p_D.x() / r_D : 1.0, sphi = r_D > 1e-300 ? p_D.y() / r_D : 0.0;
+    cs = Vec2(cphi, sphi);
+    return true;
+  };
+  // 2. Its projection and the image normal there.
+  const auto projection = [&](std::size_t i, const Vec2& cs, Vec3& Rq, Vec2& uv_q, Eigen::Matrix<double, 2, 3>& Jq,
+                              Vec2& nrm) {
+    const double cphi = cs.x(), sphi = cs.y();
     const double rho = obs.edge_radius_m[i];
-    const Vec3 Rq = T.R * Vec3(rho * cphi, rho * sphi, 0.0);
-    if (!camera.project(Rq + T.t, uv, &Jp)) return false;
+    Rq = T.R * Vec3(rho * cphi, rho * sphi, 0.0);
+    if (!camera.project(Rq + T.t, uv_q, &Jq)) return false;
     // The normal of the projected circle at phi (perspective does not keep the radial direction
     // normal to the image of a circle): the image of the circle's tangent, turned a quarter.
-    const Vec2 tangent = Jp * (T.R * Vec3(-sphi, cphi, 0.0));
+    const Vec2 tangent = Jq * (T.R * Vec3(-sphi, cphi, 0.0));
     if (tangent.squaredNorm() < 1e-300) return false;
-    Vec2 nrm = Vec2(tangent.y(), -tangent.x()).normalized();
+    nrm = Vec2(tangent.y(), -tangent.x()).normalized();
     if (nrm.dot(obs.edge_normal[i]) < 0) nrm = -nrm;
+    return true;
+  };
+  // 3. The row.
+  const auto edge_row = [&](std::size_t i, const Vec3& Rq, const Vec2& uv_q, const Eigen::Matrix<double, 2, 3>& Jq,
+                            const Vec2& nrm) {
     const Eigen::RowVector2d n = nrm.transpose();
     // The marks' dilation moves the measured edge by dil(0) along its outward normal (from the mark
     // to the ground, edge_normal): the model point minus the corrected measurement.
     Row8 J = Row8::Zero();
-    J.leftCols<3>() = we * n * Jp;
-    J.middleCols<3>(3) = -we * n * Jp * skew(Rq);
-    double r = n.dot(uv - obs.edge_px[i]);
+    J.leftCols<3>() = we * n * Jq;
+    J.middleCols<3>(3) = -we * n * Jq * skew(Rq);
+    double r = n.dot(uv_q - obs.edge_px[i]);
     if (obs.estimate_dilation) {
       const double cd = nrm.dot(obs.edge_normal[i]);
       const Vec3 gd = dilation_gradient(obs.edge_normal[i]);
@@ -488,27 +522,75 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
       J.middleCols<3>(6) = we * cd * gd.transpose();
     }
     visit(kEdgeRow, we * r, J);
+  };
+  struct EdgeStage {
+    Vec2 cs, uv, nrm;
+    Vec3 Rq;
+    Eigen::Matrix<double, 2, 3> Jp;
+  };
+  const std::size_t n_edges = obs.edge_px.size();
+  if (edge_xn && n_edges <= kMaxStagedEdges) {
+    std::array<EdgeStage, kMaxStagedEdges> st;
+    for (std::size_t i = 0; i < n_edges; ++i)
+      if (!azimuth(i, st[i].cs)) return false;
+    for (std::size_t i = 0; i < n_edges; ++i)
+      if (!projection(i, st[i].cs, st[i].Rq, st[i].uv, st[i].Jp, st[i].nrm)) return false;
+    for (std::size_t i = 0; i < n_edges; ++i) edge_row(i, st[i].Rq, st[i].uv, st[i].Jp, st[i].nrm);
+  } else {
+    for (std::size_t i = 0; i < n_edges; ++i) {
+      EdgeStage e;
+      if (!azimuth(i, e.cs) || !projection(i, e.cs, e.Rq, e.uv, e.Jp, e.nrm)) return false;
+      edge_row(i, e.Rq, e.uv, e.Jp, e.nrm);
+    }
   }
   if (obs.lines.empty()) return true;
-  const Mat3 K = camera_model.K();
+  // vspeed8: the products with K = [[fx, 0, cx], [0, fy, cy], [0, 0, 1]] (CameraModel::K) and with
+  // the skew matrices written out without their zero entries: every entry below is the sum of the
+  // same two nonzero products as in the matrix expressions before (adding a zero product leaves a
+  // sum as it was, and a sum of two terms does not depend on their order), so the same numbers. The
+  // two entries with three nonzero products keep Eigen's order: its product's third row sums
+  // t0 + (t1 + t2), the row vector times matrix (t0 + t1) + t2 (checked bit for bit against the
+  // expressions: the campaigns' outputs are identical).
+  const double fx = camera_model.fx_px, fy = camera_model.fy_px, cx = camera_model.cx_px, cy = camera_model.cy_px;
+  // -K skew(v) (the last column's (2, 2) entry is zero).
+  const auto minus_k_skew = [&](const Vec3& v, Mat3& N) {
+    const double x = v.x(), y = v.y(), z = v.z();
+    N << cx * y, fx * z - cx * x, -(fx * y), cy * y - fy * z, -(cy * x), fy * x, y, -x, 0.0;
+  };
   for (const LineObservation& L : obs.lines) {
     // The deck line's image in undistorted pixels: l = (K A) x (K B), scaled to a unit normal.
     const Vec3 RA = T.R * L.a_D, RB = T.R * L.b_D;
     const Vec3 A = RA + T.t, B = RB + T.t;
     if (A.z() <= 1e-9 || B.z() <= 1e-9) return false;
-    const Vec3 a = K * A, b = K * B;
+    const Vec3 a(fx * A.x() + cx * A.z(), fy * A.y() + cy * A.z(), A.z());
+    const Vec3 b(fx * B.x() + cx * B.z(), fy * B.y() + cy * B.z(), B.z());
     const Vec3 l = a.cross(b);
     const double s = l.head<2>().norm();
     if (s < 1e-300) return false;
     const Vec3 lh = l / s;
-    Mat36 dA, dB;
-    dA.leftCols<3>() = K;
-    dA.rightCols<3>() = -K * skew(RA);
-    dB.leftCols<3>() = K;
-    dB.rightCols<3>() = -K * skew(RB);
-    const Mat36 dl = -skew(b) * dA + skew(a) * dB;
-    const Vec3 p(lh.x(), lh.y(), 0.0);
-    const Mat36 dlh = (Mat3::Identity() - lh * p.transpose()) * dl / s;
+    // dl = -skew(b) dA + skew(a) dB with dA = [K | -K skew(RA)], dB = [K | -K skew(RB)].
+    Mat3 NA, NB;
+    minus_k_skew(RA, NA);
+    minus_k_skew(RB, NB);
+    Mat36 dl;
+    dl.col(0) << 0.0, a.z() * fx - b.z() * fx, b.y() * fx - a.y() * fx;
+    dl.col(1) << b.z() * fy - a.z() * fy, 0.0, a.x() * fy - b.x() * fy;
+    dl.col(2) << (b.z() * cy - b.y()) + (a.y() - a.z() * cy), (b.x() - b.z() * cx) + (a.z() * cx - a.x()),
+        (b.y() * cx - b.x() * cy) + (a.x() * cy - a.y() * cx);
+    for (int j = 0; j < 3; ++j) {
+      const double pa0 = NA(0, j), pa1 = NA(1, j), pa2 = NA(2, j), pb0 = NB(0, j), pb1 = NB(1, j), pb2 = NB(2, j);
+      dl.col(3 + j) << (b.z() * pa1 - b.y() * pa2) + (a.y() * pb2 - a.z() * pb1),
+          (b.x() * pa2 - b.z() * pa0) + (a.z() * pb0 - a.x() * pb2), (b.y() * pa0 - b.x() * pa1) + (a.x() * pb1 - a.y() * pb0);
+    }
+    // dlh = (I - lh p^T) dl / s with p = (lh.x, lh.y, 0): its third column is (0, 0, 1).
+    const double m00 = 1.0 - lh.x() * lh.x(), m01 = -(lh.x() * lh.y()), m10 = -(lh.y() * lh.x()), m11 = 1.0 - lh.y() * lh.y();
+    const double m20 = -(lh.z() * lh.x()), m21 = -(lh.z() * lh.y());
+    Mat36 dlh;
+    for (int j = 0; j < 6; ++j) {
+      dlh(0, j) = (m00 * dl(0, j) + m01 * dl(1, j)) / s;
+      dlh(1, j) = (m10 * dl(0, j) + m11 * dl(1, j)) / s;
+      dlh(2, j) = (m20 * dl(0, j) + (m21 * dl(1, j) + dl(2, j))) / s;
+    }
     const double w = 1.0 / L.sigma_px;
     // Sum over the samples of (n.q + l2)^2 = count d^2 + n^T scatter n, d = n.centroid + l2:
     // three rows, the offset at the centroid, and the normal against the scatter's Cholesky factor.
@@ -517,7 +599,10 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
     const Eigen::RowVector3d cd(L.centroid_px.x(), L.centroid_px.y(), 1.0);
     const bool dg = obs.estimate_dilation && L.dilation_group == 1;
     Row8 J = Row8::Zero();
-    J.leftCols<6>() = w * sq * cd * dlh;
+    {
+      const double c0 = w * sq * cd(0), c1 = w * sq * cd(1), c2 = w * sq * cd(2);
+      for (int j = 0; j < 6; ++j) J(j) = (c0 * dlh(0, j) + c1 * dlh(1, j)) + c2 * dlh(2, j);
+    }
     double r1 = cd.dot(lh);
     if (dg) {
       const double no = lh.head<2>().dot(L.outward);
@@ -551,7 +636,7 @@ struct Normal {
 };
 
 bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& dil,
-                      Normal& ne) {
+                      const Vec2* edge_xn, Normal& ne) {
   ne = Normal{};
   const double kr = obs.robust_k_sigma;
   // Adds rows with the IRLS weight of their measure u (Huber: 1 within k, k / u beyond) and the
@@ -595,7 +680,7 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
   std::array<Row8, 3> lJ;
   int nl = 0;
   std::size_t line = 0;
-  const bool ok = for_each_residual(camera, obs, T, dil, [&](int group, double r, const Row8& J) {
+  const bool ok = for_each_residual(camera, obs, T, dil, edge_xn, [&](int group, double r, const Row8& J) {
     if (group != kLineRow) {
       add(group, &r, &J, 1, std::abs(r), 1.0);
       return;
@@ -633,7 +718,7 @@ bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, cons
   r.resize(m);
   if (J) J->resize(m, 6);
   int k = 0;
-  return for_each_residual(camera, obs, T, Dil::Zero(), [&](int, double ri, const Row8& Ji) {
+  return for_each_residual(camera, obs, T, Dil::Zero(), nullptr, [&](int, double ri, const Row8& Ji) {
     r(k) = ri;
     if (J) J->row(k) = Ji.leftCols<6>();
     ++k;
@@ -655,8 +740,9 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   if (!(obs.dilation_prior_px > 0)) return false;
   const double f_px = std::max(camera.fx_px, camera.fy_px);
   Dil dil = Dil::Zero();
+  const EdgeXn edge_xn(camera, obs);
   Normal ne;
-  if (!normal_equations(camera, obs, T, dil, ne)) return false;
+  if (!normal_equations(camera, obs, T, dil, edge_xn.data, ne)) return false;
   const auto full = [](const Mat8& upper) {
     Mat8 Hf = upper.selfadjointView<Eigen::Upper>();
     return Hf;
@@ -688,7 +774,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
     const Pose trial = perturbed(T, d.head<6>());
     const Dil dil_trial = dil + d.tail<4>();
     Normal nt;
-    const bool ok = normal_equations(camera, obs, trial, dil_trial, nt);
+    const bool ok = normal_equations(camera, obs, trial, dil_trial, edge_xn.data, nt);
     if (ok && nt.cost <= ne.cost) {
       T = trial;
       dil = dil_trial;
@@ -770,7 +856,7 @@ int drop_outliers(const CameraModel& camera, const Pose& T, const Vec3& dilation
   double line_ss = 0;
   bool any = false;
   const Dil dil(dilation_px.x(), dilation_px.y(), dilation_px.z(), square_bias_px);
-  const bool ok = for_each_residual(camera, obs, T, dil, [&](int group, double r, const Row8&) {
+  const bool ok = for_each_residual(camera, obs, T, dil, nullptr, [&](int group, double r, const Row8&) {
     if (group == kEdgeRow) {
       const std::size_t i = row - 2 * n_points;
       if (std::abs(r) * obs.edge_sigma_px > std::max(k_sigma * obs.edge_sigma_px, min_px)) {

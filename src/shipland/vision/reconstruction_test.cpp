@@ -208,6 +208,65 @@ TEST(Reconstruction, AnalyticJacobianMatchesNumericDifferences) {
   }
 }
 
+// vspeed8: the line rows (their Jacobian written out without K's and the skew matrices' zeros):
+// the H's 12 outline edges as lines of 6 noisy samples each (undistorted pixels), and the edge
+// points, against central differences of the residuals.
+TEST(Reconstruction, LineRowsJacobianMatchesNumericDifferences) {
+  const HelipadGeometry g;
+  Rng rng(29, 0);
+  const CameraModel cam = distorted_camera();
+  const auto corners = g.h_corners_D();
+  for (int trial = 0; trial < 20; ++trial) {
+    const Pose T = random_pose(rng, g.size_m);
+    PoseObservations obs = observations(cam, T, g, rng, 0.05, 8);
+    obs.points_D.clear();
+    obs.points_px.clear();
+    for (int e = 0; e < 12; ++e) {
+      LineObservation L;
+      L.a_D = corners[static_cast<std::size_t>(e)];
+      L.b_D = corners[static_cast<std::size_t>((e + 1) % 12)];
+      constexpr int kSamples = 6;
+      std::array<Vec2, kSamples> q;
+      for (int s = 0; s < kSamples; ++s) {
+        const Vec3 X = T * (L.a_D + (s + 0.5) / kSamples * (L.b_D - L.a_D));
+        q[static_cast<std::size_t>(s)] = Vec2(cam.fx_px * X.x() / X.z() + cam.cx_px, cam.fy_px * X.y() / X.z() + cam.cy_px) +
+                                         Vec2(rng.normal(0, 0.1), rng.normal(0, 0.1));
+        L.centroid_px += q[static_cast<std::size_t>(s)] / kSamples;
+      }
+      for (const Vec2& p : q) L.scatter += (p - L.centroid_px) * (p - L.centroid_px).transpose();
+      L.count = kSamples;
+      L.sigma_px = 0.5 + 0.1 * e;
+      obs.lines.push_back(L);
+    }
+    Eigen::VectorXd r0;
+    Eigen::MatrixXd J;
+    ASSERT_TRUE(pose_residuals(cam, obs, T, r0, &J));
+    ASSERT_EQ(r0.size(), 8 + 3 * 12);
+    for (int k = 0; k < 6; ++k) {
+      const double h = 1e-7;
+      Pose Tp = T, Tm = T;
+      if (k < 3) {
+        Tp.t(k) += h;
+        Tm.t(k) -= h;
+      } else {
+        Vec3 w = Vec3::Zero();
+        w(k - 3) = h;
+        Tp.R = rotation_from_vector(w) * T.R;
+        Tm.R = rotation_from_vector(-w) * T.R;
+      }
+      Eigen::VectorXd rp, rm;
+      ASSERT_TRUE(pose_residuals(cam, obs, Tp, rp, nullptr));
+      ASSERT_TRUE(pose_residuals(cam, obs, Tm, rm, nullptr));
+      const Eigen::VectorXd num = (rp - rm) / (2 * h);
+      // The line rows are exact derivatives (only the differences' truncation and rounding).
+      const Eigen::VectorXd dl = num.tail(36) - J.col(k).tail(36);
+      EXPECT_LT(dl.cwiseAbs().maxCoeff(), 1e-4 * (1 + J.col(k).tail(36).cwiseAbs().maxCoeff())) << k;
+      const Eigen::VectorXd de = num.head(8) - J.col(k).head(8);
+      EXPECT_LT(de.cwiseAbs().maxCoeff(), 2e-3 * (1 + J.col(k).head(8).cwiseAbs().maxCoeff())) << k;
+    }
+  }
+}
+
 TEST(Reconstruction, IppeAndRefinementRecoverRandomPosesAndPickTheTrueMirror) {
   const HelipadGeometry g;
   Rng rng(24, 0);
