@@ -16,6 +16,7 @@
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/detector_impl.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
 
 namespace shipland::vision {
@@ -187,6 +188,33 @@ TEST(DetectorAllocation, TrackingAllocatesNothingAfterWarmUp) {
   EXPECT_EQ(allocations() - before, 0);
   EXPECT_EQ(found, static_cast<int>(images.size()));
   EXPECT_GE(by_model, static_cast<int>(images.size()) - 2);
+}
+
+// lead: step 2's convex zone fill (fill_convex_hull, DetectorParams::zone_fill_convex) first on a
+// short blob, then on blobs up to the image's full height: its scratch is sized to the image's
+// height at its first use, so the taller blobs allocate nothing (it grew with the blob before).
+TEST(DetectorAllocation, TheConvexZoneFillAllocatesNothingOnTallerBlobsAfterItsFirstUse) {
+  cv::Mat dst(480, 640, CV_8UC1, cv::Scalar(0));
+  const auto diamond = [](int cx, int cy, int r) {
+    std::vector<cv::Point> poly;
+    for (int k = 0; k < 4 * r; ++k) {  // a closed border, one vertex per row step
+      const int q = k / r, t = k % r;
+      const int dx[4] = {t, r - t, -t, -(r - t)}, dy[4] = {-(r - t), t, r - t, -t};
+      poly.emplace_back(cx + dx[q], cy + dy[q]);
+    }
+    return poly;
+  };
+  const std::vector<cv::Point> small = diamond(320, 240, 10);
+  std::vector<std::vector<cv::Point>> tall;
+  for (int r : {60, 150, 239}) tall.push_back(diamond(320, 240, r));
+  detail::HullScratch scratch;
+  detail::fill_convex_hull(small, dst, 255, scratch);
+  const long before = allocations();
+  for (const auto& poly : tall) detail::fill_convex_hull(poly, dst, 255, scratch);
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_EQ(dst.at<uchar>(1, 320), 255);  // the tallest diamond's top vertex row was filled
+  EXPECT_EQ(dst.at<uchar>(240, 100), 255);
+  EXPECT_EQ(dst.at<uchar>(10, 10), 0);    // outside every diamond
 }
 
 TEST(DetectorAllocation, TheCounterSeesAllocations) {

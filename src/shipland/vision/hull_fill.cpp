@@ -49,8 +49,13 @@ void fill_convex_hull(const std::vector<cv::Point>& poly, cv::Mat& dst, uchar va
   }
   const int n = y_hi - y_lo + 1;
   if (sc.row_min.size() < static_cast<std::size_t>(n)) {
-    sc.row_min.resize(static_cast<std::size_t>(n));
-    sc.row_max.resize(static_cast<std::size_t>(n));
+    // Grown at once to the image's height (a border in dst spans at most that many rows), so a
+    // taller blob after the first frame does not allocate again; the chains hold one point per row.
+    const std::size_t rows = static_cast<std::size_t>(std::max(n, dst.rows));
+    sc.row_min.resize(rows);
+    sc.row_max.resize(rows);
+    sc.left.reserve(rows);
+    sc.right.reserve(rows);
   }
   std::fill_n(sc.row_min.begin(), n, INT_MAX);
   std::fill_n(sc.row_max.begin(), n, INT_MIN);
