@@ -234,7 +234,9 @@ double angle_error_deg(const Detection& d, const render::GroundTruth& t) {
 
 // vocc: occluded frames of robust_eval --seed 7 (occlusion_25, case 6) that only the occluded-H
 // rules find (occluded_edges_covered: an H edge under the occluder set aside, the pair test or
-// the local 5d's H without contradictions), each to within 0.3 deg; and frame 93, whose square-outline pose with
+// the local 5d's H without contradictions), each to within 0.3 deg (vcont: frame 130 left out since
+// the occluder-border rule, partial_pose.cpp: a ring-fallback partial pose finds it first, 0.023
+// deg off as before, with its bar-bordered H edge set aside); and frame 93, whose square-outline pose with
 // an edge set aside is 3.5 deg off (corner RMS 1.22 px): refused by occluded_max_corner_rms_px.
 TEST(SquareOutline, OccludedHEdgesAreSetAsideWhereTheOccluderCoversThem) {
   const CameraModel camera = CameraModel::paper_default();
@@ -247,7 +249,7 @@ TEST(SquareOutline, OccludedHEdgesAreSetAsideWhereTheOccluderCoversThem) {
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   Detector with(DetectorParams{}, camera, mlp), without(off, camera, mlp), ungated(no_gate, camera, mlp);
   cv::Mat img;
-  for (const int index : {28, 50, 94, 130, 154}) {
+  for (const int index : {28, 50, 94, 154}) {
     const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
     const Detection d = with.detect(img);
     ASSERT_TRUE(d.detected) << "frame " << index;
