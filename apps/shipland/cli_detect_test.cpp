@@ -127,6 +127,10 @@ TEST(CliDetect, BadInputExitsTwoWithAMessageNamingIt) {
   r = run_shipland("detect --helipad " + (dir / "fill.yaml").string() + " " + (dir / "pad.ppm").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "zone_fill")) << r.err;
+  io::write_text_file(dir / "ratio.yaml", base + "ring_contrast_ratio: 1.5\n");
+  r = run_shipland("detect --helipad " + (dir / "ratio.yaml").string() + " " + (dir / "pad.ppm").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "ring_contrast_ratio")) << r.err;
   r = run_shipland("detect --size-m -1 " + (dir / "pad.ppm").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "size_m")) << r.err;

@@ -294,6 +294,7 @@ int main(int argc, char** argv) {
   } else if (look_name == "dark_on_light") {
     look = render::HelipadLook::dark_on_light();
     params.polarity = vision::Polarity::kDarkMarks;
+    params.verify_ring_contrast_ratio = 0.5;  // printed_dark.yaml's ring_contrast_ratio
   } else if (look_name != "paper") {
     return std::fprintf(stderr, "robust_eval: --look paper|helideck_green|dark_on_light\n"), 2;
   }
@@ -430,7 +431,8 @@ int main(int argc, char** argv) {
     for (int n = 0; n < negatives; ++n) {
       // vsquare: the first decoy (where the heliport would be) under dirt or an occluder, as the
       // helipad is in the contamination and occlusion cases (the stream is the tests' too).
-      const render::FrameSpec spec = vision::testing::next_robust_eval_negative(rng, neg_effect);
+      render::FrameSpec spec = vision::testing::next_robust_eval_negative(rng, neg_effect);
+      spec.scene.look = look;  // lead: --look's colours for the decoys too (their pads, rings and H's)
       const auto rr = renderer.render(spec, img);
       const double c0 = cpu_ms();
       const vision::Detection d = detector.detect(img);

@@ -16,3 +16,7 @@ zone_hsv:
   val_min: 0.06
   val_max: 1.0
 polarity: dark_marks
+# The ring is printed in the H's ink: the model check counts a ring sample as ring only above the
+# halfway level between sheet and ink. The deck around a printed sheet is usually darker than the
+# sheet, i.e. between sheet and ink, and passed for ring at the default 0.25 (docs/vision.md).
+ring_contrast_ratio: 0.5

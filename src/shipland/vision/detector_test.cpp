@@ -94,7 +94,10 @@ namespace {
 
 DetectorParams params_for(const render::HelipadLook& look) {
   DetectorParams p;
-  if (look.h.luma() < look.pad.luma()) p.polarity = Polarity::kDarkMarks;
+  if (look.h.luma() < look.pad.luma()) {  // the printed pad: data/vision/helipads/printed_dark.yaml
+    p.polarity = Polarity::kDarkMarks;
+    p.verify_ring_contrast_ratio = 0.5;  // as the file's ring_contrast_ratio
+  }
   if (look.pad.g > 1.5 * look.pad.r) {  // the green helideck: data/vision/helipads/helideck_green.yaml
     p.zone_hsv = {90, 190, 0.25, 1.0, 0.06, 0.9};
     p.zone_fill_convex = true;  // as the file's zone_fill: convex_hull
@@ -144,6 +147,30 @@ TEST(Detector, AHelidecksConvexZoneFillKeepsTheMarksBesideAnOccluderOnItsBorder)
   EXPECT_EQ(before.wrong, 0);
   EXPECT_EQ(after.wrong, 0);
   EXPECT_GE(after.correct, before.correct + 12) << before.correct << " -> " << after.correct;
+}
+
+// lead: a printed pad's ring is the H's ink (printed_dark.yaml: ring_contrast_ratio 0.5). Its deck
+// is darker than its sheet, i.e. between sheet and ink: at the default 0.25 the global model check
+// counted deck samples as ring, and a square odd H in a ring on a printed sheet at the image's
+// border (robust_eval --look dark_on_light --seed 7, negative 251) was taken for the helipad with
+// a pose tilted to make it the canonical H's shape. The file's settings refuse it; the default
+// ratio is the control that the frame still exercises the rule.
+TEST(Detector, APrintedPadsDeckDoesNotPassForItsRing) {
+  Fixture& f = fixture();
+  const render::HelipadLook look = render::HelipadLook::dark_on_light();
+  render::FrameSpec spec = testing::robust_eval_negative(7, 251, testing::NegativeEffect::kNone);
+  spec.scene.look = look;
+  render::FrameRenderer renderer(f.camera);
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  ASSERT_FALSE(r.decoys.empty());
+  const DetectorParams file = params_for(look);
+  DetectorParams loose = file;
+  loose.verify_ring_contrast_ratio = 0.25;
+  const Detection d = Detector(file, f.camera, f.classifier).detect(img);
+  EXPECT_FALSE(d.detected);
+  EXPECT_TRUE(Detector(loose, f.camera, f.classifier).detect(img).detected)
+      << "the control no longer reaches the ring threshold: pick another printed decoy frame";
 }
 
 TEST(Detector, LensDistortionFromTheCalibrationIsModelled) {
