@@ -35,6 +35,7 @@ Mat3 normalising_transform(const Vec2* p, int n) {
 // triangle of a) and inverse iteration with it (homography_dlt).
 struct Chol9 {
   double a[9][9];
+  double inv_diag[9];  // vspeed8: 1 / L(j, j): the substitutions multiply (their divisions were most of their time)
   bool factor() {
     for (int j = 0; j < 9; ++j) {
       double d = a[j][j];
@@ -42,6 +43,7 @@ struct Chol9 {
       if (!(d > 0)) return false;
       const double l = std::sqrt(d);
       a[j][j] = l;
+      inv_diag[j] = 1.0 / l;
       for (int i = j + 1; i < 9; ++i) {
         double s = a[i][j];
         for (int k = 0; k < j; ++k) s -= a[i][k] * a[j][k];
@@ -54,32 +56,41 @@ struct Chol9 {
     for (int i = 0; i < 9; ++i) {
       double s = x[i];
       for (int k = 0; k < i; ++k) s -= a[i][k] * x[k];
-      x[i] = s / a[i][i];
+      x[i] = s * inv_diag[i];
     }
     for (int i = 8; i >= 0; --i) {
       double s = x[i];
       for (int k = i + 1; k < 9; ++k) s -= a[k][i] * x[k];
-      x[i] = s / a[i][i];
+      x[i] = s * inv_diag[i];
     }
   }
-  // The unit eigenvector of M's smallest eigenvalue after `solves` inverse iterations from a fixed
-  // start (made orthogonal to the unit vector `away`, if given). False if it vanishes.
-  bool smallest(double* x, int solves, const double* away = nullptr) const {
+  // The unit eigenvector of M's smallest eigenvalue by inverse iteration from a fixed start (made
+  // orthogonal to the unit vector `away`, if given): at most max_solves solves, fewer once a solve
+  // changes no component by more than change_tol (vspeed8; after two solves at least; 0: all).
+  // Returns the solves done, 0 if the vector vanished.
+  int smallest(double* x, int max_solves, double change_tol, const double* away = nullptr) const {
     for (int k = 0; k < 9; ++k) x[k] = 1.0 + 0.125 * k;  // not orthogonal to any eigenvector in practice
-    for (int it = 0; it < solves; ++it) {
+    for (int it = 0; it < max_solves; ++it) {
       if (away) {
         double p = 0;
         for (int k = 0; k < 9; ++k) p += x[k] * away[k];
         for (int k = 0; k < 9; ++k) x[k] -= p * away[k];
       }
+      std::array<double, 9> before;
+      std::copy(x, x + 9, before.begin());
       solve(x);
       double n2 = 0;
       for (int k = 0; k < 9; ++k) n2 += x[k] * x[k];
-      if (!(n2 > 0) || !std::isfinite(n2)) return false;
+      if (!(n2 > 0) || !std::isfinite(n2)) return 0;
       const double inv = 1.0 / std::sqrt(n2);
-      for (int k = 0; k < 9; ++k) x[k] *= inv;
+      double change = 0;
+      for (int k = 0; k < 9; ++k) {
+        x[k] *= inv;
+        change = std::max(change, std::abs(x[k] - before[static_cast<std::size_t>(k)]));
+      }
+      if (it >= 1 && change <= change_tol) return it + 1;
     }
-    return true;
+    return max_solves;
   }
 };
 }  // namespace
@@ -107,6 +118,13 @@ bool homography_dlt(const Vec2* xy, const Vec2* uv, int n, Mat3& H) {
   // lambda_1 is the smallest with h deflated (M + scale h h^T), from three more solves and its
   // Rayleigh quotient (which converges from above, fastest where lambda_1 is near zero).
   // Where a factor fails (a non-positive pivot) the eigen-solver decides, as before.
+  // vspeed8: the iteration stops once a solve moves no component of h by more than 1e-14 (the
+  // next would move it by that times the ratio above: 2 solves for 4 points, 3-4 for 12; at most 8
+  // as before), the deflated one after 3 solves (where lambda_1 is near zero its vector converges
+  // at once; elsewhere the quotient, an upper bound of lambda_1, only has to exceed the limit).
+  // The result is checked: its eigen-residual |AtA h - rho h| must be <= 1e-8 of the gap to
+  // lambda_1 (so h is within ~1e-8 rad of the eigenvector; at convergence ~1e-14), else the
+  // eigen-solver decides.
   const double scale = std::max(1.0, AtA.diagonal().maxCoeff());
   Eigen::Matrix<double, 9, 1> h;
   bool solved = false;
@@ -115,17 +133,32 @@ bool homography_dlt(const Vec2* xy, const Vec2* uv, int n, Mat3& H) {
     for (int c = 0; c < 9; ++c)
       for (int r = 0; r < 9; ++r) M.a[r][c] = AtA(r, c) + (r == c ? 1e-13 * scale : 0.0);
     std::array<double, 9> x{}, v1{};
-    if (M.factor() && M.smallest(x.data(), 8)) {
+    if (M.factor() && M.smallest(x.data(), 8, 1e-14) > 0) {
       Chol9 D;
       for (int c = 0; c < 9; ++c)
         for (int r = 0; r < 9; ++r) D.a[r][c] = AtA(r, c) + (r == c ? 1e-13 * scale : 0.0) + scale * x[static_cast<std::size_t>(r)] * x[static_cast<std::size_t>(c)];
-      if (D.factor() && D.smallest(v1.data(), 5, x.data())) {
+      if (D.factor() && D.smallest(v1.data(), 3, 0.0, x.data()) > 0) {
         double q = 0;
         for (int r = 0; r < 9; ++r)
           for (int c = 0; c < 9; ++c) q += v1[static_cast<std::size_t>(r)] * AtA(r, c) * v1[static_cast<std::size_t>(c)];
         if (q <= 1e-12 * scale) return false;  // degenerate
-        for (int k = 0; k < 9; ++k) h(k) = x[static_cast<std::size_t>(k)];
-        solved = true;
+        // The eigen-residual of h (rho: its Rayleigh quotient).
+        std::array<double, 9> y{};
+        double rho = 0;
+        for (int r = 0; r < 9; ++r) {
+          for (int c = 0; c < 9; ++c) y[static_cast<std::size_t>(r)] += AtA(r, c) * x[static_cast<std::size_t>(c)];
+          rho += x[static_cast<std::size_t>(r)] * y[static_cast<std::size_t>(r)];
+        }
+        double res2 = 0;
+        for (int r = 0; r < 9; ++r) {
+          const double e = y[static_cast<std::size_t>(r)] - rho * x[static_cast<std::size_t>(r)];
+          res2 += e * e;
+        }
+        const double gap = q - rho;
+        if (gap > 0 && res2 <= 1e-16 * gap * gap) {
+          for (int k = 0; k < 9; ++k) h(k) = x[static_cast<std::size_t>(k)];
+          solved = true;
+        }
       }
     }
   }
