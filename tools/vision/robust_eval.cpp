@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
   double occ_max_rms = -1;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
+  std::vector<int> only_frames;  // vocc: --frames a,b,...: detect only these frame numbers of each case (the others drawn, not rendered)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--baseline") {
@@ -198,7 +199,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -207,6 +208,8 @@ int main(int argc, char** argv) {
       else if (a == "--negatives") negatives = std::stoi(argv[++i]);
       else if (a == "--seed") seed = std::stoull(argv[++i]);
       else if (a == "--cases") cases_arg = argv[++i];
+      else if (a == "--frames")
+        for (const std::string& f : split(argv[++i])) only_frames.push_back(std::stoi(f));
       else if (a == "--dump") dump = argv[++i];
       else if (a == "--dump-max") dump_max = std::stoi(argv[++i]);
       else if (a == "--max-rms") max_rms = std::stod(argv[++i]);
@@ -346,6 +349,7 @@ int main(int argc, char** argv) {
       spec.seed = rng.next_u64();
       spec.scene.look = look;
       apply(spec);
+      if (!only_frames.empty() && std::find(only_frames.begin(), only_frames.end(), n) == only_frames.end()) continue;
       const auto r = renderer.render(spec, img);
       const double c0 = cpu_ms();
       const vision::Detection d = detector.detect(img);

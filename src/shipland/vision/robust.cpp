@@ -498,10 +498,10 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
       const bool occluded = !dirty && square_check && params.occluded_edges_covered &&
                             h_edge_pairs_covered[e] >= params.occluded_edge_min_covered;
       n_occluded += occluded;
-      VQ_LOG("  EC edge %zu: rms %.2f off %.2f own sd %.2f n %d pairs ok %d cov %d bad %d%s\n", e, rms, d, sd_own, L.count,
+      VQ_LOG("  EC edge %zu: rms %.2f own sd %.2f n %d pairs ok %d cov %d bad %d%s\n", e, rms, sd_own, L.count,
              h_edge_pairs_ok[e], h_edge_pairs_covered[e], h_edge_pairs_bad[e], dirty ? " covered" : (occluded ? " occluded" : ""));
     } else if (rms > params.verify_line_max_px) {
-      VQ_LOG("  EC edge %zu: rms %.2f off %.2f n %d pairs ok %d cov %d bad %d\n", e, rms, d, L.count, h_edge_pairs_ok[e],
+      VQ_LOG("  EC edge %zu: rms %.2f n %d pairs ok %d cov %d bad %d\n", e, rms, L.count, h_edge_pairs_ok[e],
              h_edge_pairs_covered[e], h_edge_pairs_bad[e]);
     }
     if (dirty) {
@@ -992,7 +992,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // The pad's mask (zone pixels at or above t_pad; with `band` >= 0, that reading of the pad's
   // band instead), cleaned by a 3 x 3 median and traced; its largest outer borders in outl.
   // Returns how many.
-  const auto trace_outlines = [&](int band) {
+  const auto trace_outlines = [&](int band, int cap) {
     // lead: views of grown-only stores: the working size changes with the decimation, and a
     // create() at each change allocated (BM_NoHelipad640x480: 0.5 allocations per frame).
     sq_mask = view_of(sq_mask_store, rows, cols, CV_8UC1);
@@ -1018,11 +1018,11 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
 #endif
     const int n = tracer.trace(sq_mask_clean, sq_contours, sq_info);
     int n_out = 0;
-    for (int i = 0; i < n && max_out > 0; ++i) {
+    for (int i = 0; i < n && cap > 0; ++i) {
       if (sq_info[static_cast<std::size_t>(i)].is_hole) continue;
       const double a = cv::contourArea(sq_contours[static_cast<std::size_t>(i)]);
       if (a < min_area) continue;
-      if (n_out < max_out) {
+      if (n_out < cap) {
         outl[static_cast<std::size_t>(n_out++)] = {a, i};
       } else {
         auto* smallest = std::min_element(outl.begin(), outl.begin() + n_out);
@@ -1031,6 +1031,36 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     }
     std::sort(outl.begin(), outl.begin() + n_out, [](const auto& a, const auto& b) { return a.first > b.first; });
     return n_out;
+  };
+  // vocc: a bar across the pad cuts its outline in two (a dark bar in the pad's mask, a light one
+  // in its bands): the convex hull of two pieces of one reading is the square, less the corners
+  // the bar covers (quads_from_outline takes those from their sides' lines), and a side the bar
+  // crosses is one hull edge across the gap. After each reading's trace, the hulls of the pairs
+  // among its kMergeOutlines largest outlines that are at most kMaxHullGrowth times their areas'
+  // sum (a bar covering up to half the pad: a square's two pieces fill their hull but for the
+  // bar's strip) are kept in sq_scratch.merged; their quads are tried only when everything else
+  // but the quarter test failed, so every pose found before is found the same way.
+  constexpr int kMergeOutlines = 4;       // outlines per reading (the pad's pieces among deck patches)
+  constexpr double kMaxHullGrowth = 2.0;  // hull area / the two pieces' area
+  static_assert(kMergeOutlines * (kMergeOutlines - 1) / 2 * 3 <= detail::kMaxMergedHulls);
+  const int trace_cap = std::max(max_out, kMergeOutlines);
+  sq_scratch.n_merged = 0;
+  const auto collect_hulls = [&]([[maybe_unused]] int reading, int n_o) {
+    n_o = std::min(n_o, kMergeOutlines);
+    for (int i = 0; i < n_o; ++i)
+      for (int j = i + 1; j < n_o && sq_scratch.n_merged < detail::kMaxMergedHulls; ++j) {
+        const auto& oi = outl[static_cast<std::size_t>(i)];
+        const auto& oj = outl[static_cast<std::size_t>(j)];
+        const std::vector<cv::Point>& hull =
+            detail::convex_hull_of_two(sq_contours[static_cast<std::size_t>(oi.second)], sq_contours[static_cast<std::size_t>(oj.second)], sq_scratch);
+        if (hull.size() < 4) continue;
+        const double a_hull = cv::contourArea(hull);
+        VQ_LOG("  SQ: reading %d pieces %d+%d: areas %.0f + %.0f, hull %.0f -> merged %d\n", reading, i, j, oi.first, oj.first, a_hull,
+               sq_scratch.n_merged);
+        if (a_hull > kMaxHullGrowth * (oi.first + oj.first)) continue;
+        auto& kept = sq_scratch.merged[static_cast<std::size_t>(sq_scratch.n_merged++)];
+        kept.assign(hull.begin(), hull.end());
+      }
   };
   detail::OutlineLimits lim;
   lim.min_support_frac = params.square_min_support;
@@ -1200,7 +1230,9 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   std::array<RefinedQuad, kMaxQuads> done;
   int n_done = 0;
   std::array<detail::OutlineQuad, detail::kMaxOutlineQuads> quads;
-  int n_out = trace_outlines(-1);
+  int n_out = trace_outlines(-1, trace_cap);
+  collect_hulls(-1, n_out);
+  n_out = std::min(n_out, max_out);
   for (int o = 0; o < n_out; ++o) {
     const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
                                               lim, sq_scratch, quads);
@@ -1228,7 +1260,9 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     for (int i = 0; i < n_done; ++i) add_completions(done[static_cast<std::size_t>(i)].cr, done[static_cast<std::size_t>(i)].o, done[static_cast<std::size_t>(i)].qi,
                                                      done[static_cast<std::size_t>(i)].measured, done[static_cast<std::size_t>(i)].open_side);
   for (int band = 0; band < 2 && params.square_pad_band && any_band; ++band) {
-    n_out = trace_outlines(band);
+    n_out = trace_outlines(band, trace_cap);
+    collect_hulls(band, n_out);
+    n_out = std::min(n_out, max_out);
     for (int o = 0; o < n_out; ++o) {
       const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
                                                 lim, sq_scratch, quads);
@@ -1241,6 +1275,21 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
         if (open_side < 0) add_yaws(cr, 100 * (band + 1) + o, qi, -1, measured);
         if (params.square_complete_sides) add_completions(cr, 100 * (band + 1) + o, qi, measured, open_side);
       }
+    }
+  }
+  if (n_hyp > 0 && try_poses()) return true;
+  // vocc: then the hulls of two pieces of each reading (collect_hulls).
+  n_hyp = 0;
+  for (int h = 0; h < sq_scratch.n_merged; ++h) {
+    const int nq = detail::quads_from_outline(sq_scratch.merged[static_cast<std::size_t>(h)], cv::Size(cols, rows), lim, sq_scratch, quads);
+    for (int qi = 0; qi < nq; ++qi) {
+      RefinedQuad rq;
+      rq.open_side = quads[static_cast<std::size_t>(qi)].open_side;
+      if (rq.open_side >= 0 || !refine_quad(quads[static_cast<std::size_t>(qi)].corners, rq.cr, rq.measured, rq.open_side)) continue;
+      rq.o = 1000 + h;  // for the trace
+      rq.qi = qi;
+      add_yaws(rq.cr, rq.o, qi, -1, rq.measured);
+      if ((rq.measured & 0xFu) == 0xFu && n_done < kMaxQuads) done[static_cast<std::size_t>(n_done++)] = rq;  // for the quarter test
     }
   }
   if (n_hyp > 0 && try_poses()) return true;

@@ -313,4 +313,37 @@ bool complete_square_from_three_sides(const Mat3& K, const Mat3& K_inv, double s
   return project(pa + side_m * dn, out[static_cast<std::size_t>((j + 1) % 4)]) && project(pb + side_m * dn, out[static_cast<std::size_t>(j)]);
 }
 
+// vocc: the hull of two borders' vertices (square_outline.hpp).
+const std::vector<cv::Point>& convex_hull_of_two(const std::vector<cv::Point>& a, const std::vector<cv::Point>& b, OutlineScratch& sc) {
+  auto& pts = sc.pts;
+  auto& h = sc.hull;
+  pts.clear();
+  pts.insert(pts.end(), a.begin(), a.end());
+  pts.insert(pts.end(), b.begin(), b.end());
+  std::sort(pts.begin(), pts.end(), [](const cv::Point& p, const cv::Point& q) { return p.x < q.x || (p.x == q.x && p.y < q.y); });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  h.clear();
+  const std::size_t n = pts.size();
+  if (n < 3) {
+    h.insert(h.end(), pts.begin(), pts.end());
+    return h;
+  }
+  // Twice the signed area of (o, p, q); > 0 for a left turn in x-right, y-up terms.
+  const auto turn = [](const cv::Point& o, const cv::Point& p, const cv::Point& q) {
+    return static_cast<long long>(p.x - o.x) * (q.y - o.y) - static_cast<long long>(p.y - o.y) * (q.x - o.x);
+  };
+  h.resize(2 * n);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {  // the lower chain
+    while (k >= 2 && turn(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = n - 1, lo = k + 1; i-- > 0;) {  // the upper chain
+    while (k >= lo && turn(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);  // the last point is the first
+  return h;
+}
+
 }  // namespace shipland::vision::detail

@@ -19,11 +19,17 @@
 
 namespace shipland::vision::detail {
 
+constexpr int kMaxMergedHulls = 18;  ///< vocc: hulls of two pieces kept per frame (robust.cpp square_hypothesis)
+
 /// Reused buffers of quad_from_outline (grown, never shrunk: no allocation once warmed up).
 struct OutlineScratch {
   std::vector<cv::Point> chain;     // the outline, one point per pixel step
   std::vector<unsigned char> keep;  // Douglas-Peucker vertex flags, per chain point
   std::vector<Vec2> run;            // one run's points for its line fit
+  std::vector<cv::Point> pts;       // vocc: convex_hull_of_two's points, sorted
+  std::vector<cv::Point> hull;      // vocc: its result
+  std::array<std::vector<cv::Point>, kMaxMergedHulls> merged;  // vocc: the hulls kept for the merge stage
+  int n_merged = 0;
 };
 
 /// Limits of the quad fit (all lengths in the outline's pixels).
@@ -71,5 +77,12 @@ int quads_from_outline(const std::vector<cv::Point>& poly, cv::Size image, const
 /// camera).
 bool complete_square_from_three_sides(const Mat3& K, const Mat3& K_inv, double side_m, const std::array<Vec2, 4>& cr, int j,
                                       std::array<Vec2, 4>& out);
+
+/// vocc: the convex hull of the vertices of two traced borders (`a`, `b`), for the pieces of a
+/// pad cut in two by a bar (robust.cpp square_hypothesis): the hull of a square's two pieces is
+/// the square, less the corners the bar covers; a side the bar crosses is one straight hull edge
+/// across the gap. Andrew's monotone chain; the result (counter-clockwise in x-right, y-up
+/// terms, no repeated or collinear vertices) is in `scratch.hull`, which is returned.
+const std::vector<cv::Point>& convex_hull_of_two(const std::vector<cv::Point>& a, const std::vector<cv::Point>& b, OutlineScratch& scratch);
 
 }  // namespace shipland::vision::detail

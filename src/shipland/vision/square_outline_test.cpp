@@ -478,5 +478,99 @@ TEST(SquareOutline, TheQuarterTestFindsAHiddenHsPoseAndRefusesPaintOutsideTheH) 
   }
 }
 
+// vocc: the hull of a square's two pieces, cut by a diagonal strip through the middle, is the
+// square: its 4 corners, and the two pieces' broken sides one hull edge each (the quad of the
+// hull's outline has the square's corners).
+TEST(SquareOutline, TheHullOfASquaresTwoPiecesIsTheSquare) {
+  const cv::Size size(320, 240);
+  const std::vector<cv::Point> square{{60, 40}, {200, 40}, {200, 180}, {60, 180}};
+  // The strip between the lines x + y = 200 and x + y = 240 (30 px wide) removed.
+  const auto a = outline_of({{60, 40}, {160, 40}, {60, 140}}, size);
+  const auto b = outline_of({{200, 40}, {200, 180}, {60, 180}}, size);
+  detail::OutlineScratch sc;
+  const std::vector<cv::Point> hull = detail::convex_hull_of_two(a, b, sc);
+  ASSERT_GE(hull.size(), 4u);
+  for (const cv::Point& c : square) {
+    bool on_hull = false;
+    for (const cv::Point& h : hull) on_hull = on_hull || std::abs(h.x - c.x) + std::abs(h.y - c.y) <= 1;
+    EXPECT_TRUE(on_hull) << c;
+  }
+  // Convex: every vertex turns the same way.
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const cv::Point p = hull[i], q = hull[(i + 1) % hull.size()], r = hull[(i + 2) % hull.size()];
+    EXPECT_GT(static_cast<long long>(q.x - p.x) * (r.y - p.y) - static_cast<long long>(q.y - p.y) * (r.x - p.x), 0);
+  }
+  detail::OutlineLimits lim;
+  std::array<detail::OutlineQuad, detail::kMaxOutlineQuads> quads;
+  const int n = detail::quads_from_outline(hull, size, lim, sc, quads);
+  ASSERT_GE(n, 1);
+  std::vector<Vec2> truth;
+  for (const cv::Point& c : square) truth.emplace_back(c.x, c.y);
+  EXPECT_LT(best_match(quads, n, truth).second, 1.5);
+  // The pieces alone have no such quad of the whole square.
+  const int na = detail::quads_from_outline(a, size, lim, sc, quads);
+  EXPECT_TRUE(na == 0 || best_match(quads, na, truth).second > 20.0);
+}
+
+// vocc: occluded frames of robust_eval --seed 7 (occlusion_25, case 6) whose pad a bar cuts in
+// two pieces, missed by main 19486fc and found from the convex hull of the two pieces (robust.cpp
+// square_hypothesis, its merge stage; 137 and 169 a dark bar, 149 a dark bar through the H, 180 a
+// dark bar along the H): each within 5 % of the side and 0.5 deg. Each frame with the ring's
+// inside painted in the pad's colour where the occluder does not cover it (the H gone: a ring on a
+// pad cut by a bar) is refused.
+TEST(SquareOutline, APadCutInTwoByABarIsFoundFromItsPiecesHull) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector detector(DetectorParams{}, camera, mlp);
+  const HelipadGeometry g;
+  const double S = g.size_m;
+  cv::Mat img;
+  for (const int index : {137, 149, 169, 180}) {
+    const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
+    const Detection d = detector.detect(img);
+    ASSERT_TRUE(d.detected) << "frame " << index;
+    EXPECT_TRUE(d.square_outline) << "frame " << index;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
+    EXPECT_LE(angle_error_deg(d, truth), 0.5) << "frame " << index;
+    // The pad's colour: the median (by sum) of the unoccluded pixels on a square path 0.46 S out.
+    const cv::Mat& hidden = renderer.occluder_mask();
+    std::vector<cv::Vec3b> pad;
+    for (int j = 0; j < 64; ++j) {
+      const double t = -0.46 + 0.92 * j / 64;
+      for (const Vec2& xy : {Vec2(t, -0.46), Vec2(0.46, t), Vec2(-t, 0.46), Vec2(-0.46, -t)}) {
+        Vec2 uv;
+        if (!camera.project(truth.T_C_D * Vec3(xy.x() * S, xy.y() * S, 0), uv)) continue;
+        const cv::Point p(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+        if (p.x >= 0 && p.y >= 0 && p.x < img.cols && p.y < img.rows && !hidden.at<uchar>(p)) pad.push_back(img.at<cv::Vec3b>(p));
+      }
+    }
+    ASSERT_GE(pad.size(), 32u) << "frame " << index;
+    std::nth_element(pad.begin(), pad.begin() + static_cast<std::ptrdiff_t>(pad.size() / 2), pad.end(),
+                     [](const cv::Vec3b& a, const cv::Vec3b& b) { return a[0] + a[1] + a[2] < b[0] + b[1] + b[2]; });
+    const cv::Vec3b pad_bgr = pad[pad.size() / 2];
+    cv::Mat no_h = img.clone();
+    const double r_in = 0.98 * g.ring_inner_frac * S;
+    int painted = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        if (hidden.at<uchar>(y, x)) continue;
+        // The deck point under pixel (x, y): the ray's intersection with the deck plane.
+        const Vec3 ray = camera.ray_from_pixel(Vec2(x, y));
+        const Vec3 ray_D = truth.T_C_D.R.transpose() * ray, o_D = -(truth.T_C_D.R.transpose() * truth.T_C_D.t);
+        if (std::abs(ray_D.z()) < 1e-12) continue;
+        const double s = -o_D.z() / ray_D.z();
+        const Vec3 P = o_D + s * ray_D;
+        if (s > 0 && P.head<2>().norm() < r_in) {
+          no_h.at<cv::Vec3b>(y, x) = pad_bgr;
+          ++painted;
+        }
+      }
+    ASSERT_GT(painted, 100) << "frame " << index;
+    EXPECT_FALSE(detector.detect(no_h).detected) << "frame " << index << " with the H painted over";
+  }
+}
+
 }  // namespace
 }  // namespace shipland::vision
