@@ -206,12 +206,14 @@ DetectorParams square_as_vsquare() {
 }
 
 // vocc: an occluded stream: the completed squares and the pad's band find more, none wrong
-// (measured: 86 -> 91 of 120).
+// (measured: 86 -> 91 of 120 when written; 100 -> 103 on 18 Dec with the hull of two pieces,
+// which has no switch and runs in both, and finds one of the frames the completions found before).
 TEST(SquareOutline, OccludedHelipadsAreFoundFromThreeSidesAndThePadsBand) {
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
   const Counts before = testing::count_scenes(square_as_vsquare(), 44, 120, occluder);
   const Counts after = testing::count_scenes(DetectorParams{}, 44, 120, occluder);
-  EXPECT_GE(after.correct, before.correct + 4) << "before " << before.correct;
+  EXPECT_GE(after.correct, before.correct + 3) << "before " << before.correct;
+  EXPECT_EQ(before.wrong, 0);
   EXPECT_EQ(after.wrong, 0);
 }
 
@@ -319,7 +321,8 @@ TEST(SquareOutline, ColouredOccludersOverTheHAreCovered) {
 
 // vocc: occluded frames of robust_eval --seed 3 (occlusion_25) that only the U quads find
 // (square_open_quads: the pad's outline with 3 sides in a U, its fourth under a bar), each to
-// within 0.1 deg; none of them with the U quads off.
+// within 0.1 deg. With the U quads off, 56 is refused; 15 and 58 are found since 18 Dec by the hull
+// of the pad's two pieces (tried after the U quads), correctly.
 TEST(SquareOutline, APadWithOneSideUnderABarIsCompletedFromItsUOfThreeSides) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
@@ -336,7 +339,12 @@ TEST(SquareOutline, APadWithOneSideUnderABarIsCompletedFromItsUOfThreeSides) {
     EXPECT_TRUE(d.square_outline) << "frame " << index;
     EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
     EXPECT_LE(angle_error_deg(d, truth), 0.1) << "frame " << index;
-    EXPECT_FALSE(without.detect(img).detected) << "frame " << index;
+    const Detection w = without.detect(img);
+    if (index == 56) {
+      EXPECT_FALSE(w.detected) << "frame " << index;
+    } else if (w.detected) {
+      EXPECT_LE(corner_error_px(w, truth), 0.05 * side_px(truth)) << "frame " << index << " without U quads";
+    }
   }
 }
 
@@ -514,8 +522,8 @@ TEST(SquareOutline, TheHullOfASquaresTwoPiecesIsTheSquare) {
 
 // vocc: occluded frames of robust_eval --seed 7 (occlusion_25, case 6) whose pad a bar cuts in
 // two pieces, missed by main 19486fc and found from the convex hull of the two pieces (robust.cpp
-// square_hypothesis, its merge stage; 137 and 169 a dark bar, 149 a dark bar through the H, 180 a
-// dark bar along the H): each within 5 % of the side and 0.5 deg. Each frame with the ring's
+// square_hypothesis, its merge stage; 137, 149 and 180 a dark bar across the pad and the H, 169 a
+// light disc over the pad's side and the ring): each within 5 % of the side and 0.5 deg. Each frame with the ring's
 // inside painted in the pad's colour where the occluder does not cover it (the H gone: a ring on a
 // pad cut by a bar) is refused.
 TEST(SquareOutline, APadCutInTwoByABarIsFoundFromItsPiecesHull) {
