@@ -130,7 +130,7 @@ TEST(CliDetect, BadInputExitsTwoWithAMessageNamingIt) {
   io::write_text_file(dir / "ratio.yaml", base + "ring_contrast_ratio: 1.5\n");
   r = run_shipland("detect --helipad " + (dir / "ratio.yaml").string() + " " + (dir / "pad.ppm").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(contains(r.err, "ring_contrast_ratio")) << r.err;
+  EXPECT_TRUE(contains(r.err, "ratio.yaml") && contains(r.err, "ring_contrast_ratio")) << r.err;  // the file and its key
   r = run_shipland("detect --size-m -1 " + (dir / "pad.ppm").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "size_m")) << r.err;

@@ -122,6 +122,7 @@ void read_detector_params(io::YamlMap& m, vision::DetectorParams& p) {
   m.read("verify_ground_fraction", p.verify_ground_fraction);
   m.read("verify_ring_fraction", p.verify_ring_fraction);
   m.read("verify_ring_fraction_h_only", p.verify_ring_fraction_h_only);
+  m.read("verify_ring_contrast_ratio", p.verify_ring_contrast_ratio);  // the helipad file's ring_contrast_ratio
   m.read("max_reprojection_rms_px", p.max_reprojection_rms_px);
   m.read("pixel_sigma_floor_px", p.pixel_sigma_floor_px);
   m.read("prefer_deck_x_up", p.prefer_deck_x_up);

@@ -1039,7 +1039,9 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // among its kMergeOutlines largest outlines that are at most kMaxHullGrowth times their areas'
   // sum (a bar covering up to half the pad: a square's two pieces fill their hull but for the
   // bar's strip) are kept in sq_scratch.merged; their quads are tried only when everything else
-  // but the quarter test failed, so every pose found before is found the same way.
+  // but the quarter test failed. So a pose found before is found the same way, except in the
+  // quarter test, which gets the hull quads too: one may rank first or make it reach
+  // square_max_poses sooner (not excluded by construction; no frame lost on robust_eval's seeds).
   constexpr int kMergeOutlines = 4;       // outlines per reading (the pad's pieces among deck patches)
   constexpr double kMaxHullGrowth = 2.0;  // hull area / the two pieces' area
   static_assert(kMergeOutlines * (kMergeOutlines - 1) / 2 * 3 <= detail::kMaxMergedHulls);
