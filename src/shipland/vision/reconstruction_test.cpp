@@ -175,6 +175,26 @@ PoseObservations observations(const CameraModel& cam, const Pose& T, const Helip
   return obs;
 }
 
+// Central differences (step 1e-7) of the pose residuals along the pose's coordinate k: 0-2 the
+// translation (m), 3-5 a rotation vector (rad) applied on the left, as the LM perturbs the pose.
+bool numeric_column(const CameraModel& cam, const PoseObservations& obs, const Pose& T, int k, Eigen::VectorXd& num) {
+  constexpr double h = 1e-7;
+  Pose Tp = T, Tm = T;
+  if (k < 3) {
+    Tp.t(k) += h;
+    Tm.t(k) -= h;
+  } else {
+    Vec3 w = Vec3::Zero();
+    w(k - 3) = h;
+    Tp.R = rotation_from_vector(w) * T.R;
+    Tm.R = rotation_from_vector(-w) * T.R;
+  }
+  Eigen::VectorXd rp, rm;
+  if (!pose_residuals(cam, obs, Tp, rp, nullptr) || !pose_residuals(cam, obs, Tm, rm, nullptr)) return false;
+  num = (rp - rm) / (2 * h);
+  return true;
+}
+
 TEST(Reconstruction, AnalyticJacobianMatchesNumericDifferences) {
   const HelipadGeometry g;
   Rng rng(23, 0);
@@ -186,21 +206,8 @@ TEST(Reconstruction, AnalyticJacobianMatchesNumericDifferences) {
     Eigen::MatrixXd J;
     ASSERT_TRUE(pose_residuals(cam, obs, T, r0, &J));
     for (int k = 0; k < 6; ++k) {
-      const double h = k < 3 ? 1e-7 : 1e-7;
-      Pose Tp = T, Tm = T;
-      if (k < 3) {
-        Tp.t(k) += h;
-        Tm.t(k) -= h;
-      } else {
-        Vec3 w = Vec3::Zero();
-        w(k - 3) = h;
-        Tp.R = rotation_from_vector(w) * T.R;
-        Tm.R = rotation_from_vector(-w) * T.R;
-      }
-      Eigen::VectorXd rp, rm;
-      ASSERT_TRUE(pose_residuals(cam, obs, Tp, rp, nullptr));
-      ASSERT_TRUE(pose_residuals(cam, obs, Tm, rm, nullptr));
-      const Eigen::VectorXd num = (rp - rm) / (2 * h);
+      Eigen::VectorXd num;
+      ASSERT_TRUE(numeric_column(cam, obs, T, k, num));
       // Point rows exactly; edge rows up to the neglected turn of the normal and slide of the closest
       // point, both multiplied by the residual (0.05 px here).
       EXPECT_LT((num - J.col(k)).cwiseAbs().maxCoeff(), 2e-3 * (1 + J.col(k).cwiseAbs().maxCoeff())) << k;
@@ -243,21 +250,8 @@ TEST(Reconstruction, LineRowsJacobianMatchesNumericDifferences) {
     ASSERT_TRUE(pose_residuals(cam, obs, T, r0, &J));
     ASSERT_EQ(r0.size(), 8 + 3 * 12);
     for (int k = 0; k < 6; ++k) {
-      const double h = 1e-7;
-      Pose Tp = T, Tm = T;
-      if (k < 3) {
-        Tp.t(k) += h;
-        Tm.t(k) -= h;
-      } else {
-        Vec3 w = Vec3::Zero();
-        w(k - 3) = h;
-        Tp.R = rotation_from_vector(w) * T.R;
-        Tm.R = rotation_from_vector(-w) * T.R;
-      }
-      Eigen::VectorXd rp, rm;
-      ASSERT_TRUE(pose_residuals(cam, obs, Tp, rp, nullptr));
-      ASSERT_TRUE(pose_residuals(cam, obs, Tm, rm, nullptr));
-      const Eigen::VectorXd num = (rp - rm) / (2 * h);
+      Eigen::VectorXd num;
+      ASSERT_TRUE(numeric_column(cam, obs, T, k, num));
       // The line rows are exact derivatives (only the differences' truncation and rounding).
       const Eigen::VectorXd dl = num.tail(36) - J.col(k).tail(36);
       EXPECT_LT(dl.cwiseAbs().maxCoeff(), 1e-4 * (1 + J.col(k).tail(36).cwiseAbs().maxCoeff())) << k;
