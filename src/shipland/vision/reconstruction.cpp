@@ -119,12 +119,13 @@ bool homography_dlt(const Vec2* xy, const Vec2* uv, int n, Mat3& H) {
   // Rayleigh quotient (which converges from above, fastest where lambda_1 is near zero).
   // Where a factor fails (a non-positive pivot) the eigen-solver decides, as before.
   // vspeed8: the iteration stops once a solve moves no component of h by more than 1e-14 (the
-  // next would move it by that times the ratio above: 2 solves for 4 points, 3-4 for 12; at most 8
-  // as before), the deflated one after 3 solves (where lambda_1 is near zero its vector converges
+  // next would move it by that times the ratio above: converged after 2 solves for 4 points, 3-4
+  // for 12, so 3 and 4-5 are done, the last to see the change; at most 8 as before), the deflated one after 3 solves (where lambda_1 is near zero its vector converges
   // at once; elsewhere the quotient, an upper bound of lambda_1, only has to exceed the limit).
-  // The result is checked: its eigen-residual |AtA h - rho h| must be <= 1e-8 of the gap to
-  // lambda_1 (so h is within ~1e-8 rad of the eigenvector; at convergence ~1e-14), else the
-  // eigen-solver decides.
+  // The result is checked: its eigen-residual |AtA h - rho h| must be <= 1e-8 of q - rho, q the
+  // quotient above, an upper bound of lambda_1 (so h is within ~1e-8 (q - rho) / (lambda_1 - rho)
+  // rad of the eigenvector, ~1e-8 unless lambda_1 and lambda_2 nearly coincide; at convergence
+  // ~1e-14), else the eigen-solver decides.
   const double scale = std::max(1.0, AtA.diagonal().maxCoeff());
   Eigen::Matrix<double, 9, 1> h;
   bool solved = false;
@@ -471,6 +472,8 @@ constexpr std::size_t kMaxStagedEdges = 128;  // for_each_residual's staged edge
 struct EdgeXn {
   std::array<Vec2, kMaxEdgeXn> xn;
   const Vec2* data = nullptr;  // xn.data() once filled, else null
+  EdgeXn(const EdgeXn&) = delete;  // data points into this object's own xn
+  EdgeXn& operator=(const EdgeXn&) = delete;
   EdgeXn(const CameraModel& camera_model, const PoseObservations& obs) {
     if (obs.edge_px.size() > kMaxEdgeXn) return;
     const ResidualCamera camera(camera_model);
