@@ -107,28 +107,28 @@ TEST(CliDetect, BadInputExitsTwoWithAMessageNamingIt) {
   EXPECT_TRUE(contains(r.err, "320 x 240")) << r.err;
   // NaN and an unknown key in a helipad file; a nonsense polarity; a negative size.
   const std::string base = io::read_text_file(std::filesystem::path(data_dir()) / "vision/helipads/canonical.yaml");
+  // Runs detect with the helipad file `name` holding `text`.
+  const auto with_helipad = [&](const std::string& name, const std::string& text) {
+    io::write_text_file(dir / name, text);
+    return run_shipland("detect --helipad " + (dir / name).string() + " " + (dir / "pad.ppm").string());
+  };
   std::string nan_file = base;
   nan_file.replace(nan_file.find("size_m: 0.19"), 12, "size_m: .nan");
-  io::write_text_file(dir / "nan.yaml", nan_file);
-  r = run_shipland("detect --helipad " + (dir / "nan.yaml").string() + " " + (dir / "pad.ppm").string());
+  r = with_helipad("nan.yaml", nan_file);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "size_m")) << r.err;
-  io::write_text_file(dir / "typo.yaml", base + "colour: grey\n");
-  r = run_shipland("detect --helipad " + (dir / "typo.yaml").string() + " " + (dir / "pad.ppm").string());
+  r = with_helipad("typo.yaml", base + "colour: grey\n");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "colour")) << r.err;
   std::string pol = base;
   pol.replace(pol.find("bright_marks"), 12, "sideways");
-  io::write_text_file(dir / "pol.yaml", pol);
-  r = run_shipland("detect --helipad " + (dir / "pol.yaml").string() + " " + (dir / "pad.ppm").string());
+  r = with_helipad("pol.yaml", pol);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "polarity")) << r.err;
-  io::write_text_file(dir / "fill.yaml", base + "zone_fill: everything\n");
-  r = run_shipland("detect --helipad " + (dir / "fill.yaml").string() + " " + (dir / "pad.ppm").string());
+  r = with_helipad("fill.yaml", base + "zone_fill: everything\n");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "zone_fill")) << r.err;
-  io::write_text_file(dir / "ratio.yaml", base + "ring_contrast_ratio: 1.5\n");
-  r = run_shipland("detect --helipad " + (dir / "ratio.yaml").string() + " " + (dir / "pad.ppm").string());
+  r = with_helipad("ratio.yaml", base + "ring_contrast_ratio: 1.5\n");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "ratio.yaml") && contains(r.err, "ring_contrast_ratio")) << r.err;  // the file and its key
   r = run_shipland("detect --size-m -1 " + (dir / "pad.ppm").string());

@@ -78,14 +78,13 @@ void load_helipad_file(const std::filesystem::path& path, vision::DetectorParams
   // verify_ring_contrast_ratio): 0.5 where the ring is the H's own paint (a printed pad, whose deck
   // lies between its sheet and its ink and must not pass for ring), the default 0.25 where the ring
   // may be another paint (a yellow ring beside a white H).
-  if (m.read("ring_contrast_ratio", p.verify_ring_contrast_ratio) &&
-      !(p.verify_ring_contrast_ratio >= 0.0 && p.verify_ring_contrast_ratio <= 1.0))
-    throw InputError(m.where("ring_contrast_ratio") + ": expected a fraction in [0, 1], got " +
-                     std::to_string(p.verify_ring_contrast_ratio));
+  // Validated by DetectorParams::check below, with the file named.
+  m.read("ring_contrast_ratio", p.verify_ring_contrast_ratio);
   m.finish();
   with_source(path.string(), [&] {
     p.helipad.check();
     p.zone_hsv.check("zone_hsv");
+    p.check();
   });
 }
 
