@@ -35,6 +35,29 @@ void HsvRange::check(const std::string& name) const {
   require(val_min <= val_max, name + ".val_min", val_min, "<= val_max");
 }
 
+int QuarterLimits::points(double area) const { return static_cast<int>(std::ceil(area / (step_frac * step_frac))); }
+
+void QuarterLimits::check(const std::string& name) const {
+  require(std::isfinite(step_frac) && step_frac > 0 && step_frac <= 0.5, name + ".step_frac", step_frac, "(0, 0.5] strokes");
+  const auto in_range = [&](double v, const char* field, double hi) {
+    require(std::isfinite(v) && v >= 0 && v <= hi, name + "." + field, v, fmt::format("[0, {}]", hi));
+  };
+  in_range(band_out_frac, "band_out_frac", 2.0);
+  in_range(band_out_coarse_frac, "band_out_coarse_frac", 2.0);
+  in_range(band_out_min_px, "band_out_min_px", 8.0);
+  in_range(band_in_frac, "band_in_frac", 0.5);
+  in_range(band_in_coarse_frac, "band_in_coarse_frac", 0.5);
+  in_range(band_in_min_px, "band_in_min_px", 8.0);
+  fraction(paint_min_frac, name + ".paint_min_frac");
+  fraction(bare_max_frac, name + ".bare_max_frac");
+  require(bare_max_frac < paint_min_frac, name + ".bare_max_frac", bare_max_frac, "< paint_min_frac");
+  fraction(colour_frac, name + ".colour_frac");
+  in_range(flat_px, "flat_px", 4.0);
+  in_range(min_paint_in_area, "min_paint_in_area", 8.0);
+  in_range(min_other_area, "min_other_area", 8.0);
+  require(max_contradictions >= 0, name + ".max_contradictions", max_contradictions, ">= 0");
+}
+
 void DetectorParams::check() const {
   helipad.check();
   zone_hsv.check("zone_hsv");
@@ -145,6 +168,15 @@ void DetectorParams::check() const {
   require(std::isfinite(verify_remeasure_window_px) && verify_remeasure_window_px >= 1 && verify_remeasure_window_px <= 4,
           "verify_remeasure_window_px", verify_remeasure_window_px, "in [1, 4] px");
   fraction(verify_remeasure_min_fraction, "verify_remeasure_min_fraction");
+  require(partial_border_min_pairs_ok >= 1 && partial_border_min_pairs_ok <= 8, "partial_border_min_pairs_ok", partial_border_min_pairs_ok,
+          "1..8 (of an edge's 8 pairs)");
+  require(partial_border_min_pairs_covered >= 1 && partial_border_min_pairs_covered <= 8, "partial_border_min_pairs_covered",
+          partial_border_min_pairs_covered, "1..8 (of an edge's 8 pairs)");
+  require(partial_border_places >= 2 && partial_border_places <= 16, "partial_border_places", partial_border_places, "2..16");
+  require(partial_border_min_over >= 1 && partial_border_min_over <= partial_border_places, "partial_border_min_over",
+          partial_border_min_over, "1..partial_border_places");
+  require(std::isfinite(partial_border_offset_px) && partial_border_offset_px >= 0 && partial_border_offset_px <= 5,
+          "partial_border_offset_px", partial_border_offset_px, "[0, 5] px");
   require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
   // vocc
   require(std::isfinite(square_complete_min_frac) && square_complete_min_frac >= 0 && square_complete_min_frac < square_complete_max_frac,
@@ -154,6 +186,11 @@ void DetectorParams::check() const {
           square_band_above_pad, "(0, 4]");
   require(std::isfinite(square_open_min_depth_frac) && square_open_min_depth_frac > 0 && square_open_min_depth_frac <= 1.0,
           "square_open_min_depth_frac", square_open_min_depth_frac, "(0, 1]");
+  require(square_merge_outlines >= 2 && square_merge_outlines <= 4, "square_merge_outlines", square_merge_outlines,
+          "2..4 (at most 6 pairs per reading)");
+  require(std::isfinite(square_merge_max_growth) && square_merge_max_growth >= 1.0 && square_merge_max_growth <= 10.0,
+          "square_merge_max_growth", square_merge_max_growth, "[1, 10] (hull area / the pieces' area)");
+  square_quarter.check("square_quarter");
   require(std::isfinite(foreign_chroma_margin_dn) && foreign_chroma_margin_dn > 0 && foreign_chroma_margin_dn <= 255.0,
           "foreign_chroma_margin_dn", foreign_chroma_margin_dn, "(0, 255] DN");
   require(std::isfinite(occluded_max_corner_rms_px) && occluded_max_corner_rms_px > 0, "occluded_max_corner_rms_px", occluded_max_corner_rms_px, "> 0 px");

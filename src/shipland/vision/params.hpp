@@ -25,6 +25,28 @@ struct HsvRange {
 /// Marks brighter than the ground (the paper's white marks on grey) or darker (a printed pad).
 enum class Polarity { kBrightMarks, kDarkMarks };
 
+/// The quarter test's limits (quarter_test.hpp; DetectorParams::square_quarter). Units: fractions
+/// of the H's stroke or of the ring's contrast; areas in strokes squared, counted as grid points of
+/// step_frac^2 each.
+struct QuarterLimits {
+  double step_frac = 0.125;           ///< grid step, strokes; (0, 0.5]
+  double band_out_frac = 0.25;        ///< points outside the H nearer than this to its outline have no verdict, strokes (final pose)
+  double band_out_coarse_frac = 0.6;  ///< ... at the square quad's homography (its corners a few px off)
+  double band_out_min_px = 1.5;       ///< ... and at least this many image px (blur, pose error)
+  double band_in_frac = 0.1;          ///< points inside the H less deep than this have no verdict, strokes (final pose)
+  double band_in_coarse_frac = 0.25;  ///< ... at the square quad's homography (< 0.5: the bars' centre)
+  double band_in_min_px = 1.0;        ///< ... and at least this many image px
+  double paint_min_frac = 0.6;        ///< paint: at least this fraction of the ring's contrast above the ground
+  double bare_max_frac = 0.15;        ///< bare pad: within this fraction of the contrast of the ground (< paint_min_frac)
+  double colour_frac = 0.25;          ///< paint and bare: each BGR channel within this fraction of the contrast of the ring's paint / ground colour
+  double flat_px = 1.0;               ///< a point is read only if its 4 neighbours this many image px away read the same (no mixed pixel at an occluder's border)
+  double min_paint_in_area = 0.4;     ///< paint inside the pose's H, strokes squared (26 points)
+  double min_other_area = 0.2;        ///< what contradicts the other quarter, strokes squared (13 points)
+  int max_contradictions = 0;         ///< points contradicting the pose's quarter; >= 0
+  int points(double area) const;      ///< grid points of an area in strokes squared (rounded up)
+  void check(const std::string& name) const;
+};
+
 /// How the pose is computed from the marks.
 enum class PoseMethod {
   kPaper,    ///< paper step 5: homography of the 4 H outer corners -> square corners -> equations 2-5
@@ -397,6 +419,21 @@ struct DetectorParams {
   double verify_remeasure_half_px = 1.0;
   double verify_remeasure_window_px = 1.5;
   double verify_remeasure_min_fraction = 0.5;
+  /// vcont (18 Dec): an H edge off the pose measured along an occluder's border (partial_pose.cpp
+  /// set_aside_border_edges): where the H-edge test refuses a partial pose, an off edge none of whose
+  /// pairs is against the pose is set aside (not measured) if (1) the pose's own edge shows the H's
+  /// step at >= partial_border_min_pairs_ok of its 8 pairs, or hides it wholly (none supporting,
+  /// >= partial_border_min_pairs_covered covered), and (2) one side of the measured line is over the
+  /// pad (a foreign colour, darker than the pad, grey between pad and paint) at
+  /// >= partial_border_min_over of partial_border_places places along it, sampled
+  /// partial_border_offset_px beyond partial_edge_offset_frac x the stroke from the line. Pairs 1..8,
+  /// places 2..16, over 1..places, offset px [0, 5]. Measured: docs/vision.md "Robustness".
+  bool partial_border_edges = true;
+  int partial_border_min_pairs_ok = 6;
+  int partial_border_min_pairs_covered = 4;
+  int partial_border_places = 5;
+  int partial_border_min_over = 4;
+  double partial_border_offset_px = 1.0;
 
   // --- vocc: more square-outline hypotheses, tried only when the quads above gave no pose ---
   /// Each side of a quad is also taken for an occluder's edge (a strip of the pad hidden along it,
@@ -421,6 +458,20 @@ struct DetectorParams {
   /// must reach square_open_min_depth_frac of the base (working px / working px).
   bool square_open_quads = true;
   double square_open_min_depth_frac = 0.15;
+  /// The hull of two pieces (robust.cpp square_hypothesis, collect_hulls): a bar across the pad cuts
+  /// its outline in two. After each mask reading's trace, the convex hulls of the pairs among its
+  /// square_merge_outlines largest outlines whose area is at most square_merge_max_growth times the
+  /// two pieces' areas' sum (a bar covering up to half the pad) give quads that are tried after every
+  /// hypothesis above failed, before the quarter test (which gets them too). Outlines 2..4 (at most
+  /// 6 pairs per reading, 18 hulls per frame: square_outline.hpp kMaxMergedHulls); growth >= 1.
+  bool square_merge_pieces = true;
+  int square_merge_outlines = 4;
+  double square_merge_max_growth = 2.0;
+  /// The quarter test (quarter_test.hpp): last, each square quad with its 4 sides measured is tried
+  /// at the quarter turn a dense test of the H's area picks, for an H mostly hidden; the partial
+  /// pose then needs no fraction of H evidence, only nothing seen against it. Off: no such pose.
+  bool square_quarter_test = true;
+  QuarterLimits square_quarter;
   /// A foreign colour is covered (the partial pose's H-edge pairs, partial_pose.cpp h_edge_pairs):
   /// a pair that does not support the pose, one of whose two samples is more coloured (max - min
   /// of B, G, R) than the supporting pairs' inside and outside (the marks' and the pad's colour,

@@ -262,14 +262,6 @@ int over_pad(const cv::Mat& bgr, const Vec2& uv_img, bool dark, const PadLevels&
   return v >= lv.ground + lv.tol && v <= lv.mark - lv.c_min ? 1 : 0;
 }
 
-// vcont: the occluder-border test's fixed settings (partial_pose below). They are not in
-// DetectorParams yet (params.hpp's vcont block takes them in the next batched change of it).
-constexpr int kBorderMinPairsOk = 6;       // of EdgePairs::kMaxPerEdge (8) pairs at the pose: the H's step seen
-constexpr int kBorderMinPairsCovered = 4;  // ... or none supporting and this many covered: the H's edge hidden
-constexpr int kBorderPlaces = 5;           // places along the measured line (at 0, +-0.4, +-0.8 of its half length)
-constexpr int kBorderMinOver = 4;          // of them over the pad on one side
-constexpr double kBorderOffsetPx = 1.0;    // beyond partial_edge_offset_frac x the stroke, px, either side of the line
-
 }  // namespace
 
 // Returns kLevelCount on success (det filled as by reconstruct), else kLevelPose or
@@ -487,11 +479,11 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // and fits its line along it, 1-3 px off the H's edge (robust_eval --seed 7 occlusion_25 frames
   // 47 and 57: one such edge of 8, the poses 0.02 and 0.07 deg from the truth, refused by the
   // H-edge test). Such a line is not the H's, and it is set aside (not measured) if
-  // (1) the pose's own edge shows the H's step at >= kBorderMinPairsOk of its 8 pairs and none
-  //     against it, or hides it wholly (none supporting, none against, >= kBorderMinPairsCovered
+  // (1) the pose's own edge shows the H's step at >= partial_border_min_pairs_ok of its 8 pairs and none
+  //     against it, or hides it wholly (none supporting, none against, >= partial_border_min_pairs_covered
   //     covered), and
   // (2) one side of the measured line is something over the pad (over_pad: foreign colour, darker
-  //     than the pad, grey between pad and paint) at >= kBorderMinOver of kBorderPlaces places.
+  //     than the pad, grey between pad and paint) at >= partial_border_min_over of partial_border_places places.
   // An H of other proportions (a decoy) has paint and bare pad beside its shifted edge, and fails
   // (2). (1) matters: seed 7 occlusion frame 93's pose, 3.5 deg off, has an off edge with a bar
   // beside it and only 4 of its 8 pairs supporting; with (1) at 4 pairs it passed.
@@ -499,26 +491,26 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     int n_set_aside = 0;
     const bool dark = params.polarity == Polarity::kDarkMarks;
     const Mat3 K = camera.K();
-    const double off_px = params.partial_edge_offset_frac * stroke_px + kBorderOffsetPx;
+    const double off_px = params.partial_edge_offset_frac * stroke_px + params.partial_border_offset_px;
     for (std::size_t e = 0; e < 12; ++e) {
       EdgeFit& ef = h_edges[e];
       if (!ef.ok || h_edge_pairs_bad[e] != 0) continue;
-      const bool step_seen = h_edge_pairs_ok[e] >= kBorderMinPairsOk;
-      const bool hidden = h_edge_pairs_ok[e] == 0 && h_edge_pairs_covered[e] >= kBorderMinPairsCovered;
+      const bool step_seen = h_edge_pairs_ok[e] >= params.partial_border_min_pairs_ok;
+      const bool hidden = h_edge_pairs_ok[e] == 0 && h_edge_pairs_covered[e] >= params.partial_border_min_pairs_covered;
       if (!(step_seen || hidden) || line_rms_to_pose(K, T, ef.line) <= params.verify_line_max_px) continue;
       // The measured line's half length from its samples' spread along it (uniform: sqrt(3) x sd).
       const double half_len = std::sqrt(3.0 * ef.d.dot(ef.line.scatter * ef.d) / std::max(1, ef.line.count));
       const Vec2 nrm(-ef.d.y(), ef.d.x());
       std::array<int, 2> over{};
-      for (int j = 0; j < kBorderPlaces; ++j) {
-        const double f = 0.8 * (2.0 * j / (kBorderPlaces - 1) - 1.0);
+      for (int j = 0; j < params.partial_border_places; ++j) {
+        const double f = 0.8 * (2.0 * j / (params.partial_border_places - 1) - 1.0);
         const Vec2 p = ef.line.centroid_px + ef.d * (f * half_len);
         over[0] += over_pad(bgr, image_px(p + off_px * nrm), dark, levels) > 0;
         over[1] += over_pad(bgr, image_px(p - off_px * nrm), dark, levels) > 0;
       }
-      const bool border = over[0] >= kBorderMinOver || over[1] >= kBorderMinOver;
+      const bool border = over[0] >= params.partial_border_min_over || over[1] >= params.partial_border_min_over;
       VQ_LOG("  OB edge %zu: rms %.2f n %d pairs ok %d cov %d: over %d %d of %d%s\n", e, line_rms_to_pose(K, T, ef.line),
-             ef.line.count, h_edge_pairs_ok[e], h_edge_pairs_covered[e], over[0], over[1], kBorderPlaces, border ? ": set aside" : "");
+             ef.line.count, h_edge_pairs_ok[e], h_edge_pairs_covered[e], over[0], over[1], params.partial_border_places, border ? ": set aside" : "");
       if (border) ef.ok = false;
       n_set_aside += border;
     }
@@ -533,14 +525,14 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // counted (set aside always, a notch edge off by a border but tolerated by the test was lost to
   // the notch rule below: robust_eval --seed 3 contamination frames 54 and 103).
   bool agree = edges_agree();
-  if (!agree && have_levels && set_aside_border_edges() > 0) agree = edges_agree();
+  if (!agree && have_levels && params.partial_border_edges && set_aside_border_edges() > 0) agree = edges_agree();
   if (!agree) return done(kLevelModelCheck);
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
   if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);
   // vocc: quarter mode: the quarter test at the final pose (quarter_test.hpp).
   if (quarter_check) {
     QuarterCounts qc;
-    if (!quarter_test(bgr, Hu, false, qc) || !quarter_accepts(qc)) return done(kLevelModelCheck);
+    if (!quarter_test(bgr, Hu, false, qc) || !quarter_accepts(qc, params.square_quarter)) return done(kLevelModelCheck);
   }
   // vcont: a partial pose needs a notch edge of the H where the pose puts it (params
   // verify_notch_min_lines): outline edges 3-5 and 9-11 (h_corners_D: the bars' inner sides and

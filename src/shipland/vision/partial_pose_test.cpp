@@ -277,6 +277,15 @@ TEST(PartialPose, BadPartialPoseParametersAreInputErrors) {
   p = DetectorParams{};
   p.verify_notch_paint_step_frac = std::nan("");
   EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};  // the occluder-border rule
+  p.partial_border_min_pairs_ok = 9;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.partial_border_min_over = 6;  // more than partial_border_places
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.partial_border_offset_px = std::nan("");
+  EXPECT_THROW(p.check(), InputError);
 }
 
 // vcont: the ring's shape against the pose (robust.cpp ring_shape_ok). robust_eval's negative 2785
@@ -532,7 +541,10 @@ TEST(Remeasure, AnOddHDecoyUnderDirtWhoseOffEdgeIsMeasuredAgainIsStillRefused) {
 TEST(OccluderBorder, OccludedHelipadsWithAnHEdgeFittedAlongTheOccludersBorderAreFound) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
-  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  DetectorParams off;
+  off.partial_border_edges = false;
+  Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
   Rng rng(7, 100 + 6);  // robust_eval's occlusion_25 case: 3-8 sizes
   cv::Mat img;
   int found = 0;
@@ -541,6 +553,7 @@ TEST(OccluderBorder, OccludedHelipadsWithAnHEdgeFittedAlongTheOccludersBorderAre
     if (n != 47 && n != 57) continue;
     spec.effects.occlusion_fraction = 0.25;
     const auto truth = renderer.render(spec, img).truth;
+    EXPECT_FALSE(det_off.detect(img).detected) << "frame " << n << ", partial_border_edges off";
     const Detection d = det.detect(img);
     EXPECT_TRUE(d.detected) << "frame " << n << ": " << d.reason;
     if (!d.detected) continue;

@@ -13,34 +13,7 @@ namespace shipland::vision {
 
 using namespace detail;
 
-namespace {
-
-/// The test's limits (fixed; units: fractions of the stroke or of the ring's contrast; areas in
-/// strokes squared, counted as grid points of step_frac^2 each).
-struct QuarterLimits {
-  double step_frac = 0.125;           ///< grid step, strokes
-  double band_out_frac = 0.25;        ///< points outside the H nearer than this to its outline have no verdict, strokes (final pose)
-  double band_out_coarse_frac = 0.6;  ///< ... at the square quad's homography (its corners a few px off)
-  double band_out_min_px = 1.5;       ///< ... and at least this many image px (blur, pose error)
-  double band_in_frac = 0.1;          ///< points inside the H less deep than this have no verdict, strokes (final pose)
-  double band_in_coarse_frac = 0.25;  ///< ... at the square quad's homography (< 0.5: the bars' centre)
-  double band_in_min_px = 1.0;        ///< ... and at least this many image px
-  double paint_min_frac = 0.6;        ///< paint: at least this fraction of the ring's contrast above the ground
-  double bare_max_frac = 0.15;        ///< bare pad: within this fraction of the contrast of the ground
-  double colour_frac = 0.25;          ///< paint and bare: each BGR channel within this fraction of the contrast of the ring's paint / ground colour
-  double flat_px = 1.0;               ///< a point is read only if its 4 neighbours this many image px away read the same (no mixed pixel at an occluder's border)
-  double min_paint_in_area = 0.4;     ///< paint inside the pose's H, strokes squared (26 points)
-  double min_other_area = 0.2;        ///< what contradicts the other quarter, strokes squared (13 points)
-  int max_contradictions = 0;         ///< points contradicting the pose's quarter
-  int points(double area) const { return static_cast<int>(std::ceil(area / (step_frac * step_frac))); }
-};
-
-constexpr QuarterLimits kQuarterLimits{};
-
-}  // namespace
-
-bool detail::quarter_accepts(const QuarterCounts& qc, int q) {
-  const QuarterLimits& lim = kQuarterLimits;
+bool detail::quarter_accepts(const QuarterCounts& qc, const QuarterLimits& lim, int q) {
   return qc.levels && qc.contradictions(q) <= lim.max_contradictions && qc.paint_in[q] >= lim.points(lim.min_paint_in_area) &&
          qc.contradictions(1 - q) >= lim.points(lim.min_other_area);
 }
@@ -77,7 +50,7 @@ double median_of(double* v, int n) {
 // Fixed arrays only (no allocation).
 bool Detector::Impl::quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coarse, QuarterCounts& qc) const {
   qc = QuarterCounts{};
-  const QuarterLimits& lim = kQuarterLimits;
+  const QuarterLimits& lim = params.square_quarter;
   const auto& g = params.helipad;
   const bool dark = params.polarity == Polarity::kDarkMarks;
   const double c_min = params.min_verify_contrast * 255.0, ratio = params.verify_local_ratio;

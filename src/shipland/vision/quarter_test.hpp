@@ -15,6 +15,8 @@
 // canonical H or bare pad inside it wherever its shape differs and is seen.
 #pragma once
 
+#include "shipland/vision/params.hpp"
+
 namespace shipland::vision::detail {
 
 /// What the quarter test counted, for quarter q = 0 (the pose's) and q = 1 (turned by 90 degrees).
@@ -30,8 +32,8 @@ struct QuarterCounts {
 };
 
 /// True if the counts accept quarter q (0: the pose's, 1: turned by 90 degrees) under the test's
-/// limits (quarter_test.cpp kQuarterLimits): nothing seen against q, enough paint inside H_q, and
+/// limits (DetectorParams::square_quarter): nothing seen against q, enough paint inside H_q, and
 /// enough against the other quarter.
-bool quarter_accepts(const QuarterCounts& qc, int q = 0);
+bool quarter_accepts(const QuarterCounts& qc, const QuarterLimits& lim, int q = 0);
 
 }  // namespace shipland::vision::detail

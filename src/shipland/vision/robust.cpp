@@ -1036,19 +1036,20 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // in its bands): the convex hull of two pieces of one reading is the square, less the corners
   // the bar covers (quads_from_outline takes those from their sides' lines), and a side the bar
   // crosses is one hull edge across the gap. After each reading's trace, the hulls of the pairs
-  // among its kMergeOutlines largest outlines that are at most kMaxHullGrowth times their areas'
-  // sum (a bar covering up to half the pad: a square's two pieces fill their hull but for the
-  // bar's strip) are kept in sq_scratch.merged; their quads are tried only when everything else
+  // among its square_merge_outlines largest outlines that are at most square_merge_max_growth
+  // times their areas' sum (a bar covering up to half the pad: a square's two pieces fill their
+  // hull but for the bar's strip) are kept in sq_scratch.merged (square_merge_pieces); their quads are tried only when everything else
   // but the quarter test failed. So a pose found before is found the same way, except in the
   // quarter test, which gets the hull quads too: one may rank first or make it reach
   // square_max_poses sooner (not excluded by construction; no frame lost on robust_eval's seeds).
-  constexpr int kMergeOutlines = 4;       // outlines per reading (the pad's pieces among deck patches)
-  constexpr double kMaxHullGrowth = 2.0;  // hull area / the two pieces' area
-  static_assert(kMergeOutlines * (kMergeOutlines - 1) / 2 * 3 <= detail::kMaxMergedHulls);
-  const int trace_cap = std::max(max_out, kMergeOutlines);
+  // Outlines per reading (the pad's pieces among deck patches; check(): 2..4, so at most 6 pairs
+  // per reading and 3 readings fit kMaxMergedHulls).
+  const int merge_outlines = params.square_merge_pieces ? params.square_merge_outlines : 0;
+  static_assert(4 * 3 / 2 * 3 <= detail::kMaxMergedHulls);
+  const int trace_cap = std::max(max_out, merge_outlines);
   sq_scratch.n_merged = 0;
   const auto collect_hulls = [&]([[maybe_unused]] int reading, int n_o) {
-    n_o = std::min(n_o, kMergeOutlines);
+    n_o = std::min(n_o, merge_outlines);
     for (int i = 0; i < n_o; ++i)
       for (int j = i + 1; j < n_o && sq_scratch.n_merged < detail::kMaxMergedHulls; ++j) {
         const auto& oi = outl[static_cast<std::size_t>(i)];
@@ -1059,7 +1060,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
         const double a_hull = cv::contourArea(hull);
         VQ_LOG("  SQ: reading %d pieces %d+%d: areas %.0f + %.0f, hull %.0f -> merged %d\n", reading, i, j, oi.first, oj.first, a_hull,
                sq_scratch.n_merged);
-        if (a_hull > kMaxHullGrowth * (oi.first + oj.first)) continue;
+        if (a_hull > params.square_merge_max_growth * (oi.first + oj.first)) continue;
         auto& kept = sq_scratch.merged[static_cast<std::size_t>(sq_scratch.n_merged++)];
         kept.assign(hull.begin(), hull.end());
       }
@@ -1298,6 +1299,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // vocc: last, the H mostly hidden (quarter_test.hpp): each quad of the pad's outline with its 4
   // sides measured, at the quarter the dense quarter test picks (tried once per quad: both yaws
   // are read from one grid at the first).
+  if (!params.square_quarter_test) return false;
   n_hyp = 0;
   for (int i = 0; i < n_done && n_hyp < kMaxHyp; ++i) {
     const RefinedQuad& rq = done[static_cast<std::size_t>(i)];
@@ -1312,7 +1314,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     detail::QuarterCounts qc;
     if (!quarter_test(bgr, H0, true, qc)) continue;
     for (int q = 0; q < 2 && n_hyp < kMaxHyp; ++q) {
-      if (!detail::quarter_accepts(qc, q)) continue;
+      if (!detail::quarter_accepts(qc, params.square_quarter, q)) continue;
       for (int k = 0; k < 4; ++k) uv[static_cast<std::size_t>(k)] = rq.cr[static_cast<std::size_t>((k + q) % 4)];
       Hypothesis& h = hyp[static_cast<std::size_t>(n_hyp)];
       if (!homography_dlt(xy.data(), uv.data(), 4, h.Hu)) continue;

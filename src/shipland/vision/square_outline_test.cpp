@@ -202,17 +202,20 @@ DetectorParams square_as_vsquare() {
   DetectorParams p;
   p.square_complete_sides = false;
   p.square_pad_band = false;
+  p.square_merge_pieces = false;  // the hull of two pieces came later (and runs after these)
   return p;
 }
 
 // vocc: an occluded stream: the completed squares and the pad's band find more, none wrong
-// (measured: 86 -> 91 of 120 when written; 100 -> 103 on 18 Dec with the hull of two pieces,
-// which has no switch and runs in both, and finds one of the frames the completions found before).
+// (measured: 86 -> 91 of 120 when written; 98 -> 104 on 18 Dec, with the hull of two pieces,
+// which came later, off in both).
 TEST(SquareOutline, OccludedHelipadsAreFoundFromThreeSidesAndThePadsBand) {
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  DetectorParams no_hull;
+  no_hull.square_merge_pieces = false;
   const Counts before = testing::count_scenes(square_as_vsquare(), 44, 120, occluder);
-  const Counts after = testing::count_scenes(DetectorParams{}, 44, 120, occluder);
-  EXPECT_GE(after.correct, before.correct + 3) << "before " << before.correct;
+  const Counts after = testing::count_scenes(no_hull, 44, 120, occluder);
+  EXPECT_GE(after.correct, before.correct + 4) << "before " << before.correct;
   EXPECT_EQ(before.wrong, 0);
   EXPECT_EQ(after.wrong, 0);
 }
@@ -323,16 +326,18 @@ TEST(SquareOutline, ColouredOccludersOverTheHAreCovered) {
 
 // vocc: occluded frames of robust_eval --seed 3 (occlusion_25) that only the U quads find
 // (square_open_quads: the pad's outline with 3 sides in a U, its fourth under a bar), each to
-// within 0.1 deg. With the U quads off, 56 is refused; 15 and 58 are found since 18 Dec by the hull
-// of the pad's two pieces (tried after the U quads), correctly.
+// within 0.1 deg. Both detectors run without the hull of the pad's two pieces (tried after the U
+// quads), which finds 15 and 58 too, so that the U quads alone are tested.
 TEST(SquareOutline, APadWithOneSideUnderABarIsCompletedFromItsUOfThreeSides) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
-  DetectorParams off;
+  DetectorParams on;
+  on.square_merge_pieces = false;
+  DetectorParams off = on;
   off.square_open_quads = false;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
-  Detector with(DetectorParams{}, camera, mlp), without(off, camera, mlp);
+  Detector with(on, camera, mlp), without(off, camera, mlp);
   cv::Mat img;
   for (const int index : {15, 56, 58}) {
     const auto truth = robust_eval_frame(renderer, 3, 6, index, occluder, img);
@@ -341,12 +346,7 @@ TEST(SquareOutline, APadWithOneSideUnderABarIsCompletedFromItsUOfThreeSides) {
     EXPECT_TRUE(d.square_outline) << "frame " << index;
     EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
     EXPECT_LE(angle_error_deg(d, truth), 0.1) << "frame " << index;
-    const Detection w = without.detect(img);
-    if (index == 56) {
-      EXPECT_FALSE(w.detected) << "frame " << index;
-    } else if (w.detected) {
-      EXPECT_LE(corner_error_px(w, truth), 0.05 * side_px(truth)) << "frame " << index << " without U quads";
-    }
+    EXPECT_FALSE(without.detect(img).detected) << "frame " << index;
   }
 }
 
@@ -416,6 +416,24 @@ TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   p = DetectorParams{};
   p.occluded_h_min_support = 22;
   EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};  // lead: the hull of two pieces and the quarter test's limits
+  p.square_merge_outlines = 5;  // more pairs than kMaxMergedHulls holds
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_merge_max_growth = 0.9;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_quarter.step_frac = 0;
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_quarter.bare_max_frac = 0.7;  // not below paint_min_frac
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_quarter.min_other_area = std::nan("");
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_quarter.max_contradictions = -1;
+  EXPECT_THROW(p.check(), InputError);
   p = DetectorParams{};
   p.square_open_min_depth_frac = 0;
   EXPECT_THROW(p.check(), InputError);
@@ -465,6 +483,9 @@ TEST(SquareOutline, TheQuarterTestFindsAHiddenHsPoseAndRefusesPaintOutsideTheH) 
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   const DetectorParams params;
   Detector detector(params, camera, mlp);
+  DetectorParams off;
+  off.square_quarter_test = false;
+  Detector no_quarter(off, camera, mlp);
   const double S = HelipadGeometry{}.size_m;
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
   const auto dirt = [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; };
@@ -473,6 +494,7 @@ TEST(SquareOutline, TheQuarterTestFindsAHiddenHsPoseAndRefusesPaintOutsideTheH) 
   // square's sides are measured again at the fitted pose / off H edges again, 18 Dec: left out.)
   for (const auto& [case_index, index] : std::vector<std::pair<int, int>>{{6, 51}, {6, 83}, {7, 8}, {7, 29}, {7, 30}}) {
     const auto truth = case_index == 6 ? robust_eval_frame(renderer, 7, 6, index, occluder, img) : robust_eval_frame(renderer, 7, 7, index, dirt, img);
+    EXPECT_FALSE(no_quarter.detect(img).detected) << "case " << case_index << " frame " << index << ", square_quarter_test off";
     const Detection d = detector.detect(img);
     ASSERT_TRUE(d.detected) << "case " << case_index << " frame " << index;
     EXPECT_TRUE(d.square_outline && d.partial_pose) << "case " << case_index << " frame " << index;
@@ -534,11 +556,15 @@ TEST(SquareOutline, APadCutInTwoByABarIsFoundFromItsPiecesHull) {
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   Detector detector(DetectorParams{}, camera, mlp);
+  DetectorParams off;
+  off.square_merge_pieces = false;
+  Detector no_hull(off, camera, mlp);
   const HelipadGeometry g;
   const double S = g.size_m;
   cv::Mat img;
   for (const int index : {137, 149, 169, 180}) {
     const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
+    EXPECT_FALSE(no_hull.detect(img).detected) << "frame " << index << ", square_merge_pieces off";
     const Detection d = detector.detect(img);
     ASSERT_TRUE(d.detected) << "frame " << index;
     EXPECT_TRUE(d.square_outline) << "frame " << index;
