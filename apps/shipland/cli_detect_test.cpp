@@ -9,11 +9,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_util.hpp"
+#include "cmd_detect.hpp"
 #include "shipland/core/error.hpp"
 #include "shipland/core/helipad.hpp"
 #include "shipland/core/random.hpp"
 #include "shipland/io/calibration.hpp"
 #include "shipland/io/files.hpp"
+#include "shipland/render/scene.hpp"
+#include "shipland/vision/testing/looks.hpp"
 
 namespace shipland {
 namespace {
@@ -156,6 +159,35 @@ TEST(CliDetect, AFolderIsReadInNameOrderAndTrackingModeRuns) {
   EXPECT_NEAR(j1["position_m"][2].get<double>(), 0.9, 0.01);
   EXPECT_NEAR(j2["position_m"][2].get<double>(), 1.0, 0.01);
   EXPECT_TRUE(j2["tracked"].get<bool>());
+}
+
+// lead: the vision tests' settings of each render look (vision/testing/looks.hpp params_for) are
+// those of its helipad file as the tool reads it. The loader rejects unknown keys, so a file can
+// set only these fields (name aside): polarity, zone_hsv, zone_fill, ring_contrast_ratio and the
+// geometry, whose proportions the looks share with the canonical pad (their sizes differ).
+TEST(CliDetect, TheLooksSettingsAreThoseOfTheirHelipadFiles) {
+  const HelipadGeometry canonical;
+  for (const auto& look : {render::HelipadLook::paper(), render::HelipadLook::dark_on_light(), render::HelipadLook::helideck_green()}) {
+    const std::string file = vision::testing::helipad_file_of(look);
+    vision::DetectorParams from_file;
+    app::load_helipad_file(std::filesystem::path(data_dir()) / "vision" / "helipads" / file, from_file);
+    const vision::DetectorParams p = vision::testing::params_for(look);
+    EXPECT_EQ(from_file.polarity, p.polarity) << file;
+    EXPECT_EQ(from_file.zone_fill_convex, p.zone_fill_convex) << file;
+    EXPECT_EQ(from_file.verify_ring_contrast_ratio, p.verify_ring_contrast_ratio) << file;
+    const vision::HsvRange &a = from_file.zone_hsv, &b = p.zone_hsv;
+    EXPECT_TRUE(a.hue_min_deg == b.hue_min_deg && a.hue_max_deg == b.hue_max_deg && a.sat_min == b.sat_min && a.sat_max == b.sat_max &&
+                a.val_min == b.val_min && a.val_max == b.val_max)
+        << file;
+    const HelipadGeometry& g = from_file.helipad;
+    EXPECT_TRUE(g.ring_outer_frac == canonical.ring_outer_frac && g.ring_inner_frac == canonical.ring_inner_frac &&
+                g.h_height_frac == canonical.h_height_frac && g.h_width_frac == canonical.h_width_frac &&
+                g.h_stroke_frac == canonical.h_stroke_frac && g.h_crossbar_frac == canonical.h_crossbar_frac)
+        << file;
+  }
+  // And the three looks are told apart.
+  EXPECT_STRNE(vision::testing::helipad_file_of(render::HelipadLook::dark_on_light()), vision::testing::helipad_file_of(render::HelipadLook::helideck_green()));
+  EXPECT_STREQ(vision::testing::helipad_file_of(render::HelipadLook::paper()), "canonical.yaml");
 }
 
 }  // namespace

@@ -6,7 +6,7 @@ target_link_libraries(detect_eval PRIVATE shipland::vision shipland::render ship
 add_executable(pose_eval pose_eval.cpp)
 target_link_libraries(pose_eval PRIVATE shipland::vision shipland::render shipland::io CLI11::CLI11 shipland_warnings)
 add_executable(robust_eval robust_eval.cpp)
-target_link_libraries(robust_eval PRIVATE shipland::vision shipland::render shipland::io shipland_warnings)
+target_link_libraries(robust_eval PRIVATE shipland::vision shipland::render shipland::io shipland_cli shipland_warnings)  # shipland_cli: the helipad files' loader
 add_executable(illumination_sweep illumination_sweep.cpp)
 target_link_libraries(illumination_sweep PRIVATE shipland::vision shipland::render CLI11::CLI11 shipland_warnings)
 # villum: the foreign image generator (not the render stage) and its campaign and regression test.

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <ctime>
 #include <functional>
 #include <map>
@@ -24,6 +25,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cmd_detect.hpp"  // apps/shipland: the helipad files' loader
+#include "shipland/core/error.hpp"
 #include "shipland/core/random.hpp"
 #include "shipland/io/files.hpp"
 #include "shipland/io/progress.hpp"
@@ -32,6 +35,7 @@
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/reconstruction.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
+#include "shipland/vision/testing/looks.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
 using namespace shipland;
@@ -303,19 +307,18 @@ int main(int argc, char** argv) {
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
   if (sq_rms > 0) params.square_max_corner_rms_px = sq_rms;
   if (sq_yaw_all >= 0) params.square_min_h_fraction_all = sq_yaw_all;
-  // lead: the other looks, with the detector settings of their helipad files in data/vision/helipads
-  // (helideck_green.yaml's zone and convex fill; dark marks: the polarity).
+  // lead: each look with the detector settings of its helipad file in data/vision/helipads, read
+  // by the CLI's own loader (everything but the geometry: the looks render the canonical one).
   render::HelipadLook look = render::HelipadLook::paper();
-  if (look_name == "helideck_green") {
-    look = render::HelipadLook::helideck_green();
-    params.zone_hsv = {90, 190, 0.25, 1.0, 0.06, 0.9};
-    params.zone_fill_convex = true;
-  } else if (look_name == "dark_on_light") {
-    look = render::HelipadLook::dark_on_light();
-    params.polarity = vision::Polarity::kDarkMarks;
-    params.verify_ring_contrast_ratio = 0.5;  // printed_dark.yaml's ring_contrast_ratio
-  } else if (look_name != "paper") {
-    return std::fprintf(stderr, "robust_eval: --look paper|helideck_green|dark_on_light\n"), 2;
+  if (look_name == "helideck_green") look = render::HelipadLook::helideck_green();
+  else if (look_name == "dark_on_light") look = render::HelipadLook::dark_on_light();
+  else if (look_name != "paper") return std::fprintf(stderr, "robust_eval: --look paper|helideck_green|dark_on_light\n"), 2;
+  try {
+    const HelipadGeometry geometry = params.helipad;
+    app::load_helipad_file(std::filesystem::path(data_dir()) / "vision" / "helipads" / vision::testing::helipad_file_of(look), params);
+    params.helipad = geometry;
+  } catch (const std::exception& e) {
+    return std::fprintf(stderr, "robust_eval: %s\n", e.what()), 2;
   }
   if (zone_hull >= 0) params.zone_fill_convex = zone_hull == 1;
   if (!negative_effect.empty() && negative_effect != "contamination" && negative_effect != "occlusion")

@@ -16,6 +16,7 @@
 #include "shipland/render/rasterizer.hpp"
 #include "shipland/vision/detector_impl.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
+#include "shipland/vision/testing/looks.hpp"
 #include "shipland/vision/testing/scene_counts.hpp"
 #include "shipland/vision/testing/truth_check.hpp"
 
@@ -92,18 +93,7 @@ TEST(Detector, FindsTheHelipadOverThePapersRangeWithAccurateCornersAndPose) {
 namespace shipland::vision {
 namespace {
 
-DetectorParams params_for(const render::HelipadLook& look) {
-  DetectorParams p;
-  if (look.h.luma() < look.pad.luma()) {  // the printed pad: data/vision/helipads/printed_dark.yaml
-    p.polarity = Polarity::kDarkMarks;
-    p.verify_ring_contrast_ratio = 0.5;  // as the file's ring_contrast_ratio
-  }
-  if (look.pad.g > 1.5 * look.pad.r) {  // the green helideck: data/vision/helipads/helideck_green.yaml
-    p.zone_hsv = {90, 190, 0.25, 1.0, 0.06, 0.9};
-    p.zone_fill_convex = true;  // as the file's zone_fill: convex_hull
-  }
-  return p;
-}
+using testing::params_for;  // the looks' helipad files' settings (testing/looks.hpp)
 
 TEST(Detector, OtherLooksAndPolaritiesFromTheirHelipadSettings) {
   Fixture& f = fixture();
