@@ -269,6 +269,8 @@ int main(int argc, char** argv) {
     }
   }
   if (per_case < 0 || negatives < 0) return std::fprintf(stderr, "robust_eval: counts must be >= 0\n"), 2;
+  for (const int f : only_frames)
+    if (f < 0 || f >= per_case) return std::fprintf(stderr, "robust_eval: --frames %d is not a frame of 0..%d (--per-case)\n", f, per_case - 1), 2;
   cv::setNumThreads(1);
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
@@ -356,6 +358,7 @@ int main(int argc, char** argv) {
   result["baseline"] = baseline;
   result["seed"] = seed;
   result["look"] = look_name;
+  if (!only_frames.empty()) result["frames_only"] = only_frames;  // a partial run says so
   for (std::size_t ci = 0; ci < all_cases.size(); ++ci) {
     const auto& [name, apply] = all_cases[ci];
     if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), name) == wanted.end()) continue;

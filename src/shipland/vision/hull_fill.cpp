@@ -49,8 +49,9 @@ void fill_convex_hull(const std::vector<cv::Point>& poly, cv::Mat& dst, uchar va
   }
   const int n = y_hi - y_lo + 1;
   if (sc.row_min.size() < static_cast<std::size_t>(n)) {
-    // Grown at once to the image's height (a border in dst spans at most that many rows), so a
-    // taller blob after the first frame does not allocate again; the chains hold one point per row.
+    // Grown at once to at least the image's height (a border may run past dst: then to its
+    // rows), so a taller blob after the first frame does not allocate again; the chains hold one
+    // point per row.
     const std::size_t rows = static_cast<std::size_t>(std::max(n, dst.rows));
     sc.row_min.resize(rows);
     sc.row_max.resize(rows);

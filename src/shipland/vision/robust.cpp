@@ -1044,7 +1044,8 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // square_max_poses sooner (not excluded by construction; no frame lost on robust_eval's seeds).
   // Outlines per reading (the pad's pieces among deck patches; check(): 2..4, so at most 6 pairs
   // per reading and 3 readings fit kMaxMergedHulls).
-  const int merge_outlines = params.square_merge_pieces ? params.square_merge_outlines : 0;
+  // square_max_outlines 0 turns all outline work off, the hulls too.
+  const int merge_outlines = params.square_merge_pieces && max_out > 0 ? params.square_merge_outlines : 0;
   static_assert(4 * 3 / 2 * 3 <= detail::kMaxMergedHulls);
   const int trace_cap = std::max(max_out, merge_outlines);
   sq_scratch.n_merged = 0;
@@ -1058,9 +1059,10 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
             detail::convex_hull_of_two(sq_contours[static_cast<std::size_t>(oi.second)], sq_contours[static_cast<std::size_t>(oj.second)], sq_scratch);
         if (hull.size() < 4) continue;
         const double a_hull = cv::contourArea(hull);
-        VQ_LOG("  SQ: reading %d pieces %d+%d: areas %.0f + %.0f, hull %.0f -> merged %d\n", reading, i, j, oi.first, oj.first, a_hull,
-               sq_scratch.n_merged);
-        if (a_hull > params.square_merge_max_growth * (oi.first + oj.first)) continue;
+        const bool keep = a_hull <= params.square_merge_max_growth * (oi.first + oj.first);
+        VQ_LOG("  SQ: reading %d pieces %d+%d: areas %.0f + %.0f, hull %.0f: %s %d\n", reading, i, j, oi.first, oj.first, a_hull,
+               keep ? "kept as" : "too large, not", sq_scratch.n_merged);
+        if (!keep) continue;
         auto& kept = sq_scratch.merged[static_cast<std::size_t>(sq_scratch.n_merged++)];
         kept.assign(hull.begin(), hull.end());
       }
