@@ -5,6 +5,9 @@
 #include <cmath>
 
 #include <Eigen/Dense>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace shipland::vision {
 
@@ -457,6 +460,14 @@ class ResidualCamera {
     if (!pinhole_) return camera_.normalized_from_pixel(uv);
     return Vec2((uv.x() - cx_) / fx_, (uv.y() - cy_) / fy_);
   }
+  bool pinhole() const { return pinhole_; }
+  // vspeed9: project() of a pinhole camera for p.z() > 1e-9 with iz = 1 / p.z() computed by the
+  // caller (the same operations after it).
+  void project_pinhole(const Vec3& p, double iz, Vec2& uv, Eigen::Matrix<double, 2, 3>& J) const {
+    const Vec2 xn(p.x() * iz, p.y() * iz);
+    uv = Vec2(fx_ * xn.x() + cx_, fy_ * xn.y() + cy_);
+    J << fx_ * iz, 0, -fx_ * xn.x() * iz, 0, fy_ * iz, -fy_ * xn.y() * iz;
+  }
 
  private:
   const CameraModel& camera_;
@@ -467,28 +478,71 @@ class ResidualCamera {
 // vspeed8: the edge points' normalised image coordinates, constant over a fit: computed once per
 // refine_pose (the same values normalized_from_pixel gives in every evaluation) into a buffer on the
 // stack (no allocation); more points than kMaxEdgeXn are normalised in each evaluation, as before.
+// vspeed9: also each line's constants (LineConst: the scatter's Cholesky factor, 1 / sigma and
+// sqrt(count), the same values for_each_residual computed in every evaluation), for at most
+// kMaxLineConst lines (more: computed in each evaluation, as before); and drop_outliers uses them too.
 constexpr std::size_t kMaxEdgeXn = 256;
 constexpr std::size_t kMaxStagedEdges = 128;  // for_each_residual's staged edge rows (buffer on the stack)
-struct EdgeXn {
+constexpr std::size_t kMaxLineConst = 64;
+struct LineConst {
+  Eigen::Matrix2d lc;  // cholesky2(scatter): scatter = lc lc^T
+  double w = 0;        // 1 / sigma_px
+  double sq = 0;       // sqrt(count)
+};
+LineConst line_const_of(const LineObservation& L) {
+  LineConst c;
+  c.lc = cholesky2(L.scatter);
+  c.w = 1.0 / L.sigma_px;
+  c.sq = std::sqrt(static_cast<double>(L.count));
+  return c;
+}
+struct FitConst {
   std::array<Vec2, kMaxEdgeXn> xn;
-  const Vec2* data = nullptr;  // xn.data() once filled, else null
-  EdgeXn(const EdgeXn&) = delete;  // data points into this object's own xn
-  EdgeXn& operator=(const EdgeXn&) = delete;
-  EdgeXn(const CameraModel& camera_model, const PoseObservations& obs) {
-    if (obs.edge_px.size() > kMaxEdgeXn) return;
-    const ResidualCamera camera(camera_model);
-    for (std::size_t i = 0; i < obs.edge_px.size(); ++i) xn[i] = camera.normalized_from_pixel(obs.edge_px[i]);
-    data = xn.data();
+  std::array<LineConst, kMaxLineConst> lines;
+  const Vec2* edge_xn = nullptr;     // xn.data() once filled, else null
+  const LineConst* line = nullptr;   // lines.data() once filled, else null
+  FitConst(const FitConst&) = delete;  // the pointers point into this object's own arrays
+  FitConst& operator=(const FitConst&) = delete;
+  FitConst(const CameraModel& camera_model, const PoseObservations& obs) {
+    if (obs.edge_px.size() <= kMaxEdgeXn) {
+      const ResidualCamera camera(camera_model);
+      for (std::size_t i = 0; i < obs.edge_px.size(); ++i) xn[i] = camera.normalized_from_pixel(obs.edge_px[i]);
+      edge_xn = xn.data();
+    }
+    if (obs.lines.size() <= kMaxLineConst) {
+      for (std::size_t j = 0; j < obs.lines.size(); ++j) lines[j] = line_const_of(obs.lines[j]);
+      line = lines.data();
+    }
   }
 };
 
+// vspeed9: out[i] = num / den[i] (num_each: num[i] / den[i]) and out[i] = sqrt(in[i]) for i < n,
+// two at a time (SSE2's divpd / sqrtpd: the same correctly rounded results as one at a time, for
+// half the divider's turns). The LM's residuals wait mostly on their divisions and roots.
+inline void divide_all(double num, const double* den, double* out, std::size_t n) {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  const __m128d a = _mm_set1_pd(num);
+  for (; i + 2 <= n; i += 2) _mm_storeu_pd(out + i, _mm_div_pd(a, _mm_loadu_pd(den + i)));
+#endif
+  for (; i < n; ++i) out[i] = num / den[i];
+}
+inline void sqrt_all(const double* in, double* out, std::size_t n) {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  for (; i + 2 <= n; i += 2) _mm_storeu_pd(out + i, _mm_sqrt_pd(_mm_loadu_pd(in + i)));
+#endif
+  for (; i < n; ++i) out[i] = std::sqrt(in[i]);
+}
+
 // Visits every residual (divided by its sigma) with its Jacobian row and group; returns false if a
-// point is behind the camera. edge_xn: the edge points' normalised coordinates (EdgeXn), or null.
+// point is behind the camera. edge_xn: the edge points' normalised coordinates (FitConst), or null.
 // The fit's state: the pose, the marks' dilation tensor (a, b, c) (PoseFit::dilation_px) and the
 // square's edge bias (PoseFit::square_bias_px) in dil = (a, b, c, bias).
+// line_const: the lines' LineConst (FitConst), or null.
 template <typename Visit>
 bool for_each_residual(const CameraModel& camera_model, const PoseObservations& obs, const Pose& T, const Dil& dil,
-                       const Vec2* edge_xn, Visit&& visit) {
+                       const Vec2* edge_xn, const LineConst* line_const, Visit&& visit) {
   const ResidualCamera camera(camera_model);
   Eigen::Matrix<double, 2, 3> Jp;
   Vec2 uv;
@@ -565,7 +619,60 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
     Eigen::Matrix<double, 2, 3> Jp;
   };
   const std::size_t n_edges = obs.edge_px.size();
-  if (edge_xn && n_edges <= kMaxStagedEdges) {
+  if (edge_xn && n_edges <= kMaxStagedEdges && camera.pinhole()) {
+    // vspeed9: stages 1 and 2 with their divisions and square roots two points at a time
+    // (divide_all, sqrt_all), each between the operations before and after it as in azimuth() and
+    // projection() above: the same operations on the same values.
+    std::array<EdgeStage, kMaxStagedEdges> st;
+    alignas(16) std::array<double, kMaxStagedEdges> va{}, vb;  // (va zeroed: the compiler cannot see it is filled first)
+    // 1. azimuth(): den, plane_offset / den, p_D, r_D = sqrt(.), (cos, sin) = p_D.xy / r_D.
+    for (std::size_t i = 0; i < n_edges; ++i) {
+      const Vec2& xn = edge_xn[i];
+      const Vec3 d(xn.x(), xn.y(), 1.0);
+      va[i] = e3_D.dot(d);
+      if (std::abs(va[i]) < 1e-12) return false;
+    }
+    divide_all(plane_offset, va.data(), vb.data(), n_edges);
+    for (std::size_t i = 0; i < n_edges; ++i) {
+      const Vec2& xn = edge_xn[i];
+      const Vec3 d(xn.x(), xn.y(), 1.0);
+      const Vec3 p_D = T.R.transpose() * (vb[i] * d - T.t);
+      st[i].cs = p_D.head<2>();
+      va[i] = p_D.x() * p_D.x() + p_D.y() * p_D.y();
+    }
+    sqrt_all(va.data(), vb.data(), n_edges);
+    for (std::size_t i = 0; i < n_edges; ++i) {
+      const double r_D = vb[i];
+      // (p_D.x / r_D, p_D.y / r_D) as one packet division (Eigen's), (1, 0) at the centre.
+      st[i].cs = r_D > 1e-300 ? Vec2(st[i].cs / r_D) : Vec2(1.0, 0.0);
+    }
+    // 2. projection(): Rq, the point in C (z > 1e-9), 1 / z, its projection and Jacobian, the
+    // circle's image tangent, the normal = the tangent turned / its norm.
+    for (std::size_t i = 0; i < n_edges; ++i) {
+      const double cphi = st[i].cs.x(), sphi = st[i].cs.y();
+      const double rho = obs.edge_radius_m[i];
+      st[i].Rq = T.R * Vec3(rho * cphi, rho * sphi, 0.0);
+      va[i] = (st[i].Rq + T.t).z();
+      if (!(va[i] > 1e-9)) return false;
+    }
+    divide_all(1.0, va.data(), vb.data(), n_edges);
+    for (std::size_t i = 0; i < n_edges; ++i) {
+      const double cphi = st[i].cs.x(), sphi = st[i].cs.y();
+      camera.project_pinhole(st[i].Rq + T.t, vb[i], st[i].uv, st[i].Jp);
+      const Vec2 tangent = st[i].Jp * (T.R * Vec3(-sphi, cphi, 0.0));
+      va[i] = tangent.squaredNorm();
+      if (va[i] < 1e-300) return false;
+      st[i].nrm = Vec2(tangent.y(), -tangent.x());
+    }
+    sqrt_all(va.data(), vb.data(), n_edges);
+    for (std::size_t i = 0; i < n_edges; ++i) {
+      // normalized(): the vector / sqrt(its squared norm), which is the tangent's (> 0 here).
+      Vec2 nrm = st[i].nrm / vb[i];
+      if (nrm.dot(obs.edge_normal[i]) < 0) nrm = -nrm;
+      st[i].nrm = nrm;
+    }
+    for (std::size_t i = 0; i < n_edges; ++i) edge_row(i, st[i].Rq, st[i].uv, st[i].Jp, st[i].nrm);
+  } else if (edge_xn && n_edges <= kMaxStagedEdges) {
     std::array<EdgeStage, kMaxStagedEdges> st;
     for (std::size_t i = 0; i < n_edges; ++i)
       if (!azimuth(i, st[i].cs)) return false;
@@ -593,7 +700,8 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
     const double x = v.x(), y = v.y(), z = v.z();
     N << cx * y, fx * z - cx * x, -(fx * y), cy * y - fy * z, -(cy * x), fy * x, y, -x, 0.0;
   };
-  for (const LineObservation& L : obs.lines) {
+  for (std::size_t line = 0; line < obs.lines.size(); ++line) {
+    const LineObservation& L = obs.lines[line];
     // The deck line's image in undistorted pixels: l = (K A) x (K B), scaled to a unit normal.
     const Vec3 RA = T.R * L.a_D, RB = T.R * L.b_D;
     const Vec3 A = RA + T.t, B = RB + T.t;
@@ -621,16 +729,29 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
     // dlh = (I - lh p^T) dl / s with p = (lh.x, lh.y, 0): its third column is (0, 0, 1).
     const double m00 = 1.0 - lh.x() * lh.x(), m01 = -(lh.x() * lh.y()), m10 = -(lh.y() * lh.x()), m11 = 1.0 - lh.y() * lh.y();
     const double m20 = -(lh.z() * lh.x()), m21 = -(lh.z() * lh.y());
-    Mat36 dlh;
+    // (vspeed9: the 18 numerators first, then their divisions by s two at a time: the same values.)
+    alignas(16) std::array<double, 18> q;  // dlh(r, j) = q[6 r + j]
     for (int j = 0; j < 6; ++j) {
-      dlh(0, j) = (m00 * dl(0, j) + m01 * dl(1, j)) / s;
-      dlh(1, j) = (m10 * dl(0, j) + m11 * dl(1, j)) / s;
-      dlh(2, j) = (m20 * dl(0, j) + (m21 * dl(1, j) + dl(2, j))) / s;
+      q[static_cast<std::size_t>(j)] = m00 * dl(0, j) + m01 * dl(1, j);
+      q[static_cast<std::size_t>(6 + j)] = m10 * dl(0, j) + m11 * dl(1, j);
+      q[static_cast<std::size_t>(12 + j)] = m20 * dl(0, j) + (m21 * dl(1, j) + dl(2, j));
     }
-    const double w = 1.0 / L.sigma_px;
+    {
+      std::size_t k = 0;
+#if defined(__SSE2__)
+      const __m128d sv = _mm_set1_pd(s);
+      for (; k < 18; k += 2) _mm_store_pd(q.data() + k, _mm_div_pd(_mm_load_pd(q.data() + k), sv));
+#endif
+      for (; k < 18; ++k) q[k] /= s;
+    }
+    Mat36 dlh;
+    for (int j = 0; j < 6; ++j)
+      for (int r = 0; r < 3; ++r) dlh(r, j) = q[static_cast<std::size_t>(6 * r + j)];
+    const LineConst lcst = line_const ? line_const[line] : line_const_of(L);
+    const double w = lcst.w;
     // Sum over the samples of (n.q + l2)^2 = count d^2 + n^T scatter n, d = n.centroid + l2:
     // three rows, the offset at the centroid, and the normal against the scatter's Cholesky factor.
-    const double sq = std::sqrt(static_cast<double>(L.count));
+    const double sq = lcst.sq;
     // A dilation moves every sample by dil along the line's outward direction: only the offset changes.
     const Eigen::RowVector3d cd(L.centroid_px.x(), L.centroid_px.y(), 1.0);
     const bool dg = obs.estimate_dilation && L.dilation_group == 1;
@@ -652,7 +773,7 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
       J(9) = -w * sq * no;
     }
     visit(kLineRow, w * sq * r1, J);
-    const Eigen::Matrix2d Lc = cholesky2(L.scatter);  // scatter = Lc Lc^T
+    const Eigen::Matrix2d& Lc = lcst.lc;  // scatter = Lc Lc^T
     const Eigen::Matrix<double, 2, 6> dn = dlh.topRows<2>();
     for (int k = 0; k < 2; ++k) {
       const Eigen::RowVector2d lk = Lc.col(k).transpose();
@@ -672,7 +793,7 @@ struct Normal {
 };
 
 bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& dil,
-                      const Vec2* edge_xn, Normal& ne) {
+                      const FitConst& fc, Normal& ne) {
   ne = Normal{};
   const double kr = obs.robust_k_sigma;
   // Adds rows with the IRLS weight of their measure u (Huber: 1 within k, k / u beyond) and the
@@ -716,7 +837,7 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
   std::array<Row8, 3> lJ;
   int nl = 0;
   std::size_t line = 0;
-  const bool ok = for_each_residual(camera, obs, T, dil, edge_xn, [&](int group, double r, const Row8& J) {
+  const bool ok = for_each_residual(camera, obs, T, dil, fc.edge_xn, fc.line, [&](int group, double r, const Row8& J) {
     if (group != kLineRow) {
       add(group, &r, &J, 1, std::abs(r), 1.0);
       return;
@@ -754,7 +875,10 @@ bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, cons
   r.resize(m);
   if (J) J->resize(m, 6);
   int k = 0;
-  return for_each_residual(camera, obs, T, Dil::Zero(), nullptr, [&](int, double ri, const Row8& Ji) {
+  // vspeed9: with the fit's constants, as refine_pose evaluates them (up to kMaxStagedEdges edge
+  // points and kMaxLineConst lines; more take the single pass, which the tests compare it with).
+  const FitConst fc(camera, obs);
+  return for_each_residual(camera, obs, T, Dil::Zero(), fc.edge_xn, fc.line, [&](int, double ri, const Row8& Ji) {
     r(k) = ri;
     if (J) J->row(k) = Ji.leftCols<6>();
     ++k;
@@ -776,9 +900,9 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   if (!(obs.dilation_prior_px > 0)) return false;
   const double f_px = std::max(camera.fx_px, camera.fy_px);
   Dil dil = Dil::Zero();
-  const EdgeXn edge_xn(camera, obs);
+  const FitConst fc(camera, obs);
   Normal ne;
-  if (!normal_equations(camera, obs, T, dil, edge_xn.data, ne)) return false;
+  if (!normal_equations(camera, obs, T, dil, fc, ne)) return false;
   const auto full = [](const Mat8& upper) {
     Mat8 Hf = upper.selfadjointView<Eigen::Upper>();
     return Hf;
@@ -810,7 +934,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
     const Pose trial = perturbed(T, d.head<6>());
     const Dil dil_trial = dil + d.tail<4>();
     Normal nt;
-    const bool ok = normal_equations(camera, obs, trial, dil_trial, edge_xn.data, nt);
+    const bool ok = normal_equations(camera, obs, trial, dil_trial, fc, nt);
     if (ok && nt.cost <= ne.cost) {
       T = trial;
       dil = dil_trial;
@@ -892,7 +1016,11 @@ int drop_outliers(const CameraModel& camera, const Pose& T, const Vec3& dilation
   double line_ss = 0;
   bool any = false;
   const Dil dil(dilation_px.x(), dilation_px.y(), dilation_px.z(), square_bias_px);
-  const bool ok = for_each_residual(camera, obs, T, dil, nullptr, [&](int group, double r, const Row8&) {
+  // vspeed9: the fit's constants as in refine_pose (the staged edge rows: the same residuals). The
+  // edges are marked only once every row's stages have succeeded (a point behind the camera fails
+  // the pass before any is marked).
+  const FitConst fc(camera, obs);
+  const bool ok = for_each_residual(camera, obs, T, dil, fc.edge_xn, fc.line, [&](int group, double r, const Row8&) {
     if (group == kEdgeRow) {
       const std::size_t i = row - 2 * n_points;
       if (std::abs(r) * obs.edge_sigma_px > std::max(k_sigma * obs.edge_sigma_px, min_px)) {

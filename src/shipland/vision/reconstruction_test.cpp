@@ -261,6 +261,66 @@ TEST(Reconstruction, LineRowsJacobianMatchesNumericDifferences) {
   }
 }
 
+// vspeed9: the LM's staged edge rows (their divisions and roots two points at a time) and its lines'
+// constants computed once per fit give the same residuals and Jacobian, bit for bit, as the single
+// pass that computes each row on its own: it runs for more than 128 edge points or 64 lines, so the
+// same observations with 90 more edge points and 60 more lines (appended: the rows of the first ones
+// keep their places among the points' and edges' rows, the lines' rows come last) take it.
+TEST(Reconstruction, StagedResidualsEqualTheSinglePassBitForBit) {
+  const HelipadGeometry g;
+  Rng rng(31, 0);
+  const CameraModel cam = CameraModel::paper_default();  // the staged rows are for a pinhole camera
+  const auto corners = g.h_corners_D();
+  for (int trial = 0; trial < 20; ++trial) {
+    const Pose T = random_pose(rng, g.size_m);
+    PoseObservations obs = observations(cam, T, g, rng, 0.05, 48);
+    obs.estimate_dilation = trial % 2 == 0;
+    const auto add_line = [&](PoseObservations& o, const Vec3& a, const Vec3& b, double sigma) {
+      LineObservation L;
+      L.a_D = a;
+      L.b_D = b;
+      for (int s = 0; s < 5; ++s) {
+        Vec2 q;
+        cam.project(T * (a + (s + 0.5) / 5 * (b - a)), q);
+        q += Vec2(rng.normal(0, 0.1), rng.normal(0, 0.1));
+        L.centroid_px += q / 5;
+        L.scatter += Vec2(rng.normal(0, 1), rng.normal(0, 1)) * Vec2(rng.normal(0, 1), rng.normal(0, 1)).transpose();
+      }
+      L.scatter = (L.scatter * L.scatter.transpose()).eval();  // positive semi-definite
+      L.count = 5;
+      L.sigma_px = sigma;
+      L.dilation_group = 1;
+      L.outward = Vec2(0.6, 0.8);
+      o.lines.push_back(L);
+    };
+    for (int e = 0; e < 12; ++e)
+      add_line(obs, corners[static_cast<std::size_t>(e)], corners[static_cast<std::size_t>((e + 1) % 12)], 0.5 + 0.1 * e);
+    PoseObservations big = obs;
+    const PoseObservations more = observations(cam, T, g, rng, 0.05, 90);
+    big.edge_px.insert(big.edge_px.end(), more.edge_px.begin(), more.edge_px.end());
+    big.edge_normal.insert(big.edge_normal.end(), more.edge_normal.begin(), more.edge_normal.end());
+    big.edge_radius_m.insert(big.edge_radius_m.end(), more.edge_radius_m.begin(), more.edge_radius_m.end());
+    for (int e = 0; e < 60; ++e) add_line(big, corners[static_cast<std::size_t>(e % 12)], corners[static_cast<std::size_t>((e + 5) % 12)], 0.7);
+    ASSERT_GT(big.edge_px.size(), 128u);
+    ASSERT_GT(big.lines.size(), 64u);
+    Eigen::VectorXd r, rb;
+    Eigen::MatrixXd J, Jb;
+    ASSERT_TRUE(pose_residuals(cam, obs, T, r, &J));
+    ASSERT_TRUE(pose_residuals(cam, big, T, rb, &Jb));
+    const int n_pe = 2 * static_cast<int>(obs.points_D.size()) + static_cast<int>(obs.edge_px.size());
+    const int n_l = 3 * static_cast<int>(obs.lines.size());
+    const int big_lines_start = 2 * static_cast<int>(big.points_D.size()) + static_cast<int>(big.edge_px.size());
+    ASSERT_EQ(r.size(), n_pe + n_l);
+    int differ = 0;
+    for (int i = 0; i < n_pe + n_l; ++i) {
+      const int ib = i < n_pe ? i : big_lines_start + (i - n_pe);
+      differ += r(i) != rb(ib);
+      for (int k = 0; k < 6; ++k) differ += J(i, k) != Jb(ib, k);
+    }
+    EXPECT_EQ(differ, 0) << trial;
+  }
+}
+
 TEST(Reconstruction, IppeAndRefinementRecoverRandomPosesAndPickTheTrueMirror) {
   const HelipadGeometry g;
   Rng rng(24, 0);
