@@ -1035,34 +1035,29 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // vocc: a bar across the pad cuts its outline in two (a dark bar in the pad's mask, a light one
   // in its bands): the convex hull of two pieces of one reading is the square, less the corners
   // the bar covers (quads_from_outline takes those from their sides' lines), and a side the bar
-  // crosses is one hull edge across the gap. After each reading's trace, the hulls of the pairs
-  // among its kMergeOutlines largest outlines that are at most kMaxHullGrowth times their areas'
-  // sum (a bar covering up to half the pad: a square's two pieces fill their hull but for the
-  // bar's strip) are kept in sq_scratch.merged; their quads are tried only when everything else
-  // but the quarter test failed. So a pose found before is found the same way, except in the
-  // quarter test, which gets the hull quads too: one may rank first or make it reach
-  // square_max_poses sooner (not excluded by construction; no frame lost on robust_eval's seeds).
-  constexpr int kMergeOutlines = 4;       // outlines per reading (the pad's pieces among deck patches)
-  constexpr double kMaxHullGrowth = 2.0;  // hull area / the two pieces' area
-  static_assert(kMergeOutlines * (kMergeOutlines - 1) / 2 * 3 <= detail::kMaxMergedHulls);
+  // crosses is one hull edge across the gap. The hulls of the pairs among each reading's
+  // kMergePieces largest outlines that are at most kMaxHullGrowth times their areas' sum (a bar
+  // covering up to half the pad: a square's two pieces fill their hull but for the bar's strip)
+  // are tried only when everything else but the quarter test failed. So a pose found before is
+  // found the same way, except in the quarter test, which gets the hull quads too: one may rank
+  // first or make it reach square_max_poses sooner (not excluded by construction; no frame lost
+  // on robust_eval's seeds).
+  // vocc3: each trace keeps only its pieces' own hulls (sq_scratch.piece_hull: one sort per
+  // outline); the pairs' hulls, from those few vertices, are formed at the merge stage itself.
+  constexpr int kMergeOutlines = detail::kMergePieces;  // outlines per reading (the pad's pieces among deck patches)
+  constexpr double kMaxHullGrowth = 2.0;                // hull area / the two pieces' area
   const int trace_cap = std::max(max_out, kMergeOutlines);
-  sq_scratch.n_merged = 0;
-  const auto collect_hulls = [&]([[maybe_unused]] int reading, int n_o) {
+  sq_scratch.n_pieces.fill(0);
+  const auto collect_pieces = [&](int reading, int n_o) {
     n_o = std::min(n_o, kMergeOutlines);
-    for (int i = 0; i < n_o; ++i)
-      for (int j = i + 1; j < n_o && sq_scratch.n_merged < detail::kMaxMergedHulls; ++j) {
-        const auto& oi = outl[static_cast<std::size_t>(i)];
-        const auto& oj = outl[static_cast<std::size_t>(j)];
-        const std::vector<cv::Point>& hull =
-            detail::convex_hull_of_two(sq_contours[static_cast<std::size_t>(oi.second)], sq_contours[static_cast<std::size_t>(oj.second)], sq_scratch);
-        if (hull.size() < 4) continue;
-        const double a_hull = cv::contourArea(hull);
-        VQ_LOG("  SQ: reading %d pieces %d+%d: areas %.0f + %.0f, hull %.0f -> merged %d\n", reading, i, j, oi.first, oj.first, a_hull,
-               sq_scratch.n_merged);
-        if (a_hull > kMaxHullGrowth * (oi.first + oj.first)) continue;
-        auto& kept = sq_scratch.merged[static_cast<std::size_t>(sq_scratch.n_merged++)];
-        kept.assign(hull.begin(), hull.end());
-      }
+    for (int i = 0; i < n_o; ++i) {
+      const std::size_t k = static_cast<std::size_t>(reading * kMergeOutlines + i);
+      detail::convex_hull_of_one(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(i)].second)], sq_scratch,
+                                 sq_scratch.piece_hull[k]);
+      sq_scratch.piece_area[k] = outl[static_cast<std::size_t>(i)].first;
+      sq_scratch.piece_hull_area[k] = sq_scratch.piece_hull[k].size() >= 3 ? cv::contourArea(sq_scratch.piece_hull[k]) : 0.0;
+    }
+    sq_scratch.n_pieces[static_cast<std::size_t>(reading)] = n_o;
   };
   detail::OutlineLimits lim;
   lim.min_support_frac = params.square_min_support;
@@ -1233,7 +1228,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   int n_done = 0;
   std::array<detail::OutlineQuad, detail::kMaxOutlineQuads> quads;
   int n_out = trace_outlines(-1, trace_cap);
-  collect_hulls(-1, n_out);
+  collect_pieces(0, n_out);
   n_out = std::min(n_out, max_out);
   for (int o = 0; o < n_out; ++o) {
     const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
@@ -1263,7 +1258,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
                                                      done[static_cast<std::size_t>(i)].measured, done[static_cast<std::size_t>(i)].open_side);
   for (int band = 0; band < 2 && params.square_pad_band && any_band; ++band) {
     n_out = trace_outlines(band, trace_cap);
-    collect_hulls(band, n_out);
+    collect_pieces(band + 1, n_out);
     n_out = std::min(n_out, max_out);
     for (int o = 0; o < n_out; ++o) {
       const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
@@ -1280,19 +1275,37 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     }
   }
   if (n_hyp > 0 && try_poses()) return true;
-  // vocc: then the hulls of two pieces of each reading (collect_hulls).
+  // vocc: then the hulls of two pieces of each reading (collect_pieces). vocc3: a pair whose
+  // larger piece's own hull already exceeds the growth limit (a lower bound of their hull's area)
+  // is not hulled; the hull outlines' quads are 4-run quads only (U quads are not tried here).
   n_hyp = 0;
-  for (int h = 0; h < sq_scratch.n_merged; ++h) {
-    const int nq = detail::quads_from_outline(sq_scratch.merged[static_cast<std::size_t>(h)], cv::Size(cols, rows), lim, sq_scratch, quads);
-    for (int qi = 0; qi < nq; ++qi) {
-      RefinedQuad rq;
-      rq.open_side = quads[static_cast<std::size_t>(qi)].open_side;
-      if (rq.open_side >= 0 || !refine_quad(quads[static_cast<std::size_t>(qi)].corners, rq.cr, rq.measured, rq.open_side)) continue;
-      rq.o = 1000 + h;  // for the trace
-      rq.qi = qi;
-      add_yaws(rq.cr, rq.o, qi, -1, rq.measured);
-      if ((rq.measured & 0xFu) == 0xFu && n_done < kMaxQuads) done[static_cast<std::size_t>(n_done++)] = rq;  // for the quarter test
-    }
+  detail::OutlineLimits lim_hull = lim;
+  lim_hull.open_quads = false;
+  for (int reading = 0; reading < detail::kMergeReadings; ++reading) {
+    const int n_p = sq_scratch.n_pieces[static_cast<std::size_t>(reading)];
+    for (int i = 0; i < n_p; ++i)
+      for (int j = i + 1; j < n_p; ++j) {
+        const std::size_t ki = static_cast<std::size_t>(reading * kMergeOutlines + i), kj = static_cast<std::size_t>(reading * kMergeOutlines + j);
+        const double limit = kMaxHullGrowth * (sq_scratch.piece_area[ki] + sq_scratch.piece_area[kj]);
+        if (std::max(sq_scratch.piece_hull_area[ki], sq_scratch.piece_hull_area[kj]) > limit) continue;
+        const std::vector<cv::Point>& hull = detail::convex_hull_of_two(sq_scratch.piece_hull[ki], sq_scratch.piece_hull[kj], sq_scratch);
+        if (hull.size() < 4) continue;
+        const double a_hull = cv::contourArea(hull);
+        VQ_LOG("  SQ: reading %d pieces %d+%d: areas %.0f + %.0f, hull %.0f\n", reading - 1, i, j, sq_scratch.piece_area[ki], sq_scratch.piece_area[kj],
+               a_hull);
+        if (a_hull > limit) continue;
+        const int h = reading * 100 + i * 10 + j;  // for the trace
+        const int nq = detail::quads_from_outline(hull, cv::Size(cols, rows), lim_hull, sq_scratch, quads);
+        for (int qi = 0; qi < nq; ++qi) {
+          RefinedQuad rq;
+          rq.open_side = quads[static_cast<std::size_t>(qi)].open_side;
+          if (rq.open_side >= 0 || !refine_quad(quads[static_cast<std::size_t>(qi)].corners, rq.cr, rq.measured, rq.open_side)) continue;
+          rq.o = 1000 + h;  // for the trace
+          rq.qi = qi;
+          add_yaws(rq.cr, rq.o, qi, -1, rq.measured);
+          if ((rq.measured & 0xFu) == 0xFu && n_done < kMaxQuads) done[static_cast<std::size_t>(n_done++)] = rq;  // for the quarter test
+        }
+      }
   }
   if (n_hyp > 0 && try_poses()) return true;
   // vocc: last, the H mostly hidden (quarter_test.hpp): each quad of the pad's outline with its 4

@@ -313,20 +313,17 @@ bool complete_square_from_three_sides(const Mat3& K, const Mat3& K_inv, double s
   return project(pa + side_m * dn, out[static_cast<std::size_t>((j + 1) % 4)]) && project(pb + side_m * dn, out[static_cast<std::size_t>(j)]);
 }
 
-// vocc: the hull of two borders' vertices (square_outline.hpp).
-const std::vector<cv::Point>& convex_hull_of_two(const std::vector<cv::Point>& a, const std::vector<cv::Point>& b, OutlineScratch& sc) {
-  auto& pts = sc.pts;
-  auto& h = sc.hull;
-  pts.clear();
-  pts.insert(pts.end(), a.begin(), a.end());
-  pts.insert(pts.end(), b.begin(), b.end());
+namespace {
+
+// vocc: Andrew's monotone chain over `pts` (sorted and made unique here) into `h`.
+void monotone_chain(std::vector<cv::Point>& pts, std::vector<cv::Point>& h) {
   std::sort(pts.begin(), pts.end(), [](const cv::Point& p, const cv::Point& q) { return p.x < q.x || (p.x == q.x && p.y < q.y); });
   pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
   h.clear();
   const std::size_t n = pts.size();
   if (n < 3) {
     h.insert(h.end(), pts.begin(), pts.end());
-    return h;
+    return;
   }
   // Twice the signed area of (o, p, q); > 0 for a left turn in x-right, y-up terms.
   const auto turn = [](const cv::Point& o, const cv::Point& p, const cv::Point& q) {
@@ -343,7 +340,23 @@ const std::vector<cv::Point>& convex_hull_of_two(const std::vector<cv::Point>& a
     h[k++] = pts[i];
   }
   h.resize(k - 1);  // the last point is the first
-  return h;
+}
+
+}  // namespace
+
+// vocc: the hull of two borders' vertices (square_outline.hpp).
+const std::vector<cv::Point>& convex_hull_of_two(const std::vector<cv::Point>& a, const std::vector<cv::Point>& b, OutlineScratch& sc) {
+  sc.pts.clear();
+  sc.pts.insert(sc.pts.end(), a.begin(), a.end());
+  sc.pts.insert(sc.pts.end(), b.begin(), b.end());
+  monotone_chain(sc.pts, sc.hull);
+  return sc.hull;
+}
+
+// vocc3: the hull of one border's vertices (square_outline.hpp).
+void convex_hull_of_one(const std::vector<cv::Point>& a, OutlineScratch& sc, std::vector<cv::Point>& out) {
+  sc.pts.assign(a.begin(), a.end());
+  monotone_chain(sc.pts, out);
 }
 
 }  // namespace shipland::vision::detail

@@ -19,7 +19,8 @@
 
 namespace shipland::vision::detail {
 
-constexpr int kMaxMergedHulls = 18;  ///< vocc: hulls of two pieces kept per frame (robust.cpp square_hypothesis)
+constexpr int kMergePieces = 4;    ///< vocc: outlines per reading whose pairs' hulls are tried (robust.cpp square_hypothesis)
+constexpr int kMergeReadings = 3;  ///< vocc: the pad's mask and its two bands
 
 /// Reused buffers of quad_from_outline (grown, never shrunk: no allocation once warmed up).
 struct OutlineScratch {
@@ -28,8 +29,11 @@ struct OutlineScratch {
   std::vector<Vec2> run;            // one run's points for its line fit
   std::vector<cv::Point> pts;       // vocc: convex_hull_of_two's points, sorted
   std::vector<cv::Point> hull;      // vocc: its result
-  std::array<std::vector<cv::Point>, kMaxMergedHulls> merged;  // vocc: the hulls kept for the merge stage
-  int n_merged = 0;
+  /// vocc3: each reading's kMergePieces largest outlines' own hulls (convex_hull_of_one), kept
+  /// from its trace for the merge stage, with the outlines' areas (px^2) and the hulls' areas.
+  std::array<std::vector<cv::Point>, kMergePieces * kMergeReadings> piece_hull;
+  std::array<double, kMergePieces * kMergeReadings> piece_area{}, piece_hull_area{};
+  std::array<int, kMergeReadings> n_pieces{};
 };
 
 /// Limits of the quad fit (all lengths in the outline's pixels).
@@ -84,5 +88,11 @@ bool complete_square_from_three_sides(const Mat3& K, const Mat3& K_inv, double s
 /// across the gap. Andrew's monotone chain; the result (counter-clockwise in x-right, y-up
 /// terms, no repeated or collinear vertices) is in `scratch.hull`, which is returned.
 const std::vector<cv::Point>& convex_hull_of_two(const std::vector<cv::Point>& a, const std::vector<cv::Point>& b, OutlineScratch& scratch);
+
+/// vocc3: the convex hull of one border's vertices into `out` (as convex_hull_of_two; `out` may
+/// not be scratch.pts or scratch.hull). The hull of two pieces is the hull of their hulls, with the
+/// same vertices in the same order (both keep only strict turns and start at the lowest x, then
+/// y), so the merge stage sorts each outline once and its pairs' few hull vertices.
+void convex_hull_of_one(const std::vector<cv::Point>& a, OutlineScratch& scratch, std::vector<cv::Point>& out);
 
 }  // namespace shipland::vision::detail
