@@ -1036,22 +1036,23 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // in its bands): the convex hull of two pieces of one reading is the square, less the corners
   // the bar covers (quads_from_outline takes those from their sides' lines), and a side the bar
   // crosses is one hull edge across the gap. The hulls of the pairs among each reading's
-  // kMergePieces largest outlines that are at most kMaxHullGrowth times their areas' sum (a bar
-  // covering up to half the pad: a square's two pieces fill their hull but for the bar's strip)
-  // are tried only when everything else but the quarter test failed. So a pose found before is
-  // found the same way, except in the quarter test, which gets the hull quads too: one may rank
-  // first or make it reach square_max_poses sooner (not excluded by construction; no frame lost
-  // on robust_eval's seeds).
+  // square_merge_outlines largest outlines that are at most square_merge_max_growth times their
+  // areas' sum (a bar covering up to half the pad: a square's two pieces fill their hull but for
+  // the bar's strip) are tried (square_merge_pieces) only when everything else but the quarter
+  // test failed. So a pose found before is found the same way, except in the quarter test, which
+  // gets the hull quads too: one may rank first or make it reach square_max_poses sooner (not
+  // excluded by construction; no frame lost on robust_eval's seeds).
   // vocc3: each trace keeps only its pieces' own hulls (sq_scratch.piece_hull: one sort per
-  // outline); the pairs' hulls, from those few vertices, are formed at the merge stage itself.
-  constexpr int kMergeOutlines = detail::kMergePieces;  // outlines per reading (the pad's pieces among deck patches)
-  constexpr double kMaxHullGrowth = 2.0;                // hull area / the two pieces' area
-  const int trace_cap = std::max(max_out, kMergeOutlines);
+  // outline); the pairs' hulls, from those few vertices, are formed at the merge stage itself, so
+  // a frame found earlier does not pay for them. Outlines per reading: check() allows 2..4
+  // (detail::kMergePieces, the hulls' room).
+  const int merge_outlines = params.square_merge_pieces ? std::min(params.square_merge_outlines, detail::kMergePieces) : 0;
+  const int trace_cap = std::max(max_out, merge_outlines);
   sq_scratch.n_pieces.fill(0);
   const auto collect_pieces = [&](int reading, int n_o) {
-    n_o = std::min(n_o, kMergeOutlines);
+    n_o = std::min(n_o, merge_outlines);
     for (int i = 0; i < n_o; ++i) {
-      const std::size_t k = static_cast<std::size_t>(reading * kMergeOutlines + i);
+      const std::size_t k = static_cast<std::size_t>(reading * detail::kMergePieces + i);
       detail::convex_hull_of_one(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(i)].second)], sq_scratch,
                                  sq_scratch.piece_hull[k]);
       sq_scratch.piece_area[k] = outl[static_cast<std::size_t>(i)].first;
@@ -1285,8 +1286,9 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     const int n_p = sq_scratch.n_pieces[static_cast<std::size_t>(reading)];
     for (int i = 0; i < n_p; ++i)
       for (int j = i + 1; j < n_p; ++j) {
-        const std::size_t ki = static_cast<std::size_t>(reading * kMergeOutlines + i), kj = static_cast<std::size_t>(reading * kMergeOutlines + j);
-        const double limit = kMaxHullGrowth * (sq_scratch.piece_area[ki] + sq_scratch.piece_area[kj]);
+        const std::size_t ki = static_cast<std::size_t>(reading * detail::kMergePieces + i);
+        const std::size_t kj = static_cast<std::size_t>(reading * detail::kMergePieces + j);
+        const double limit = params.square_merge_max_growth * (sq_scratch.piece_area[ki] + sq_scratch.piece_area[kj]);
         if (std::max(sq_scratch.piece_hull_area[ki], sq_scratch.piece_hull_area[kj]) > limit) continue;
         const std::vector<cv::Point>& hull = detail::convex_hull_of_two(sq_scratch.piece_hull[ki], sq_scratch.piece_hull[kj], sq_scratch);
         if (hull.size() < 4) continue;
@@ -1311,6 +1313,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // vocc: last, the H mostly hidden (quarter_test.hpp): each quad of the pad's outline with its 4
   // sides measured, at the quarter the dense quarter test picks (tried once per quad: both yaws
   // are read from one grid at the first).
+  if (!params.square_quarter_test) return false;
   n_hyp = 0;
   for (int i = 0; i < n_done && n_hyp < kMaxHyp; ++i) {
     const RefinedQuad& rq = done[static_cast<std::size_t>(i)];
@@ -1325,7 +1328,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     detail::QuarterCounts qc;
     if (!quarter_test(bgr, H0, true, qc)) continue;
     for (int q = 0; q < 2 && n_hyp < kMaxHyp; ++q) {
-      if (!detail::quarter_accepts(qc, q)) continue;
+      if (!detail::quarter_accepts(qc, params.square_quarter, q)) continue;
       for (int k = 0; k < 4; ++k) uv[static_cast<std::size_t>(k)] = rq.cr[static_cast<std::size_t>((k + q) % 4)];
       Hypothesis& h = hyp[static_cast<std::size_t>(n_hyp)];
       if (!homography_dlt(xy.data(), uv.data(), 4, h.Hu)) continue;

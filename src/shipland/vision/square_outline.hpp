@@ -21,6 +21,8 @@ namespace shipland::vision::detail {
 
 constexpr int kMergePieces = 4;    ///< vocc: outlines per reading whose pairs' hulls are tried (robust.cpp square_hypothesis)
 constexpr int kMergeReadings = 3;  ///< vocc: the pad's mask and its two bands
+/// vocc: hulls of two pieces formed per frame at most (6 pairs of 4 pieces x 3 readings).
+constexpr int kMaxMergedHulls = kMergePieces * (kMergePieces - 1) / 2 * kMergeReadings;
 
 /// Reused buffers of quad_from_outline (grown, never shrunk: no allocation once warmed up).
 struct OutlineScratch {
