@@ -544,6 +544,37 @@ TEST(SquareOutline, TheHullOfASquaresTwoPiecesIsTheSquare) {
   EXPECT_TRUE(na == 0 || best_match(quads, na, truth).second > 20.0);
 }
 
+// vocc3: the merge stage hulls each piece once and a pair from the two pieces' hulls
+// (robust.cpp square_hypothesis): that is the hull of the two pieces' points, vertex for vertex and
+// in the same order (random point clouds with collinear and repeated points, on a coarse grid).
+TEST(SquareOutline, TheHullOfTwoPiecesHullsIsTheHullOfTheirPoints) {
+  Rng rng(47, 3);
+  detail::OutlineScratch sc;
+  std::vector<cv::Point> a, b, ha, hb;
+  int compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    a.clear();
+    b.clear();
+    const int na = 1 + static_cast<int>(rng.below(40)), nb = 1 + static_cast<int>(rng.below(40));
+    const int step = 1 + static_cast<int>(rng.below(3));  // coarse grids give collinear and equal points
+    for (int i = 0; i < na; ++i) a.emplace_back(step * static_cast<int>(rng.below(30)), step * static_cast<int>(rng.below(30)));
+    for (int i = 0; i < nb; ++i) b.emplace_back(40 + step * static_cast<int>(rng.below(30)), step * static_cast<int>(rng.below(30)));
+    detail::convex_hull_of_one(a, sc, ha);
+    detail::convex_hull_of_one(b, sc, hb);
+    const std::vector<cv::Point> direct = detail::convex_hull_of_two(a, b, sc);
+    const std::vector<cv::Point> of_hulls = detail::convex_hull_of_two(ha, hb, sc);
+    EXPECT_EQ(direct, of_hulls) << "trial " << trial;
+    // One piece's hull: strict turns only, and every point inside or on it.
+    for (std::size_t i = 0; ha.size() >= 3 && i < ha.size(); ++i) {
+      const cv::Point p = ha[i], q = ha[(i + 1) % ha.size()];
+      for (const cv::Point& r : a)
+        EXPECT_GE(static_cast<long long>(q.x - p.x) * (r.y - p.y) - static_cast<long long>(q.y - p.y) * (r.x - p.x), 0) << "trial " << trial;
+    }
+    compared += direct.size() >= 4 ? 1 : 0;
+  }
+  EXPECT_GT(compared, 150);  // most trials have a hull of 4 or more vertices
+}
+
 // vocc: occluded frames of robust_eval --seed 7 (occlusion_25, case 6) whose pad a bar cuts in
 // two pieces, missed by main 19486fc and found from the convex hull of the two pieces (robust.cpp
 // square_hypothesis, its merge stage; 137, 149 and 180 a dark bar across the pad and the H, 169 a
