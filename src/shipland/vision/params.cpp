@@ -161,6 +161,9 @@ void DetectorParams::check() const {
   require(occluded_edge_min_covered >= 1 && occluded_edge_min_covered <= 8, "occluded_edge_min_covered", occluded_edge_min_covered, "1..8 pairs");
   require(occluded_pairs_min_support >= 4 && occluded_pairs_min_support <= 48, "occluded_pairs_min_support", occluded_pairs_min_support,
           "4..48 pairs");
+  // vcont3
+  require(occluder_corners_min_left >= 1 && occluder_corners_min_left <= 12, "occluder_corners_min_left", occluder_corners_min_left,
+          "1..12 corners");
   // Robustness block (vrobust).
   require(std::isfinite(bar_mark_ratio) && bar_mark_ratio >= 0 && bar_mark_ratio <= 4, "bar_mark_ratio",
           bar_mark_ratio, "0..4");

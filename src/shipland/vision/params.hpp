@@ -447,6 +447,19 @@ struct DetectorParams {
   int occluded_h_min_support = 8;
   int occluded_pairs_min_support = 16;
 
+  // --- vcont3: the partial pose's corners at an occluder (partial_pose.cpp) ---
+  /// A partial pose whose H-corner RMS is above its limit (max_reprojection_rms_px, or
+  /// square_max_corner_rms_px with the square's 4 sides) is judged again without the corners at an
+  /// occluder: a refined corner (where two neighbouring H edges' lines meet) is at one if the pose's
+  /// H-edge pair nearest it on either edge (h_edge_pairs, 8 per edge) is covered (darker than the
+  /// pad, foreign-coloured, or flat at neither level: an occluder's border crosses the H there,
+  /// and the lines' intersection lands on the occluder's corner). At least
+  /// occluder_corners_min_left corners must be left, and their RMS within the same limit. The
+  /// reported corner RMS stays that of all corners (every later gate sees it). Off: the limit on all
+  /// corners. Measured: docs/vision.md "Robustness".
+  bool occluder_corners_set_aside = true;
+  int occluder_corners_min_left = 3;
+
   // --- lead: the ring fallback's ellipse fit ---
   /// The ring fallback fits up to 22 ellipses per bar band. kOpenCv allocates on every call
   /// (~110 allocations per frame without a helipad); kConic is the same method without

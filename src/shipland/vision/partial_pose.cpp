@@ -387,7 +387,11 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   det.reprojection_rms_px = nk > 0 ? std::sqrt(css / (2.0 * nk)) : 0.0;
   // vsquare: a pose fixed by the square's 4 sides (and the ring) takes the square_* limits.
   square_relaxed = square_check && n_sq == 4;
-  if (det.reprojection_rms_px > (square_relaxed ? params.square_max_corner_rms_px : params.max_reprojection_rms_px)) return kLevelPose;
+  const double corner_limit_px = square_relaxed ? params.square_max_corner_rms_px : params.max_reprojection_rms_px;
+  // vcont3: a corner RMS above the limit is judged again below, without the corners at an
+  // occluder, where the pose's H-edge pairs are known (params occluder_corners_set_aside).
+  const bool corners_deferred = det.reprojection_rms_px > corner_limit_px;
+  if (corners_deferred && !(params.occluder_corners_set_aside && params.partial_dirty_edges_covered)) return kLevelPose;
   // vcont: the plausibility gates of reconstruct's poses (detector_pose.cpp, lead), where this fit
   // measures them: the square's edge bias when its sides are in the fit, the marks' dilation
   // anisotropy (the H's lines always are). Both reported in the Detection.
@@ -403,6 +407,8 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // (covered) and none against the pose is set aside by the H-edge test when its line is off
   // (measure_edge fits part of it along a dirt blob's border).
   h_edge_covered_valid = false;
+  std::array<std::array<std::int8_t, 2>, 12> end_verdict{};  // vcont3: 1 supports, 0 covered, -1 against
+  for (auto& ev : end_verdict) ev = {-2, -2};  // -2: no pair
   PadLevels levels;
   bool have_levels = false;
   if (params.partial_dirty_edges_covered) {
@@ -418,6 +424,13 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
       }
       for (std::size_t e = 0; e < 12; ++e) h_edge_covered[e] = h_edge_pairs_bad[e] == 0 && h_edge_pairs_covered[e] >= 1;
       h_edge_covered_valid = true;
+      // vcont3: each edge's pairs nearest its two ends (h_edge_pairs keeps an edge's pairs in order).
+      for (int i = 0; i < ep.n; ++i) {
+        const auto e = static_cast<std::size_t>(ep.edge[static_cast<std::size_t>(i)]);
+        const std::int8_t v = ep.verdict[static_cast<std::size_t>(i)];
+        if (i == 0 || ep.edge[static_cast<std::size_t>(i - 1)] != ep.edge[static_cast<std::size_t>(i)]) end_verdict[e][0] = v;
+        end_verdict[e][1] = v;
+      }
       // vcont: the pad's levels for the occluder-border test below.
       std::array<double, EdgePairs::kMax> gl{}, ml{}, gc{}, mc{};
       int k = 0;
@@ -449,6 +462,36 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     h_edge_covered_valid = false;
     return status;
   };
+  // vcont3: a corner RMS above the limit without the corners at an occluder (params
+  // occluder_corners_set_aside). Where an occluder's border crosses the H (a bar, a disc), the two
+  // lines of the H's edges cut there meet on the occluder's corner, not the H's (robust_eval --seed
+  // 7 occlusion_25 frames 79, 111, 156: one such corner 4.6-8.8 px off, the poses 0.001-0.38 deg
+  // from the truth, refused at 1.57-2.28 px of RMS). Such a corner has a covered pair next to it
+  // on one of its two edges; the others must agree with the pose as all of them must elsewhere.
+  // The lines themselves are judged by the H-edge test below.
+  if (corners_deferred) {
+    if (!h_edge_covered_valid) return done(kLevelPose);
+    double css_left = 0;
+    int n_left = 0;
+    for (int k = 0; k < 12; ++k) {
+      if (!valid[static_cast<std::size_t>(k)]) continue;
+      // Corner k ends edge k-1 (its last pair) and starts edge k (its first pair).
+      const auto e_in = static_cast<std::size_t>((k + 11) % 12), e_out = static_cast<std::size_t>(k);
+      const bool at_occluder = end_verdict[e_in][1] == 0 || end_verdict[e_out][0] == 0;
+      Vec2 uv;
+      if (!camera.project(T * deck[static_cast<std::size_t>(k)], uv)) return done(kLevelPose);
+      const double err_px = (uv - image_px(cu[static_cast<std::size_t>(k)])).norm();
+      VQ_LOG("  OC corner %d: err %.2f end pairs %d %d%s\n", k, err_px, end_verdict[e_in][1], end_verdict[e_out][0],
+             at_occluder ? ": at an occluder" : "");
+      if (at_occluder) continue;
+      css_left += err_px * err_px;
+      ++n_left;
+    }
+    const double rms_left = n_left > 0 ? std::sqrt(css_left / (2.0 * n_left)) : 0.0;
+    VQ_LOG("  OC: corner rms %.2f -> %.2f over the %d not at an occluder\n", det.reprojection_rms_px, rms_left, n_left);
+    if (n_left < params.occluder_corners_min_left || rms_left > corner_limit_px) return done(kLevelPose);
+  }
+
   // vcont: on a pose fixed by the square's 4 sides and the ring (square_relaxed), an H edge off
   // the pose with no pair against it is measured again on the pose's edge, narrowly (params
   // verify_remeasure_*): a dirt blob's border beside the edge, which the last round's wider search

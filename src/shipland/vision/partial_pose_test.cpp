@@ -606,5 +606,42 @@ TEST(OccluderBorder, ALoneHDecoyUnderDirtWhoseEdgeTheRuleSetsAsideIsRefusedByThe
   EXPECT_FALSE(det_weak_no_rule.detect(img).detected);
 }
 
+// vcont3: the partial pose's corner limit without the corners at an occluder
+// (occluder_corners_set_aside). robust_eval --seed 7 occlusion_25 frames 79 (a dark disc cuts
+// both bars' ends), 111 (a dark triangle over a corner of the H) and 156 (a pink bar across the
+// H): one refined corner each lands on the occluder's corner, 4.6-8.8 px off, and the corner RMS
+// (1.57-2.28 px) was above the 1.5 px limit, though the poses were 0.001-0.38 deg from the truth
+// (measured). Without those corners the RMS is 0.41-1.02 px: found, and refused with the switch
+// off.
+TEST(OccluderCorners, PartialPosesWhoseCornerLandsOnAnOccludersCornerAreFound) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  DetectorParams off;
+  off.occluder_corners_set_aside = false;
+  Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
+  Rng rng(7, 100 + 6);  // robust_eval's occlusion_25 case: 3-8 sizes
+  cv::Mat img;
+  int found = 0;
+  for (int n = 0; n <= 156; ++n) {
+    render::FrameSpec spec = random_view_in(rng, 3.0, 8.0);
+    if (n != 79 && n != 111 && n != 156) continue;
+    spec.effects.occlusion_fraction = 0.25;
+    const auto truth = renderer.render(spec, img).truth;
+    EXPECT_FALSE(det_off.detect(img).detected) << "frame " << n;
+    const Detection d = det.detect(img);
+    EXPECT_TRUE(d.detected) << "frame " << n << ": " << d.reason;
+    if (!d.detected) continue;
+    ++found;
+    EXPECT_TRUE(d.partial_pose) << n;
+    EXPECT_GT(d.reprojection_rms_px, DetectorParams{}.max_reprojection_rms_px) << n;  // the RMS of all corners is reported
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << n;  // robust_eval's "correct"
+    const Pose alt = rotated_180_about_deck_z(d.T_C_D);
+    const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
+    EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.5) << n;
+  }
+  EXPECT_EQ(found, 3);
+}
+
 }  // namespace
 }  // namespace shipland::vision
