@@ -505,9 +505,10 @@ struct DetectorParams {
   /// H-edge pair nearest it on either edge (h_edge_pairs, 8 per edge) is covered (darker than the
   /// pad, foreign-coloured, or flat at neither level: an occluder's border crosses the H there,
   /// and the lines' intersection lands on the occluder's corner). At least
-  /// occluder_corners_min_left corners must be left, and their RMS within the same limit. The
-  /// reported corner RMS stays that of all corners (every later gate sees it). Off: the limit on all
-  /// corners. Measured: docs/vision.md "Robustness".
+  /// occluder_corners_min_left corners must be left, and their RMS within verify_max_rms_px (the
+  /// limit on a complete H's corners in the 5d); the occluder-border rule (partial_border_edges)
+  /// does not act on such a pose. The reported corner RMS stays that of all corners (every later
+  /// gate sees it). Off: the limit on all corners. Measured: docs/vision.md "Robustness".
   bool occluder_corners_set_aside = true;
   int occluder_corners_min_left = 3;
 

@@ -459,8 +459,11 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // lines of the H's edges cut there meet on the occluder's corner, not the H's (robust_eval --seed
   // 7 occlusion_25 frames 79, 111, 156: one such corner 4.6-8.8 px off, the poses 0.001-0.38 deg
   // from the truth, refused at 1.57-2.28 px of RMS). Such a corner has a covered pair next to it
-  // on one of its two edges; the others must agree with the pose as all of them must elsewhere.
-  // The lines themselves are judged by the H-edge test below.
+  // on one of its two edges. The others must agree with the pose within verify_max_rms_px (0.8
+  // px), the limit on a complete H's corners in the 5d: with the limit of the partial pose (1.5
+  // px) detect_eval --paper-frames 300 occlusion_25 frame 59 (a dark disc over half the H) passed
+  // 4.9 deg off, 1.40 px over the 8 corners left (one left out). The lines themselves are judged
+  // by the H-edge test below.
   if (corners_deferred) {
     if (!h_edge_covered_valid) return done(kLevelPose);
     double css_left = 0;
@@ -481,7 +484,7 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     }
     const double rms_left = n_left > 0 ? std::sqrt(css_left / (2.0 * n_left)) : 0.0;
     VQ_LOG("  OC: corner rms %.2f -> %.2f over the %d not at an occluder\n", det.reprojection_rms_px, rms_left, n_left);
-    if (n_left < params.occluder_corners_min_left || rms_left > corner_limit_px) return done(kLevelPose);
+    if (n_left < params.occluder_corners_min_left || rms_left > params.verify_max_rms_px) return done(kLevelPose);
   }
   // vcont: on a pose fixed by the square's 4 sides and the ring (square_relaxed), an H edge off
   // the pose with no pair against it is measured again on the pose's edge, narrowly (params
@@ -566,8 +569,12 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // vcont: the occluder-border edges are set aside only where the test refuses the pose with them
   // counted (set aside always, a notch edge off by a border but tolerated by the test was lost to
   // the notch rule below: robust_eval --seed 3 contamination frames 54 and 103).
+  // vcont3: not on a pose whose corners were judged without those at an occluder (above): the
+  // lines set aside and the corners left out together leave too little of the H to check it
+  // against (detect_eval --paper-frames 300 occlusion_25 frame 59, 4.9 deg off, had an edge set
+  // aside here as well as a corner left out).
   bool agree = edges_agree();
-  if (!agree && have_levels && params.partial_border_edges && set_aside_border_edges() > 0) agree = edges_agree();
+  if (!agree && have_levels && params.partial_border_edges && !corners_deferred && set_aside_border_edges() > 0) agree = edges_agree();
   if (!agree) return done(kLevelModelCheck);
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
   if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);

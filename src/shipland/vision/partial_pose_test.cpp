@@ -620,12 +620,11 @@ TEST(OccluderBorder, ALoneHDecoyUnderDirtWhoseEdgeTheRuleSetsAsideIsRefusedByThe
 }
 
 // vcont3: the partial pose's corner limit without the corners at an occluder
-// (occluder_corners_set_aside). robust_eval --seed 7 occlusion_25 frames 79 (a dark disc cuts
-// both bars' ends), 111 (a dark triangle over a corner of the H) and 156 (a pink bar across the
-// H): one refined corner each lands on the occluder's corner, 4.6-8.8 px off, and the corner RMS
-// (1.57-2.28 px) was above the 1.5 px limit, though the poses were 0.001-0.38 deg from the truth
-// (measured). Without those corners the RMS is 0.41-1.02 px: found, and refused with the switch
-// off.
+// (occluder_corners_set_aside). robust_eval --seed 7 occlusion_25 frames 111 (a dark triangle over
+// a corner of the H) and 156 (a pink bar across the H): one refined corner each lands on the
+// occluder's corner (7.4 and 4.6 px off), and the corner RMS (1.57, 1.59 px) was above the 1.5 px
+// limit, though the poses were 0.001 and 0.38 deg from the truth (measured). Without that corner
+// the RMS is 0.41 and 0.73 px: found, and refused with the switch off.
 TEST(OccluderCorners, PartialPosesWhoseCornerLandsOnAnOccludersCornerAreFound) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
@@ -638,7 +637,7 @@ TEST(OccluderCorners, PartialPosesWhoseCornerLandsOnAnOccludersCornerAreFound) {
   int found = 0;
   for (int n = 0; n <= 156; ++n) {
     render::FrameSpec spec = random_view_in(rng, 3.0, 8.0);
-    if (n != 79 && n != 111 && n != 156) continue;
+    if (n != 111 && n != 156) continue;
     spec.effects.occlusion_fraction = 0.25;
     const auto truth = renderer.render(spec, img).truth;
     EXPECT_FALSE(det_off.detect(img).detected) << "frame " << n;
@@ -653,7 +652,34 @@ TEST(OccluderCorners, PartialPosesWhoseCornerLandsOnAnOccludersCornerAreFound) {
     const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
     EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.5) << n;
   }
-  EXPECT_EQ(found, 3);
+  EXPECT_EQ(found, 2);
+}
+
+// vcont3: the guard of the rule above. detect_eval --paper-frames 300 (seed 1) occlusion_25 frame
+// 59: a dark disc over half the H; with the corners left held to the partial pose's 1.5 px a pose
+// 4.9 deg off was accepted (1.40 px over 8 corners, one left out, and an H edge set aside by the
+// occluder-border rule), and without that rule on such poses one 3.4 deg off (1.17 px); with
+// verify_max_rms_px (0.8 px) no pose this far off is accepted (measured).
+TEST(OccluderCorners, APoseDegreesOffBesideADiscIsNotAcceptedWithoutTheCornersAtTheDisc) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Rng rng(1, 0);  // detect_eval's stream: 12 distances x 100 frames, then the effects, 100 each
+  for (int n = 0; n < 12 * 100; ++n) testing::random_view(rng, 5.0);  // the distance only scales the view: the draws are the same
+  render::FrameSpec spec;
+  for (int n = 0; n < 6 * 100 + 60; ++n) {
+    const double dist = rng.uniform(3.0, 8.0);
+    spec = testing::random_view(rng, dist);
+  }
+  spec.effects.occlusion_fraction = 0.25;  // case 6 (occlusion_25), frame 59
+  cv::Mat img;
+  const auto truth = renderer.render(spec, img).truth;
+  const Detection d = det.detect(img);
+  if (d.detected) {
+    const Pose alt = rotated_180_about_deck_z(d.T_C_D);
+    const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
+    EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.5);
+  }
 }
 
 }  // namespace
