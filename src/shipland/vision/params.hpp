@@ -295,7 +295,8 @@ struct DetectorParams {
   /// in its 2 distinct yaws (90 degrees apart; the H has 180-degree symmetry) starts the partial
   /// pose (partial_pose.cpp), the yaw with the most H evidence first; then the partial pose's tests.
   bool square_outline = true;
-  /// Largest outlines tried per robust pass.
+  /// Largest outlines tried per robust pass (0: no outline work at all, the hulls of two pieces
+  /// included; those take their own square_merge_outlines largest).
   int square_max_outlines = 3;
   /// Partial poses tried per robust pass (the hypotheses with the most H support first).
   int square_max_poses = 3;
@@ -458,7 +459,7 @@ struct DetectorParams {
   /// must reach square_open_min_depth_frac of the base (working px / working px).
   bool square_open_quads = true;
   double square_open_min_depth_frac = 0.15;
-  /// The hull of two pieces (robust.cpp square_hypothesis, collect_hulls): a bar across the pad cuts
+  /// The hull of two pieces (robust.cpp square_hypothesis, collect_pieces): a bar across the pad cuts
   /// its outline in two. After each mask reading's trace, the convex hulls of the pairs among its
   /// square_merge_outlines largest outlines whose area is at most square_merge_max_growth times the
   /// two pieces' areas' sum (a bar covering up to half the pad) give quads that are tried after every
