@@ -23,6 +23,7 @@
 namespace shipland::vision {
 namespace {
 
+using shipland::vision::testing::angle_error_deg;
 using shipland::vision::testing::corner_error_px;
 using shipland::vision::testing::random_view_in;
 using shipland::vision::testing::side_px;
@@ -510,9 +511,7 @@ TEST(Remeasure, AContaminatedHelipadWhoseHEdgesFollowADirtBorderIsFound) {
   EXPECT_TRUE(d.partial_pose);
   EXPECT_EQ(d.square_edges_used, 4);
   EXPECT_LE(corner_error_px(d, truth), 0.01 * side_px(truth));
-  const Pose alt = rotated_180_about_deck_z(d.T_C_D);
-  const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
-  EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.05);
+  EXPECT_LT(angle_error_deg(d, truth), 0.05);
 }
 
 // vcont: a decoy whose off H edge is measured again stays refused. robust_eval --per-case 0
@@ -560,9 +559,7 @@ TEST(OccluderBorder, OccludedHelipadsWithAnHEdgeFittedAlongTheOccludersBorderAre
     ++found;
     EXPECT_TRUE(d.partial_pose) << n;
     EXPECT_LE(corner_error_px(d, truth), 0.01 * side_px(truth)) << n;
-    const Pose alt = rotated_180_about_deck_z(d.T_C_D);
-    const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
-    EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.1) << n;
+    EXPECT_LT(angle_error_deg(d, truth), 0.1) << n;
   }
   EXPECT_EQ(found, 2);
 }
@@ -584,9 +581,7 @@ TEST(OccluderBorder, APose3DegreesOffWhoseOffEdgeLiesBesideAnOccluderIsNotAccept
   const auto truth = renderer.render(spec, img).truth;
   const Detection d = det.detect(img);
   if (d.detected) {
-    const Pose alt = rotated_180_about_deck_z(d.T_C_D);
-    const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
-    EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.5);
+    EXPECT_LT(angle_error_deg(d, truth), 0.5);
   }
 }
 
@@ -648,9 +643,7 @@ TEST(OccluderCorners, PartialPosesWhoseCornerLandsOnAnOccludersCornerAreFound) {
     EXPECT_TRUE(d.partial_pose) << n;
     EXPECT_GT(d.reprojection_rms_px, DetectorParams{}.max_reprojection_rms_px) << n;  // the RMS of all corners is reported
     EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << n;  // robust_eval's "correct"
-    const Pose alt = rotated_180_about_deck_z(d.T_C_D);
-    const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
-    EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.5) << n;
+    EXPECT_LT(angle_error_deg(d, truth), 0.5) << n;
   }
   EXPECT_EQ(found, 2);
 }
@@ -676,9 +669,7 @@ TEST(OccluderCorners, APoseDegreesOffBesideADiscIsNotAcceptedWithoutTheCornersAt
   const auto truth = renderer.render(spec, img).truth;
   const Detection d = det.detect(img);
   if (d.detected) {
-    const Pose alt = rotated_180_about_deck_z(d.T_C_D);
-    const double angle_rad = std::min(pose_difference(d.T_C_D, truth.T_C_D).rotation_rad, pose_difference(alt, truth.T_C_D).rotation_rad);
-    EXPECT_LT(angle_rad * 180.0 / std::numbers::pi, 0.5);
+    EXPECT_LT(angle_error_deg(d, truth), 0.5);
   }
 }
 

@@ -26,6 +26,7 @@
 namespace shipland::vision {
 namespace {
 
+using shipland::vision::testing::angle_error_deg;
 using shipland::vision::testing::corner_error_px;
 using shipland::vision::testing::random_view_in;
 using shipland::vision::testing::side_px;
@@ -229,12 +230,6 @@ render::GroundTruth robust_eval_frame(render::FrameRenderer& renderer, std::uint
   for (int n = 0; n <= index; ++n) spec = random_view_in(rng, 3.0, 8.0);
   effect(spec);
   return renderer.render(spec, img).truth;
-}
-
-// The rotation error (deg) of a detection, modulo the H's 180-degree symmetry.
-double angle_error_deg(const Detection& d, const render::GroundTruth& t) {
-  const Pose alt = rotated_180_about_deck_z(d.T_C_D);
-  return std::min(pose_difference(d.T_C_D, t.T_C_D).rotation_rad, pose_difference(alt, t.T_C_D).rotation_rad) * 180.0 / std::numbers::pi;
 }
 
 // vocc: occluded frames of robust_eval --seed 7 (occlusion_25, case 6) that only the occluded-H

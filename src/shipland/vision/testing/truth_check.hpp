@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <numbers>
 
+#include "shipland/core/pose.hpp"
 #include "shipland/render/truth.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/reconstruction.hpp"
 
 namespace shipland::vision::testing {
 
@@ -26,6 +29,12 @@ inline double side_px(const render::GroundTruth& t) {
   double s = 0;
   for (std::size_t k = 0; k < 4; ++k) s += 0.25 * (t.corners_px[k] - t.corners_px[(k + 1) % 4]).norm();
   return s;
+}
+
+/// The rotation error (deg) of a detection against the truth, modulo the H's 180-degree symmetry.
+inline double angle_error_deg(const Detection& d, const render::GroundTruth& t) {
+  const Pose alt = rotated_180_about_deck_z(d.T_C_D);
+  return std::min(pose_difference(d.T_C_D, t.T_C_D).rotation_rad, pose_difference(alt, t.T_C_D).rotation_rad) * 180.0 / std::numbers::pi;
 }
 
 }  // namespace shipland::vision::testing
