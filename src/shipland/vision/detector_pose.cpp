@@ -456,10 +456,16 @@ bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_fo
     const double v = sample(x, 0.0);
     if (v >= 0) gs[static_cast<std::size_t>(ng++)] = v;
   }
+  // lead: with verify_ring_local_ground, the ground beside each ring sample (inside and outside the
+  // ring at its azimuth, the ground samples' radii): the brighter of the two seen, or -1 if neither.
+  std::array<double, 32> rg{};
   for (int k = 0; k < 32; ++k) {
     const Vec2& u = kRing[static_cast<std::size_t>(k)];
     const double v = sample(r_ring * u.x(), r_ring * u.y());
-    if (v >= 0) rs[static_cast<std::size_t>(nr++)] = v;
+    if (v < 0) continue;
+    rg[static_cast<std::size_t>(nr)] =
+        params.verify_ring_local_ground ? std::max(sample(r_gap * u.x(), r_gap * u.y()), sample(r_out * u.x(), r_out * u.y())) : -1.0;
+    rs[static_cast<std::size_t>(nr++)] = v;
   }
   if (nh < 10 || ng < 12) return false;
   const int min_ring = ring_found ? 8 : 12;
@@ -481,9 +487,15 @@ bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_fo
     return static_cast<double>(c) / n;
   };
   const double need_ring = ring_found ? params.verify_ring_fraction : params.verify_ring_fraction_h_only;
+  const double margin = tau_ring - ground;
+  int n_ring = 0;
+  for (int k = 0; k < nr; ++k) {
+    const double v = rs[static_cast<std::size_t>(k)], beside = rg[static_cast<std::size_t>(k)];
+    n_ring += v > tau_ring && (beside < 0 || v > beside + margin);
+  }
   return frac_above(hs.data(), nh, tau) >= params.verify_h_fraction &&
          1.0 - frac_above(gs.data(), ng, tau) >= params.verify_ground_fraction &&
-         frac_above(rs.data(), nr, tau_ring) >= need_ring;
+         static_cast<double>(n_ring) / nr >= need_ring;
 }
 
 // Chooses between the two 180-degree solutions: continuity with the previous pose in tracking

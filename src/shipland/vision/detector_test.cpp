@@ -144,7 +144,8 @@ TEST(Detector, AHelidecksConvexZoneFillKeepsTheMarksBesideAnOccluderOnItsBorder)
 // counted deck samples as ring, and a square odd H in a ring on a printed sheet at the image's
 // border (robust_eval --look dark_on_light --seed 7, negative 251) was taken for the helipad with
 // a pose tilted to make it the canonical H's shape. The file's settings refuse it; the default
-// ratio is the control that the frame still exercises the rule.
+// ratio without the ring's local ground (verify_ring_local_ground, below) is the control that the
+// frame still exercises the rule; the default ratio with it refuses it too (measured).
 TEST(Detector, APrintedPadsDeckDoesNotPassForItsRing) {
   Fixture& f = fixture();
   const render::HelipadLook look = render::HelipadLook::dark_on_light();
@@ -155,12 +156,50 @@ TEST(Detector, APrintedPadsDeckDoesNotPassForItsRing) {
   const auto r = renderer.render(spec, img);
   ASSERT_FALSE(r.decoys.empty());
   const DetectorParams file = params_for(look);
-  DetectorParams loose = file;
-  loose.verify_ring_contrast_ratio = 0.25;
+  DetectorParams default_ratio = file;
+  default_ratio.verify_ring_contrast_ratio = 0.25;
+  DetectorParams loose = default_ratio;
+  loose.verify_ring_local_ground = false;
   const Detection d = Detector(file, f.camera, f.classifier).detect(img);
   EXPECT_FALSE(d.detected);
+  EXPECT_FALSE(Detector(default_ratio, f.camera, f.classifier).detect(img).detected);
   EXPECT_TRUE(Detector(loose, f.camera, f.classifier).detect(img).detected)
       << "the control no longer reaches the ring threshold: pick another printed decoy frame";
+}
+
+// lead: a ring is a band brighter than the pad on both its sides (verify_ring_local_ground, the
+// global model check). robust_eval --look helideck_green --seed 3, negative 1317: an odd H in a
+// white ring on a green decoy pad beside grey deck patches, taken for the helipad with a tilted pose
+// whose ring lies half over the patches: above the global ring threshold (0.26-0.33 of the H's
+// contrast against 0.25; measured) but flat. Refused with the rule; accepted without it (the
+// control). And seed 7's shadows frame 177: a shadow over the ring and the pad but not the H (the
+// ring at 0.44 of the H's contrast; measured) is found with the rule, and refused by a global
+// threshold of 0.5 instead (why the helideck keeps 0.25).
+TEST(Detector, AGreyPatchBesideADecoyIsNotRingButAShadowedRingIs) {
+  Fixture& f = fixture();
+  const render::HelipadLook look = render::HelipadLook::helideck_green();
+  const DetectorParams file = params_for(look);
+  DetectorParams global_only = file;
+  global_only.verify_ring_local_ground = false;
+  DetectorParams half = file;
+  half.verify_ring_contrast_ratio = 0.5;
+  render::FrameRenderer renderer(f.camera);
+  cv::Mat img;
+  render::FrameSpec spec = testing::robust_eval_negative(3, 1317, testing::NegativeEffect::kNone);
+  spec.scene.look = look;
+  ASSERT_FALSE(renderer.render(spec, img).decoys.empty());
+  EXPECT_FALSE(Detector(file, f.camera, f.classifier).detect(img).detected);
+  EXPECT_TRUE(Detector(global_only, f.camera, f.classifier).detect(img).detected)
+      << "the control no longer reaches the ring's test: pick another helideck decoy frame";
+  Rng rng(7, 100 + 3);  // robust_eval's shadows case
+  for (int n = 0; n <= 177; ++n) spec = testing::random_view_in(rng, 3.0, 8.0);
+  spec.scene.look = look;
+  spec.scene.shadows = 2;
+  const auto truth = renderer.render(spec, img).truth;
+  const Detection d = Detector(file, f.camera, f.classifier).detect(img);
+  ASSERT_TRUE(d.detected) << d.reason;
+  EXPECT_LE(corner_error_px(d, truth), 0.05 * testing::side_px(truth));
+  EXPECT_FALSE(Detector(half, f.camera, f.classifier).detect(img).detected) << "the shadow no longer dims the ring: pick another frame";
 }
 
 TEST(Detector, LensDistortionFromTheCalibrationIsModelled) {
