@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
   int dump_max = 20;                                                 // vocc: --dump-max N missed frames per case
   bool no_open_quads = false;                                        // vocc: --no-open-quads (square_open_quads off)
   bool no_merge = false, no_quarter = false, no_border = false;      // lead: --no-merge, --no-quarter, --no-border-edges
+  bool no_ring_local = false;                                        // lead: --no-ring-local-ground (verify_ring_local_ground off)
   bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
   std::string look_name = "paper";                                   // lead: --look
@@ -188,6 +189,10 @@ int main(int argc, char** argv) {
       no_open_quads = true;
       continue;
     }
+    if (a == "--no-ring-local-ground") {  // lead: the global model check's ring samples against the global ground only
+      no_ring_local = true;
+      continue;
+    }
     if (a == "--no-merge") {  // lead: without the hull of two pieces (square_merge_pieces)
       no_merge = true;
       continue;
@@ -221,7 +226,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -291,6 +296,7 @@ int main(int argc, char** argv) {
   if (no_occluded) params.occluded_edges_covered = false;
   if (no_open_quads) params.square_open_quads = false;
   if (no_merge) params.square_merge_pieces = false;
+  if (no_ring_local) params.verify_ring_local_ground = false;
   if (no_quarter) params.square_quarter_test = false;
   if (no_border) params.partial_border_edges = false;
   if (no_foreign) params.foreign_colour_covered = false;

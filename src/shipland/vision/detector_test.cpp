@@ -181,7 +181,7 @@ TEST(Detector, AGreyPatchBesideADecoyIsNotRingButAShadowedRingIs) {
   const DetectorParams file = params_for(look);
   DetectorParams global_only = file;
   global_only.verify_ring_local_ground = false;
-  DetectorParams half = file;
+  DetectorParams half = global_only;  // the global threshold alone, at 0.5
   half.verify_ring_contrast_ratio = 0.5;
   render::FrameRenderer renderer(f.camera);
   cv::Mat img;

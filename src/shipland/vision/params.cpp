@@ -38,7 +38,8 @@ void HsvRange::check(const std::string& name) const {
 int QuarterLimits::points(double area) const { return static_cast<int>(std::ceil(area / (step_frac * step_frac))); }
 
 void QuarterLimits::check(const std::string& name) const {
-  require(std::isfinite(step_frac) && step_frac > 0 && step_frac <= 0.5, name + ".step_frac", step_frac, "(0, 0.5] strokes");
+  // At least 1/64 stroke: the grid over the ring's inner disc has (0.72 S / step)^2 points.
+  require(std::isfinite(step_frac) && step_frac >= 1.0 / 64 && step_frac <= 0.5, name + ".step_frac", step_frac, "[1/64, 0.5] strokes");
   const auto in_range = [&](double v, const char* field, double hi) {
     require(std::isfinite(v) && v >= 0 && v <= hi, name + "." + field, v, fmt::format("[0, {}]", hi));
   };
@@ -47,6 +48,7 @@ void QuarterLimits::check(const std::string& name) const {
   in_range(band_out_min_px, "band_out_min_px", 8.0);
   in_range(band_in_frac, "band_in_frac", 0.5);
   in_range(band_in_coarse_frac, "band_in_coarse_frac", 0.5);
+  require(band_in_coarse_frac < 0.5, name + ".band_in_coarse_frac", band_in_coarse_frac, "< 0.5 (the bars' centre)");
   in_range(band_in_min_px, "band_in_min_px", 8.0);
   fraction(paint_min_frac, name + ".paint_min_frac");
   fraction(bare_max_frac, name + ".bare_max_frac");

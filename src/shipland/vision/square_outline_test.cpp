@@ -420,6 +420,11 @@ TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   p = DetectorParams{};
   p.square_quarter.step_frac = 0;
   EXPECT_THROW(p.check(), InputError);
+  p.square_quarter.step_frac = 1e-4;  // a grid of ~1e9 points
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_quarter.band_in_coarse_frac = 0.5;
+  EXPECT_THROW(p.check(), InputError);
   p = DetectorParams{};
   p.square_quarter.bare_max_frac = 0.7;  // not below paint_min_frac
   EXPECT_THROW(p.check(), InputError);
