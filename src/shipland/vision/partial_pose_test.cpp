@@ -532,6 +532,16 @@ TEST(Remeasure, AnOddHDecoyUnderDirtWhoseOffEdgeIsMeasuredAgainIsStillRefused) {
   EXPECT_FALSE(det.detect(img).detected);
 }
 
+// Frame n of robust_eval --seed 7's occlusion_25 case (its stream Rng(7, 100 + 6): 3-8 sizes),
+// 25 % occluded, rendered into img.
+render::GroundTruth seed7_occlusion_frame(render::FrameRenderer& renderer, int n, cv::Mat& img) {
+  Rng rng(7, 100 + 6);
+  render::FrameSpec spec;
+  for (int i = 0; i <= n; ++i) spec = random_view_in(rng, 3.0, 8.0);
+  spec.effects.occlusion_fraction = 0.25;
+  return renderer.render(spec, img).truth;
+}
+
 // vcont: the occluder-border rule (partial_pose.cpp, set_aside_border_edges). robust_eval --seed 7
 // occlusion_25 frames 47 (a pale green bar along the H's bars) and 57 (a dark disc against the
 // H): partial poses 0.02 and 0.07 deg from the truth whose H edges all agree with them but one,
@@ -544,14 +554,10 @@ TEST(OccluderBorder, OccludedHelipadsWithAnHEdgeFittedAlongTheOccludersBorderAre
   DetectorParams off;
   off.partial_border_edges = false;
   Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
-  Rng rng(7, 100 + 6);  // robust_eval's occlusion_25 case: 3-8 sizes
   cv::Mat img;
   int found = 0;
-  for (int n = 0; n <= 57; ++n) {
-    render::FrameSpec spec = random_view_in(rng, 3.0, 8.0);
-    if (n != 47 && n != 57) continue;
-    spec.effects.occlusion_fraction = 0.25;
-    const auto truth = renderer.render(spec, img).truth;
+  for (const int n : {47, 57}) {
+    const auto truth = seed7_occlusion_frame(renderer, n, img);
     EXPECT_FALSE(det_off.detect(img).detected) << "frame " << n << ", partial_border_edges off";
     const Detection d = det.detect(img);
     EXPECT_TRUE(d.detected) << "frame " << n << ": " << d.reason;
@@ -573,12 +579,8 @@ TEST(OccluderBorder, APose3DegreesOffWhoseOffEdgeLiesBesideAnOccluderIsNotAccept
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
-  Rng rng(7, 100 + 6);
-  render::FrameSpec spec;
-  for (int n = 0; n <= 93; ++n) spec = random_view_in(rng, 3.0, 8.0);
-  spec.effects.occlusion_fraction = 0.25;
   cv::Mat img;
-  const auto truth = renderer.render(spec, img).truth;
+  const auto truth = seed7_occlusion_frame(renderer, 93, img);
   const Detection d = det.detect(img);
   if (d.detected) {
     EXPECT_LT(angle_error_deg(d, truth), 0.5);
@@ -627,14 +629,10 @@ TEST(OccluderCorners, PartialPosesWhoseCornerLandsOnAnOccludersCornerAreFound) {
   DetectorParams off;
   off.occluder_corners_set_aside = false;
   Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
-  Rng rng(7, 100 + 6);  // robust_eval's occlusion_25 case: 3-8 sizes
   cv::Mat img;
   int found = 0;
-  for (int n = 0; n <= 156; ++n) {
-    render::FrameSpec spec = random_view_in(rng, 3.0, 8.0);
-    if (n != 111 && n != 156) continue;
-    spec.effects.occlusion_fraction = 0.25;
-    const auto truth = renderer.render(spec, img).truth;
+  for (const int n : {111, 156}) {
+    const auto truth = seed7_occlusion_frame(renderer, n, img);
     EXPECT_FALSE(det_off.detect(img).detected) << "frame " << n;
     const Detection d = det.detect(img);
     EXPECT_TRUE(d.detected) << "frame " << n << ": " << d.reason;
