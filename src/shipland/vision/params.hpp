@@ -286,9 +286,10 @@ struct DetectorParams {
   /// of the H's brightness, e.g. yellow beside a white H, failed the former halfway threshold).
   /// Fraction of the H's contrast, in [0, 1]; 0.5 = the H's own threshold (the former rule).
   double verify_ring_contrast_ratio = 0.25;
-  /// lead (18 Dec): ... and above the ground beside it, inside the ring and outside it at the same
-  /// azimuth (where the ground samples are: halfway to the H's corners and to the square's edge), by
-  /// the same margin: a ring is a band brighter than the pad on both its sides. A grey patch beside
+  /// lead (18 Dec): ... and above the ground beside it, by the same margin: the brighter of two
+  /// further samples at the ring sample's own azimuth, one inside the ring and one outside it (at
+  /// the ground samples' radii, halfway to the H's corners and to the square's edge, but not the
+  /// ground samples themselves): a ring is a band brighter than the pad on both its sides. A grey patch beside
   /// a decoy pad, as bright as the threshold but flat (robust_eval --look helideck_green --seed 3
   /// negative 1317: patches 0.26-0.33 of the H's contrast), is not ring; a ring in a shadow that
   /// spares the H keeps its local contrast (seed 7 shadows frame 177: 0.44 of the H's contrast
