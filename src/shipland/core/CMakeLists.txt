@@ -1,7 +1,9 @@
 shipland_add_library(core
   SOURCES rotation.cpp pose.cpp table.cpp error.cpp camera.cpp helipad.cpp
   DEPS Eigen3::Eigen)
-target_compile_definitions(shipland_core PUBLIC SHIPLAND_DEFAULT_DATA_DIR="${SHIPLAND_DATA_DIR}")
+# The data directory's default is compiled into error.cpp alone (PRIVATE): a checkout elsewhere then
+# changes one object, not the command line of every target (ccache hits across worktrees).
+target_compile_definitions(shipland_core PRIVATE SHIPLAND_DEFAULT_DATA_DIR="${SHIPLAND_DATA_DIR}")
 shipland_add_test(core_test
   SOURCES rotation_test.cpp pose_test.cpp table_test.cpp camera_test.cpp helipad_test.cpp
   DEPS shipland::core)
