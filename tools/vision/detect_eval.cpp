@@ -37,12 +37,19 @@ using shipland::vision::testing::corner_error_px;
 using shipland::vision::testing::side_px;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+// lead: a "correct" pose (corners within 5 % of the side) can still be degrees off in angle (a
+// 4.9 deg pose of frame 59 under occlusion passed it). The largest angle error of the correct poses
+// and the count over this bound make such poses visible (--suspect-angle-deg); our correct poses are
+// typically below 0.4 deg. A diagnostic, not part of the rate.
+double g_suspect_angle_deg = 1.0;
 
 struct Tally {
   int frames = 0, detected = 0, wrong = 0;
   double sum_pos_rel2 = 0, sum_rot2 = 0, sum_corner = 0;
   double max_chi2 = 0;  // vcont: the largest chi2/dof of the pose fit over the correct detections
   double max_ring_ell = 0, max_ring_ell_low = 0;  // vcont: the largest ring ellipticity (Detection::ring_ellipticity) over them
+  double max_angle_deg = 0;  // lead: the largest angle error of the correct detections (modulo the H's 180 deg)
+  int over_angle = 0;        // lead: correct detections more than g_suspect_angle_deg off
   nlohmann::json json() const {
     const int ok = std::max(1, detected - wrong);
     return {{"frames", frames},
@@ -51,6 +58,8 @@ struct Tally {
             {"wrong_poses", wrong},
             {"position_rms_percent_of_distance", 100 * std::sqrt(sum_pos_rel2 / ok)},
             {"angle_rms_deg", std::sqrt(sum_rot2 / ok) / kDeg},
+            {"max_angle_error_deg_correct", max_angle_deg},
+            {"correct_over_suspect_angle", over_angle},
             {"mean_corner_error_px", sum_corner / ok},
             {"max_chi2_per_dof_correct", max_chi2},
             {"max_ring_ellipticity_correct", max_ring_ell},
@@ -75,6 +84,8 @@ void score(Tally& t, const vision::Detection& d, const render::GroundTruth& trut
   const PoseDifference e = pose_difference(mod_180(d.T_C_D, truth.T_C_D), truth.T_C_D);
   t.sum_pos_rel2 += std::pow(e.translation_m / truth.T_C_D.t.norm(), 2);
   t.sum_rot2 += e.rotation_rad * e.rotation_rad;
+  t.max_angle_deg = std::max(t.max_angle_deg, e.rotation_rad / kDeg);
+  if (e.rotation_rad / kDeg > g_suspect_angle_deg) ++t.over_angle;
   t.sum_corner += ce;
   t.max_chi2 = std::max(t.max_chi2, d.pose_chi2_per_dof);
   t.max_ring_ell = std::max(t.max_ring_ell, d.ring_ellipticity);
@@ -115,11 +126,14 @@ int main(int argc, char** argv) {
       else if (a == "--occluder-corners") params.occluder_corners_set_aside = std::stoi(argv[++i]) != 0;  // vcont3: 0 = corner limit on all corners
       else if (a == "--sides-at-pose") params.square_edges_at_pose = std::stoi(argv[++i]) != 0;  // vcont: 0 = the square's sides only from the corners
       else if (a == "--max-anisotropy") params.max_mark_dilation_anisotropy_px = std::stod(argv[++i]);  // lead: px; 1e9 = no gate
+      else if (a == "--suspect-angle-deg") g_suspect_angle_deg = std::stod(argv[++i]);  // lead: deg, > 0
       else return std::fprintf(stderr, "detect_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {
       return std::fprintf(stderr, "detect_eval: bad value for %s\n", a.c_str()), 2;
     }
   }
+  if (!(g_suspect_angle_deg > 0) || !std::isfinite(g_suspect_angle_deg))
+    return std::fprintf(stderr, "detect_eval: --suspect-angle-deg must be a finite angle > 0 deg, got %g\n", g_suspect_angle_deg), 2;
   cv::setNumThreads(1);
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);

@@ -64,6 +64,8 @@ struct CaseTally {
   int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0, by_partial = 0, by_square = 0;
   double sum_pos_rel2 = 0, sum_rot2 = 0;  // over the correct detections: (error / distance)^2, rad^2
   double max_ring_ellipticity = 0, max_ring_ellipticity_low = 0;  // vcont: over the correct detections (Detection::ring_ellipticity)
+  double max_angle_deg = 0;  // lead: the largest angle error of the correct detections (modulo the H's 180 deg)
+  int over_angle = 0;        // lead: correct detections more than --suspect-angle-deg off
   std::array<long, vision::kLevelCount> rejections{};
   std::map<std::string, int> reasons;
   std::vector<double> t_paper, t_fallback, t_missed, fallback_part;
@@ -77,6 +79,8 @@ struct CaseTally {
             {"wrong_poses", wrong},
             {"position_rms_percent_of_distance", 100 * std::sqrt(sum_pos_rel2 / std::max(1, correct))},
             {"angle_rms_deg", std::sqrt(sum_rot2 / std::max(1, correct)) / kDeg},
+            {"max_angle_error_deg_correct", max_angle_deg},
+            {"correct_over_suspect_angle", over_angle},
             {"found_by_bar_marks", by_fallback},
             {"found_by_ring_fallback", by_ring},
             {"found_by_partial_pose", by_partial},
@@ -128,6 +132,11 @@ int main(int argc, char** argv) {
   bool no_occluder_corners = false;                      // vcont3
   int occ_min_covered = -1, occ_pairs_min = -1, occ_h_min = -1;  // vocc
   double occ_max_rms = -1;
+  // lead: a "correct" pose (corners within 5 % of the side) can still be degrees off in angle (a
+  // 4.9 deg pose of detect_eval's occlusion frame 59 passed it): correct poses more than this are
+  // counted and printed as "suspect pose" lines (a diagnostic, not part of the rate; our correct
+  // poses are typically below 0.4 deg).
+  double suspect_angle_deg = 1.0;
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   std::vector<int> only_frames;  // vocc: --frames a,b,...: detect only these frame numbers of each case (the others drawn, not rendered)
@@ -226,7 +235,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -272,6 +281,7 @@ int main(int argc, char** argv) {
         size_min = std::stod(v[0]);
         size_max = std::stod(v[1]);
       }
+      else if (a == "--suspect-angle-deg") suspect_angle_deg = std::stod(argv[++i]);  // lead: deg, > 0
       else if (a == "--out") out = argv[++i];
       else return std::fprintf(stderr, "robust_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {
@@ -279,6 +289,8 @@ int main(int argc, char** argv) {
     }
   }
   if (per_case < 0 || negatives < 0) return std::fprintf(stderr, "robust_eval: counts must be >= 0\n"), 2;
+  if (!(suspect_angle_deg > 0) || !std::isfinite(suspect_angle_deg))
+    return std::fprintf(stderr, "robust_eval: --suspect-angle-deg must be a finite angle > 0 deg, got %g\n", suspect_angle_deg), 2;
   for (const int f : only_frames)
     if (f < 0 || f >= per_case) return std::fprintf(stderr, "robust_eval: --frames %d is not a frame of 0..%d (--per-case)\n", f, per_case - 1), 2;
   cv::setNumThreads(1);
@@ -403,6 +415,12 @@ int main(int argc, char** argv) {
         t.sum_pos_rel2 += std::pow(e.translation_m / r.truth.T_C_D.t.norm(), 2);
         t.sum_rot2 += e.rotation_rad * e.rotation_rad;
         angle_err_deg = e.rotation_rad / kDeg;
+        t.max_angle_deg = std::max(t.max_angle_deg, angle_err_deg);
+        if (angle_err_deg > suspect_angle_deg) {
+          ++t.over_angle;
+          std::fprintf(stderr, "suspect pose: %s frame %d, correct by its corners but %.2f deg off (partial %d, square %d, bar %d)\n",
+                       name.c_str(), n, angle_err_deg, d.partial_pose, d.square_outline, d.bar_marks);
+        }
         t.max_ring_ellipticity = std::max(t.max_ring_ellipticity, d.ring_ellipticity);
         t.max_ring_ellipticity_low = std::max(t.max_ring_ellipticity_low, d.ring_ellipticity - vision::DetectorParams{}.verify_ring_ellipticity_sigmas * d.ring_ellipticity_sigma);
       }
