@@ -4,11 +4,15 @@
 // centre), in three conditions: "ideal" (canonical colours, linear camera, nothing else: checks
 // the generator), "look" (the random non-canonical look alone: yellowish worn H, darker ring,
 // tinted pad, textured deck) and "real" (the random look and the random camera: gamma, gain,
-// vignetting, colour cast, motion blur, noise, JPEG). Per condition and distance band: detection
+// vignetting, colour cast, motion blur, noise, JPEG), and the hard effects of that generator on
+// "real" frames (foreign_render.hpp ForeignEffects, unlike the render stage's): "occluded" (an
+// object in front hiding 25 % of the square), "dirty" (4-8 stains of oil, rubber or grime on the
+// pad) and "shadowed" (a cast shadow's edge or band across the pad). Per condition and distance band: detection
 // rate, wrong poses (a corner off by > 5% of the square's side), position RMS (% of distance),
 // angle RMS, mean NEES of the reported covariance, and the reasons of the misses.
-//   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--dump DIR] [--no-square-bias]
+//   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--conditions a,b] [--dump DIR] [--no-square-bias]
 // (also the mean signed range error and the fitted square edge bias, Detection::square_edge_bias_px)
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -38,6 +42,10 @@ int main(int argc, char** argv) {
   bool no_square_bias = false;
   app.add_flag("--no-square-bias", no_square_bias, "square's sides fitted undilated (DetectorParams::estimate_square_edge_bias false)");
   app.add_option("--dump", dump, "write the missed and wrong frames (PNG) into this folder");
+  // lead: each condition keeps its own streams whichever are chosen.
+  const std::vector<std::string> all_conditions{"ideal", "look", "real", "occluded", "dirty", "shadowed"};
+  std::vector<std::string> conditions = all_conditions;
+  app.add_option("--conditions", conditions, "conditions to run, comma-separated")->delimiter(',')->check(CLI::IsMember(all_conditions));
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
   if (!dump.empty()) std::filesystem::create_directories(dump);
@@ -52,18 +60,25 @@ int main(int argc, char** argv) {
   std::printf("| condition | distance (sizes) | frames | detected | wrong poses | position RMS (%% of distance) | mean range error (%% of distance) | angle RMS (deg) | mean NEES (6) | square edge bias (px, mean) | max chi2/dof | misses |\n"
               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
   cv::Mat img;
-  int cond_index = 0;
-  for (const char* cond : {"ideal", "look", "real"}) {
+  for (const std::string& cond_name : conditions) {
+    const char* cond = cond_name.c_str();
+    const auto cond_index = static_cast<std::uint64_t>(std::find(all_conditions.begin(), all_conditions.end(), cond_name) - all_conditions.begin());
+    const bool hard = cond_index >= 3;
+    double occlusion_sum = 0;
     for (std::size_t b = 0; b < bands.size(); ++b) {
-      Rng rng(seed, 1000 * static_cast<std::uint64_t>(cond_index) + b);
+      Rng rng(seed, 1000 * cond_index + b);
       int found = 0, wrong = 0, n_nees = 0;
       double pos2 = 0, ang2 = 0, nees = 0, range_err = 0, square_bias = 0, max_chi2 = 0;
       std::map<std::string, int> misses;
       for (int n = 0; n < per_band; ++n) {
         const Pose T = foreign::sample_pose(rng, camera, pad, bands[b].first, bands[b].second, 45.0, 0.5);
         const foreign::ForeignLook look = cond == std::string("ideal") ? foreign::ForeignLook::canonical() : foreign::ForeignLook::random(rng);
-        const foreign::ForeignCamera cam = cond == std::string("real") ? foreign::ForeignCamera::random(rng) : foreign::ForeignCamera{};
-        renderer.render(T, look, cam, rng, img);
+        const foreign::ForeignCamera cam = cond == std::string("real") || hard ? foreign::ForeignCamera::random(rng) : foreign::ForeignCamera{};
+        foreign::ForeignEffects fx;
+        if (cond_name == "occluded") fx.occlusion_fraction = 0.25;
+        if (cond_name == "dirty") fx.stains = 4 + static_cast<int>(rng.below(5));
+        if (cond_name == "shadowed") fx.shadow = true;
+        occlusion_sum += renderer.render(T, look, cam, fx, rng, img).occlusion_reached;
         const vision::Detection d = det.detect(img);
         bool ok = false;
         if (d.detected) {
@@ -111,7 +126,8 @@ int main(int argc, char** argv) {
                   n_nees ? nees / n_nees : std::nan(""), found ? square_bias / found : std::nan(""), max_chi2, why.c_str());
       std::fflush(stdout);
     }
-    ++cond_index;
+    if (cond_name == "occluded")
+      std::fprintf(stderr, "foreign_eval: occluded: mean fraction of the square's image hidden %.3f\n", occlusion_sum / (per_band * static_cast<double>(bands.size())));
   }
   return 0;
 }

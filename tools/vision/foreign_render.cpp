@@ -85,6 +85,71 @@ cv::Mat blotches(Rng& rng, int side, int grid) {
 
 cv::Vec3f vec(const cv::Scalar& s) { return {static_cast<float>(s[0]), static_cast<float>(s[1]), static_cast<float>(s[2])}; }
 
+// A star-shaped irregular outline about `centre`: radius r (1 + a2 cos(2t + p2) + a3 cos(3t + p3)
+// + a5 cos(5t + p5)), stretched by `elong` along `rot`; fixed-point vertices for cv::fillPoly
+// (kShift fractional bits). `shape` holds the harmonics so that the same outline can be scaled.
+struct Outline {
+  int vertices = 12;
+  double a2 = 0, p2 = 0, a3 = 0, p3 = 0, a5 = 0, p5 = 0, elong = 1, rot = 0;
+  static Outline random(Rng& rng, double max_elong) {
+    Outline o;
+    o.vertices = 12 + static_cast<int>(rng.below(9));
+    o.a2 = rng.uniform(0, 0.3);
+    o.p2 = rng.uniform(0, 2 * std::numbers::pi);
+    o.a3 = rng.uniform(0, 0.2);
+    o.p3 = rng.uniform(0, 2 * std::numbers::pi);
+    o.a5 = rng.uniform(0, 0.1);
+    o.p5 = rng.uniform(0, 2 * std::numbers::pi);
+    o.elong = rng.uniform(1.0, max_elong);
+    o.rot = rng.uniform(0, std::numbers::pi);
+    return o;
+  }
+  std::vector<cv::Point> points(double cx, double cy, double r) const {
+    std::vector<cv::Point> pts;
+    const double scale = static_cast<double>(1 << kShift), cr = std::cos(rot), sr = std::sin(rot);
+    for (int k = 0; k < vertices; ++k) {
+      const double t = 2 * std::numbers::pi * k / vertices;
+      const double rad = r * (1 + a2 * std::cos(2 * t + p2) + a3 * std::cos(3 * t + p3) + a5 * std::cos(5 * t + p5));
+      const double u = rad * std::cos(t) * elong, v = rad * std::sin(t) / elong;
+      pts.emplace_back(static_cast<int>(std::lround((cx + cr * u - sr * v) * scale)), static_cast<int>(std::lround((cy + sr * u + cr * v) * scale)));
+    }
+    return pts;
+  }
+};
+
+// The light of a cast shadow over the image (CV_32F, 1 lit, `dark` in the shadow's core): its edge
+// a straight line on the deck through a point within 0.3 S of the pad's centre at any angle, either
+// a half-plane (a superstructure's shadow) or a band 0.08-0.3 S wide (a rail, a mast), with a
+// penumbra 0.01-0.08 S wide (smoothstep); the shadowed light is 0.25-0.6 of the lit. Pixels whose
+// ray does not meet the deck (beyond the horizon) are lit.
+cv::Mat shadow_light(const Mat3& H_img_deck, double S, cv::Size size, Rng& rng) {
+  const double ox = rng.uniform(-0.3, 0.3) * S, oy = rng.uniform(-0.3, 0.3) * S, ang = rng.uniform(0, 2 * std::numbers::pi);
+  const bool band = rng.uniform() < 0.4;
+  const double half_width = rng.uniform(0.04, 0.15) * S, penumbra = rng.uniform(0.01, 0.08) * S, dark = rng.uniform(0.25, 0.6);
+  const double nx = std::cos(ang), ny = std::sin(ang);
+  const Mat3 Hinv = H_img_deck.inverse();
+  const auto smooth = [](double t) {  // 0 .. 1 over t in [0, 1]
+    t = std::clamp(t, 0.0, 1.0);
+    return t * t * (3 - 2 * t);
+  };
+  cv::Mat light(size, CV_32F);
+  for (int y = 0; y < size.height; ++y) {
+    float* l = light.ptr<float>(y);
+    for (int x = 0; x < size.width; ++x) {
+      const Vec3 q = Hinv * Vec3(x, y, 1.0);
+      if (q.z() <= 0) {
+        l[x] = 1.0f;
+        continue;
+      }
+      const double d = (q.x() / q.z() - ox) * nx + (q.y() / q.z() - oy) * ny;  // metres from the edge line
+      // Shadow weight: 1 inside, 0 outside, the penumbra centred on the edge.
+      const double w = band ? smooth((half_width - std::abs(d)) / penumbra + 0.5) : smooth(d / penumbra + 0.5);
+      l[x] = static_cast<float>(1.0 - (1.0 - dark) * w);
+    }
+  }
+  return light;
+}
+
 }  // namespace
 
 ForeignLook ForeignLook::random(Rng& rng) {
@@ -135,7 +200,7 @@ ForeignRenderer::ForeignRenderer(const CameraModel& camera, const HelipadGeometr
   fill_coverage(h, px_per_m_, texture_px_, mask_h_);
 }
 
-void ForeignRenderer::paint(const ForeignLook& look, Rng& rng) {
+void ForeignRenderer::paint(const ForeignLook& look, int stains, Rng& rng) {
   const int side = texture_px_;
   texture_.create(side, side, CV_32FC3);
   const cv::Mat wear = look.wear > 0 ? blotches(rng, side, 24) : cv::Mat();
@@ -159,12 +224,154 @@ void ForeignRenderer::paint(const ForeignLook& look, Rng& rng) {
       t[x] = c;
     }
   }
+  if (stains > 0) paint_stains(stains, rng);
   levels_.assign(1, texture_);
   while (levels_.back().cols > 256) {
     cv::Mat half;
     cv::resize(levels_.back(), half, cv::Size(levels_.back().cols / 2, levels_.back().rows / 2), 0, 0, cv::INTER_AREA);
     levels_.push_back(half);
   }
+}
+
+// Stains on the deck over the pad (texture space): each an irregular outline (Outline, stretched
+// up to 2.5x: tyre marks and smears) 0.04-0.18 S in radius, centred anywhere on the square, and
+// one of oil (dark brown, alpha 0.5-0.85), rubber (near black, 0.7-0.95) or grime (dark grey,
+// 0.3-0.6), blended over whatever is there (ground or marks) with anti-aliased coverage.
+void ForeignRenderer::paint_stains(int stains, Rng& rng) {
+  const int side = texture_px_;
+  const double S = geometry_.size_m, c0 = 0.5 * (side - 1);
+  cv::Mat cov = cv::Mat::zeros(side, side, CV_8UC1);
+  for (int k = 0; k < stains; ++k) {
+    const double cx = c0 + rng.uniform(-0.5, 0.5) * S * px_per_m_, cy = c0 + rng.uniform(-0.5, 0.5) * S * px_per_m_;
+    const double r = rng.uniform(0.04, 0.18) * S * px_per_m_;
+    const Outline outline = Outline::random(rng, 2.5);
+    cv::Vec3f colour;
+    double alpha = 0;
+    switch (rng.below(3)) {
+      case 0:  // oil
+        colour = {static_cast<float>(rng.uniform(25, 45)), static_cast<float>(rng.uniform(35, 55)), static_cast<float>(rng.uniform(45, 70))};
+        alpha = rng.uniform(0.5, 0.85);
+        break;
+      case 1: {  // rubber
+        const float v = static_cast<float>(rng.uniform(15, 35));
+        colour = {v, v, v};
+        alpha = rng.uniform(0.7, 0.95);
+        break;
+      }
+      default: {  // grime
+        const float v = static_cast<float>(rng.uniform(50, 90));
+        colour = {v, v + 3, v + 5};
+        alpha = rng.uniform(0.3, 0.6);
+        break;
+      }
+    }
+    const std::vector<cv::Point> pts = outline.points(cx, cy, r);
+    const cv::Rect box = cv::boundingRect(pts) & cv::Rect(0, 0, side << kShift, side << kShift);
+    const cv::Rect roi = cv::Rect((box.x >> kShift) - 2, (box.y >> kShift) - 2, (box.width >> kShift) + 5, (box.height >> kShift) + 5) &
+                         cv::Rect(0, 0, side, side);
+    if (roi.area() == 0) continue;
+    cov(roi).setTo(0);
+    const cv::Point* poly = pts.data();
+    const int np = static_cast<int>(pts.size());
+    cv::fillPoly(cov, &poly, &np, 1, cv::Scalar(255), cv::LINE_AA, kShift);
+    for (int y = roi.y; y < roi.y + roi.height; ++y) {
+      const uchar* m = cov.ptr<uchar>(y);
+      cv::Vec3f* t = texture_.ptr<cv::Vec3f>(y);
+      for (int x = roi.x; x < roi.x + roi.width; ++x)
+        if (m[x]) t[x] += static_cast<float>(alpha * m[x] / 255.0) * (colour - t[x]);
+    }
+  }
+}
+
+// The object in front of the deck (image space): a blob (Outline, stretched up to 1.8x) centred on a
+// random point of the square's image, or (35 %) a rod across the image through such a point, at
+// any angle; its size (the blob's radius, the rod's width) solved by bisection so that its hard mask
+// hides `fraction` of the square's image area (to 0.005). Its colour: dark, mid grey, bright or
+// saturated, shaded by a linear ramp across it (0.75-1.25 of it); its edge defocused (Gaussian, sigma
+// 0-1.5 px). Composited over the display values.
+double ForeignRenderer::occlude(const std::array<Vec2, 4>& square_px, double fraction, Rng& rng, cv::Mat& display, cv::Mat& alpha, bool& rod) {
+  const cv::Size size = display.size();
+  const double scale = static_cast<double>(1 << kShift);
+  cv::Mat square = cv::Mat::zeros(size, CV_8UC1);
+  std::vector<cv::Point> sq;
+  for (const Vec2& c : square_px) sq.emplace_back(static_cast<int>(std::lround(c.x() * scale)), static_cast<int>(std::lround(c.y() * scale)));
+  const cv::Point* sp = sq.data();
+  const int sn = 4;
+  cv::fillPoly(square, &sp, &sn, 1, cv::Scalar(255), cv::LINE_8, kShift);
+  const double square_area = cv::countNonZero(square);
+  // A point of the square's image: the bilinear blend of its corners (inside the convex quad).
+  const double bu = rng.uniform(0.1, 0.9), bv = rng.uniform(0.1, 0.9);
+  const Vec2 centre = (1 - bv) * ((1 - bu) * square_px[0] + bu * square_px[1]) + bv * ((1 - bu) * square_px[3] + bu * square_px[2]);
+  rod = rng.uniform() < 0.35;
+  const Outline outline = Outline::random(rng, 1.8);
+  const double ang = rng.uniform(0, std::numbers::pi), diag = std::hypot(size.width, size.height);
+  const auto shape = [&](double r) {  // the object's polygon at size r (px), fixed point
+    if (!rod) return outline.points(centre.x(), centre.y(), r);
+    const double ux = std::cos(ang), uy = std::sin(ang), h = 0.5 * r;
+    std::vector<cv::Point> pts;
+    for (const auto& [a, b] : {std::pair{-1.0, -1.0}, std::pair{1.0, -1.0}, std::pair{1.0, 1.0}, std::pair{-1.0, 1.0}})
+      pts.emplace_back(static_cast<int>(std::lround((centre.x() + a * diag * ux - b * h * uy) * scale)),
+                       static_cast<int>(std::lround((centre.y() + a * diag * uy + b * h * ux) * scale)));
+    return pts;
+  };
+  cv::Mat mask(size, CV_8UC1), both;
+  const auto hidden = [&](double r) {
+    mask.setTo(0);
+    const std::vector<cv::Point> pts = shape(r);
+    const cv::Point* p = pts.data();
+    const int n = static_cast<int>(pts.size());
+    cv::fillPoly(mask, &p, &n, 1, cv::Scalar(255), cv::LINE_8, kShift);
+    cv::bitwise_and(mask, square, both);
+    return cv::countNonZero(both) / std::max(1.0, square_area);
+  };
+  double lo = 0, hi = diag, reached = 0, r_px = 0;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    reached = hidden(mid);
+    r_px = mid;
+    if (std::abs(reached - fraction) < 0.005) break;
+    (reached < fraction ? lo : hi) = mid;
+  }
+  // Colour and shading.
+  cv::Vec3f colour;
+  switch (rng.below(4)) {
+    case 0: {
+      const float v = static_cast<float>(rng.uniform(15, 60));
+      colour = {v, v + static_cast<float>(rng.uniform(-5, 5)), v + static_cast<float>(rng.uniform(-5, 5))};
+      break;
+    }
+    case 1: {
+      const float v = static_cast<float>(rng.uniform(80, 160));
+      colour = {v, v, v};
+      break;
+    }
+    case 2: {
+      const float v = static_cast<float>(rng.uniform(170, 240));
+      colour = {v, v, v};
+      break;
+    }
+    default: {
+      colour = {static_cast<float>(rng.uniform(30, 100)), static_cast<float>(rng.uniform(30, 100)), static_cast<float>(rng.uniform(30, 100))};
+      colour[static_cast<int>(rng.below(3))] = static_cast<float>(rng.uniform(150, 230));
+      break;
+    }
+  }
+  const double shade_ang = rng.uniform(0, 2 * std::numbers::pi), sigma = rng.uniform(0, 1.5);
+  mask.convertTo(alpha, CV_32F, 1.0 / 255.0);
+  if (sigma > 0.2) cv::GaussianBlur(alpha, alpha, cv::Size(0, 0), sigma);
+  // The ramp: +-25 % at one size (the blob's radius, the rod's width) from the centre, clamped.
+  const double sx = 0.25 * std::cos(shade_ang) / std::max(1.0, r_px), sy = 0.25 * std::sin(shade_ang) / std::max(1.0, r_px);
+  for (int y = 0; y < size.height; ++y) {
+    const float* a = alpha.ptr<float>(y);
+    cv::Vec3f* d = display.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < size.width; ++x) {
+      if (a[x] <= 0) continue;
+      const float shade = static_cast<float>(1.0 + (x - centre.x()) * sx + (y - centre.y()) * sy);
+      const cv::Vec3f c = colour * std::clamp(shade, 0.75f, 1.25f);
+      d[x] += a[x] * (c - d[x]);
+    }
+  }
+  return reached;
 }
 
 std::array<Vec2, 4> ForeignRenderer::square_corners_px(const Pose& T_C_D) const {
@@ -175,12 +382,21 @@ std::array<Vec2, 4> ForeignRenderer::square_corners_px(const Pose& T_C_D) const 
 }
 
 void ForeignRenderer::render(const Pose& T_C_D, const ForeignLook& look, const ForeignCamera& cam, Rng& rng, cv::Mat& bgr) {
-  // A look without random parts (no wear, no deck texture) equal to the last one painted: the
-  // same texture (no draw from rng either way).
-  const bool deterministic = look.wear <= 0 && look.deck_texture <= 0;
+  render(T_C_D, look, cam, ForeignEffects{}, rng, bgr);
+}
+
+ForeignEffectsReport ForeignRenderer::render(const Pose& T_C_D, const ForeignLook& look, const ForeignCamera& cam, const ForeignEffects& effects,
+                                             Rng& rng, cv::Mat& bgr) {
+  if (!(effects.occlusion_fraction >= 0.0 && effects.occlusion_fraction <= 0.6))
+    throw InputError("foreign render: occlusion_fraction must be in [0, 0.6]");
+  if (effects.stains < 0 || effects.stains > 20) throw InputError("foreign render: stains must be in [0, 20]");
+  ForeignEffectsReport report;
+  // A look without random parts (no wear, no deck texture, no stains) equal to the last one
+  // painted: the same texture (no draw from rng either way).
+  const bool deterministic = look.wear <= 0 && look.deck_texture <= 0 && effects.stains == 0;
   const bool same = deterministic && painted_deterministic_ && look.deck_bgr == last_look_.deck_bgr && look.pad_bgr == last_look_.pad_bgr &&
                     look.ring_bgr == last_look_.ring_bgr && look.h_bgr == last_look_.h_bgr;
-  if (!same) paint(look, rng);
+  if (!same) paint(look, effects.stains, rng);
   painted_deterministic_ = deterministic;
   last_look_ = look;
   // Image px <- deck metres: K [r1 r2 t]; deck metres <- level-L texture px (level L pixel i is
@@ -212,6 +428,15 @@ void ForeignRenderer::render(const Pose& T_C_D, const ForeignLook& look, const F
   const cv::Scalar beyond = look.deck_bgr * 0.55;  // the sea beyond the texture's deck
   cv::warpPerspective(levels_[static_cast<std::size_t>(level)], display, Hcv, cv::Size(camera_.width_px, camera_.height_px),
                       cv::INTER_LINEAR, cv::BORDER_CONSTANT, beyond);
+  // The light on the deck (1 = lit; a cast shadow lowers it), then the object in front of it,
+  // which the shadow does not darken (light = its alpha + (1 - alpha) x the deck's light).
+  cv::Mat light;
+  if (effects.shadow) light = shadow_light(H_img_deck, geometry_.size_m, display.size(), rng);
+  if (effects.occlusion_fraction > 0) {
+    cv::Mat alpha;
+    report.occlusion_reached = occlude(square_corners_px(T_C_D), effects.occlusion_fraction, rng, display, alpha, report.occluder_is_rod);
+    if (!light.empty()) light = alpha + light.mul(1.0 - alpha);
+  }
   // The camera: display -> linear (relative to 255), light, optics, noise, back.
   cv::Mat lin(display.size(), CV_32FC3);
   const double w = camera_.width_px, hgt = camera_.height_px, r_corner2 = 0.25 * (w * w + hgt * hgt);
@@ -220,7 +445,8 @@ void ForeignRenderer::render(const Pose& T_C_D, const ForeignLook& look, const F
     cv::Vec3f* o = lin.ptr<cv::Vec3f>(y);
     for (int x = 0; x < display.cols; ++x) {
       const double dx = x - 0.5 * (w - 1), dy = y - 0.5 * (hgt - 1);
-      const double v = cam.gain * (1.0 - cam.vignetting * (dx * dx + dy * dy) / r_corner2);
+      const double v = cam.gain * (1.0 - cam.vignetting * (dx * dx + dy * dy) / r_corner2) *
+                       (light.empty() ? 1.0 : static_cast<double>(light.at<float>(y, x)));
       for (int ch = 0; ch < 3; ++ch)
         o[x][ch] = static_cast<float>(v * cam.cast[static_cast<std::size_t>(ch)] * std::pow(static_cast<double>(std::max(0.0f, s[x][ch])) / 255.0, cam.gamma));
     }
@@ -270,6 +496,7 @@ void ForeignRenderer::render(const Pose& T_C_D, const ForeignLook& look, const F
     cv::imencode(".jpg", bgr, buf, {cv::IMWRITE_JPEG_QUALITY, std::clamp(cam.jpeg_quality, 1, 100)});
     bgr = cv::imdecode(buf, cv::IMREAD_COLOR);
   }
+  return report;
 }
 
 Pose sample_pose(Rng& rng, const CameraModel& camera, const HelipadGeometry& geometry, double min_sizes, double max_sizes,

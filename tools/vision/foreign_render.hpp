@@ -59,17 +59,46 @@ struct ForeignCamera {
   static ForeignCamera random(Rng& rng);
 };
 
+/// Hard effects of the foreign frames, made without the render stage's effects (effects.hpp) and
+/// unlike them, so that the robust pass is measured on damage it was not developed on:
+/// - an object in front of the deck (image space, before the camera: its gain, noise and JPEG
+///   apply): an irregular blob (a star-shaped polygon with random harmonics) or a rod across the
+///   pad, a flat or shaded colour from dark to bright or saturated, its edge defocused;
+/// - stains painted on the deck (texture space, before the warp): oil, rubber and soot marks,
+///   irregular polygons, dark and partly transparent, anywhere on the square;
+/// - a cast shadow (linear light, after the warp): a straight edge or a band (a rail, a mast)
+///   across the pad with a penumbra, the shadowed light 0.25-0.6 of the lit.
+struct ForeignEffects {
+  double occlusion_fraction = 0.0;  ///< fraction of the square's image area hidden by the object, 0 (none) .. 0.6
+  int stains = 0;                   ///< number of stains on the pad, 0 .. 20
+  bool shadow = false;              ///< a cast shadow across the pad
+};
+
+/// What render() did with the effects (for the tests and the campaign's diagnostics).
+struct ForeignEffectsReport {
+  double occlusion_reached = 0.0;   ///< fraction of the square's image area the object hides (its hard mask)
+  bool occluder_is_rod = false;
+};
+
 class ForeignRenderer {
  public:
   /// `texture_px`: the texture's side (it spans +-2 helipad sizes around the pad centre).
   ForeignRenderer(const CameraModel& camera, const HelipadGeometry& geometry, int texture_px = 2048);
   /// Renders the pad at `T_C_D` into `bgr` (camera size, CV_8UC3); noise draws from `rng`.
   void render(const Pose& T_C_D, const ForeignLook& look, const ForeignCamera& cam, Rng& rng, cv::Mat& bgr);
+  /// The same with hard effects; without any (the default ForeignEffects) it draws from `rng` and
+  /// renders exactly as the overload above. Throws InputError for effects out of their domain.
+  ForeignEffectsReport render(const Pose& T_C_D, const ForeignLook& look, const ForeignCamera& cam, const ForeignEffects& effects, Rng& rng,
+                              cv::Mat& bgr);
   /// The square's corners in pixels (deck order of core/helipad.hpp) at T_C_D.
   std::array<Vec2, 4> square_corners_px(const Pose& T_C_D) const;
 
  private:
-  void paint(const ForeignLook& look, Rng& rng);
+  void paint(const ForeignLook& look, int stains, Rng& rng);
+  void paint_stains(int stains, Rng& rng);  // onto texture_, before its levels
+  // The object in front: composited into `display` (CV_32FC3), its coverage in `alpha` (CV_32F);
+  // returns the fraction of the square's image area its hard mask hides.
+  double occlude(const std::array<Vec2, 4>& square_px, double fraction, Rng& rng, cv::Mat& display, cv::Mat& alpha, bool& rod);
   CameraModel camera_;
   HelipadGeometry geometry_;
   int texture_px_;

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/reconstruction.hpp"
@@ -32,7 +33,10 @@ struct Tally {
 // at 512 per S 0.010%, the bias -0.01..+0.01 px). The painted masks themselves are exact to
 // 0.03 texel. With the square's edge bias fitted the pose no longer takes its scale from the
 // square alone, so the canonical accuracy test needs the finer texture.
-Tally run(bool real, int n, double min_sizes, double max_sizes, std::uint64_t stream, int texture_px = 1024) {
+// lead: `hard`: the foreign generator's hard effects on the real frames (ForeignEffects, as
+// foreign_eval's "occluded", "dirty" and "shadowed").
+enum class Hard { kNone, kOccluded, kDirty, kShadowed };
+Tally run(bool real, int n, double min_sizes, double max_sizes, std::uint64_t stream, int texture_px = 1024, Hard hard = Hard::kNone) {
   const CameraModel camera = CameraModel::paper_default();
   const HelipadGeometry pad;
   ForeignRenderer renderer(camera, pad, texture_px);
@@ -44,7 +48,11 @@ Tally run(bool real, int n, double min_sizes, double max_sizes, std::uint64_t st
     const Pose T = sample_pose(rng, camera, pad, min_sizes, max_sizes, 45.0, 0.5);
     const ForeignLook look = real ? ForeignLook::random(rng) : ForeignLook::canonical();
     const ForeignCamera cam = real ? ForeignCamera::random(rng) : ForeignCamera{};
-    renderer.render(T, look, cam, rng, img);
+    ForeignEffects fx;
+    if (hard == Hard::kOccluded) fx.occlusion_fraction = 0.25;
+    if (hard == Hard::kDirty) fx.stains = 4 + static_cast<int>(rng.below(5));
+    if (hard == Hard::kShadowed) fx.shadow = true;
+    renderer.render(T, look, cam, fx, rng, img);
     const vision::Detection d = det.detect(img);
     ++t.frames;
     if (!d.detected) continue;
@@ -69,8 +77,8 @@ Tally run(bool real, int n, double min_sizes, double max_sizes, std::uint64_t st
     t.pos2 += std::pow(e / T.t.norm(), 2);
     t.max_pos = std::max(t.max_pos, 100 * e / T.t.norm());
   }
-  std::printf("foreign %s: %d frames, %d found, %d wrong, position RMS %.4f%%, max %.4f%%\n", real ? "real" : "canonical", t.frames, t.found,
-              t.wrong, t.pos_rms_pct(), t.max_pos);
+  std::printf("foreign %s (hard effect %d): %d frames, %d found, %d wrong, position RMS %.4f%%, max %.4f%%\n", real ? "real" : "canonical",
+              static_cast<int>(hard), t.frames, t.found, t.wrong, t.pos_rms_pct(), t.max_pos);
   return t;
 }
 
@@ -115,6 +123,83 @@ TEST(ForeignRender, RealLookAndCameraAreFoundWithoutWrongPoses) {
   EXPECT_GE(t.rate(), 0.85);
   EXPECT_EQ(t.wrong, 0);
   EXPECT_LT(t.pos_rms_pct(), 0.08);
+}
+
+// lead: the foreign generator's hard effects do what they say. The object hides the requested
+// fraction of the square's image (its hard mask, to 0.01); stains only darken the pad and its
+// marks, and some by more than 20 DN; a cast shadow lowers the light to 0.25-0.6 of the lit in its
+// core and never raises it (canonical look, linear camera without noise: the only draws are the
+// effect's own, so the renders with and without it see the same frame).
+TEST(ForeignRender, HardEffectsHideDarkenAndShadeAsAsked) {
+  const CameraModel camera = CameraModel::paper_default();
+  const HelipadGeometry pad;
+  ForeignRenderer renderer(camera, pad, 1024);
+  Rng poses(9, 1);
+  cv::Mat clean, hard;
+  for (int i = 0; i < 6; ++i) {
+    const Pose T = sample_pose(poses, camera, pad, 3.0, 6.0, 40.0, 0.3);
+    Rng r0(9, 100 + i), r1(9, 100 + i), r2(9, 200 + i), r3(9, 300 + i);
+    renderer.render(T, ForeignLook::canonical(), ForeignCamera{}, ForeignEffects{}, r0, clean);
+    ForeignEffects occ;
+    occ.occlusion_fraction = 0.25;
+    const ForeignEffectsReport rep = renderer.render(T, ForeignLook::canonical(), ForeignCamera{}, occ, r1, hard);
+    EXPECT_NEAR(rep.occlusion_reached, 0.25, 0.01) << "frame " << i;
+    EXPECT_GT(cv::norm(clean, hard, cv::NORM_L1), 0.0);
+    // The pad's inner 80 % (around its centre, in the image): stained <= clean everywhere there.
+    const auto corners = renderer.square_corners_px(T);
+    Vec2 centre = Vec2::Zero();
+    for (const Vec2& c : corners) centre += 0.25 * c;
+    cv::Mat inner = cv::Mat::zeros(clean.size(), CV_8UC1);
+    std::vector<cv::Point> quad;
+    for (const Vec2& c : corners) {
+      const Vec2 q = centre + 0.8 * (c - centre);
+      quad.emplace_back(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
+    }
+    cv::fillConvexPoly(inner, quad, cv::Scalar(255));
+    ForeignEffects dirt;
+    dirt.stains = 6;
+    renderer.render(T, ForeignLook::canonical(), ForeignCamera{}, dirt, r2, hard);
+    int brighter = 0, darker = 0;
+    for (int y = 0; y < clean.rows; ++y)
+      for (int x = 0; x < clean.cols; ++x) {
+        if (!inner.at<uchar>(y, x)) continue;
+        const int d = static_cast<int>(hard.at<cv::Vec3b>(y, x)[1]) - static_cast<int>(clean.at<cv::Vec3b>(y, x)[1]);
+        brighter += d > 1;
+        darker += d < -20;
+      }
+    EXPECT_EQ(brighter, 0) << "frame " << i;
+    EXPECT_GT(darker, 50) << "frame " << i;
+    ForeignEffects shade;
+    shade.shadow = true;
+    renderer.render(T, ForeignLook::canonical(), ForeignCamera{}, shade, r3, hard);
+    double min_ratio = 1.0, max_ratio = 0.0;
+    for (int y = 0; y < clean.rows; ++y)
+      for (int x = 0; x < clean.cols; ++x) {
+        const double c = clean.at<cv::Vec3b>(y, x)[1], h = hard.at<cv::Vec3b>(y, x)[1];
+        if (c < 60) continue;  // the ratio of small values is quantisation
+        min_ratio = std::min(min_ratio, h / c);
+        max_ratio = std::max(max_ratio, h / c);
+      }
+    EXPECT_LE(max_ratio, 1.0 + 1.0 / 60) << "frame " << i;
+    EXPECT_GE(min_ratio, 0.25 - 0.02) << "frame " << i;
+  }
+}
+
+// lead: the detector on the foreign generator's hard effects (foreign_eval --conditions
+// occluded,dirty,shadowed): damage it was not developed on. No wrong pose is the requirement; the
+// rates are floors under this test's own measurement (seed 17 streams 11-13, 30 frames each at
+// 1024 texels; main d4d6514: 9, 18 and 24 of 30, 0 wrong) to catch a regression, far below issue
+// 5's 97 %.
+TEST(ForeignRender, HardEffectsGiveNoWrongPoses) {
+  const Tally occluded = run(true, 30, 2.0, 8.0, 11, 1024, Hard::kOccluded);
+  const Tally dirty = run(true, 30, 2.0, 8.0, 12, 1024, Hard::kDirty);
+  const Tally shadowed = run(true, 30, 2.0, 8.0, 13, 1024, Hard::kShadowed);
+  EXPECT_EQ(occluded.wrong, 0);
+  EXPECT_EQ(dirty.wrong, 0);
+  EXPECT_EQ(shadowed.wrong, 0);
+  EXPECT_GE(occluded.rate(), 0.2);
+  EXPECT_GE(dirty.rate(), 0.5);
+  EXPECT_GE(shadowed.rate(), 0.5);
 }
 
 }  // namespace
