@@ -10,7 +10,7 @@
 // pad) and "shadowed" (a cast shadow's edge or band across the pad). Per condition and distance band: detection
 // rate, wrong poses (a corner off by > 5% of the square's side), position RMS (% of distance),
 // angle RMS, mean NEES of the reported covariance, and the reasons of the misses.
-//   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--conditions a,b] [--dump DIR] [--no-square-bias]
+//   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--conditions a,b] [--hard-on real|ideal] [--dump DIR] [--no-square-bias]
 // (also the mean signed range error and the fitted square edge bias, Detection::square_edge_bias_px)
 #include <algorithm>
 #include <cmath>
@@ -46,6 +46,10 @@ int main(int argc, char** argv) {
   const std::vector<std::string> all_conditions{"ideal", "look", "real", "occluded", "dirty", "shadowed"};
   std::vector<std::string> conditions = all_conditions;
   app.add_option("--conditions", conditions, "conditions to run, comma-separated")->delimiter(',')->check(CLI::IsMember(all_conditions));
+  // lead: the hard effects on the real look and camera (default) or on the ideal frames (canonical
+  // look, linear camera: the effect alone, as the render stage's robust_eval cases are).
+  std::string hard_on = "real";
+  app.add_option("--hard-on", hard_on, "base of occluded, dirty, shadowed: real or ideal")->check(CLI::IsMember({"real", "ideal"}));
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(1);
   if (!dump.empty()) std::filesystem::create_directories(dump);
@@ -65,6 +69,7 @@ int main(int argc, char** argv) {
     const auto cond_index = static_cast<std::uint64_t>(std::find(all_conditions.begin(), all_conditions.end(), cond_name) - all_conditions.begin());
     const bool hard = cond_index >= 3;
     double occlusion_sum = 0;
+    int h_half_seen = 0, h_half_seen_found = 0;  // occluded: frames with at most half the H hidden, and found
     for (std::size_t b = 0; b < bands.size(); ++b) {
       Rng rng(seed, 1000 * cond_index + b);
       int found = 0, wrong = 0, n_nees = 0;
@@ -72,13 +77,16 @@ int main(int argc, char** argv) {
       std::map<std::string, int> misses;
       for (int n = 0; n < per_band; ++n) {
         const Pose T = foreign::sample_pose(rng, camera, pad, bands[b].first, bands[b].second, 45.0, 0.5);
-        const foreign::ForeignLook look = cond == std::string("ideal") ? foreign::ForeignLook::canonical() : foreign::ForeignLook::random(rng);
-        const foreign::ForeignCamera cam = cond == std::string("real") || hard ? foreign::ForeignCamera::random(rng) : foreign::ForeignCamera{};
+        const bool ideal = cond_name == "ideal" || (hard && hard_on == "ideal");
+        const foreign::ForeignLook look = ideal ? foreign::ForeignLook::canonical() : foreign::ForeignLook::random(rng);
+        const foreign::ForeignCamera cam = cond_name == "real" || (hard && !ideal) ? foreign::ForeignCamera::random(rng) : foreign::ForeignCamera{};
         foreign::ForeignEffects fx;
         if (cond_name == "occluded") fx.occlusion_fraction = 0.25;
         if (cond_name == "dirty") fx.stains = 4 + static_cast<int>(rng.below(5));
         if (cond_name == "shadowed") fx.shadow = true;
-        occlusion_sum += renderer.render(T, look, cam, fx, rng, img).occlusion_reached;
+        const foreign::ForeignEffectsReport fr = renderer.render(T, look, cam, fx, rng, img);
+        occlusion_sum += fr.occlusion_reached;
+        const bool h_half = cond_name == "occluded" && fr.h_hidden <= 0.5;
         const vision::Detection d = det.detect(img);
         bool ok = false;
         if (d.detected) {
@@ -96,7 +104,9 @@ int main(int argc, char** argv) {
         } else {
           ++misses[d.reason];
         }
+        h_half_seen += h_half;
         if (ok) {
+          h_half_seen_found += h_half;
           ++found;
           const Pose alt = vision::rotated_180_about_deck_z(T);
           const Pose& truth = pose_difference(d.T_C_D, T).rotation_rad <= pose_difference(d.T_C_D, alt).rotation_rad ? T : alt;
@@ -127,7 +137,8 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
     if (cond_name == "occluded")
-      std::fprintf(stderr, "foreign_eval: occluded: mean fraction of the square's image hidden %.3f\n", occlusion_sum / (per_band * static_cast<double>(bands.size())));
+      std::fprintf(stderr, "foreign_eval: occluded: mean fraction of the square's image hidden %.3f; %d frames with at most half the H hidden, %d of them found\n",
+                   occlusion_sum / (per_band * static_cast<double>(bands.size())), h_half_seen, h_half_seen_found);
   }
   return 0;
 }

@@ -374,6 +374,31 @@ double ForeignRenderer::occlude(const std::array<Vec2, 4>& square_px, double fra
   return reached;
 }
 
+double ForeignRenderer::h_fraction_under(const Pose& T_C_D, const cv::Mat& hidden) const {
+  const double scale = static_cast<double>(1 << kShift);
+  std::vector<cv::Point> pts;
+  for (const Vec3& p : geometry_.h_corners_D()) {
+    Vec2 uv;
+    camera_.project(T_C_D * p, uv);
+    pts.emplace_back(static_cast<int>(std::lround(uv.x() * scale)), static_cast<int>(std::lround(uv.y() * scale)));
+  }
+  cv::Mat h = cv::Mat::zeros(hidden.size(), CV_8UC1);
+  const cv::Point* p = pts.data();
+  const int n = static_cast<int>(pts.size());
+  cv::fillPoly(h, &p, &n, 1, cv::Scalar(255), cv::LINE_8, kShift);
+  int area = 0, under = 0;
+  for (int y = 0; y < h.rows; ++y) {
+    const uchar* m = h.ptr<uchar>(y);
+    const float* a = hidden.ptr<float>(y);
+    for (int x = 0; x < h.cols; ++x) {
+      if (!m[x]) continue;
+      ++area;
+      under += a[x] >= 0.5f;
+    }
+  }
+  return area ? static_cast<double>(under) / area : 0.0;
+}
+
 std::array<Vec2, 4> ForeignRenderer::square_corners_px(const Pose& T_C_D) const {
   std::array<Vec2, 4> out{};
   const auto sq = geometry_.square_corners_D();
@@ -435,6 +460,7 @@ ForeignEffectsReport ForeignRenderer::render(const Pose& T_C_D, const ForeignLoo
   if (effects.occlusion_fraction > 0) {
     cv::Mat alpha;
     report.occlusion_reached = occlude(square_corners_px(T_C_D), effects.occlusion_fraction, rng, display, alpha, report.occluder_is_rod);
+    report.h_hidden = h_fraction_under(T_C_D, alpha);
     if (!light.empty()) light = alpha + light.mul(1.0 - alpha);
   }
   // The camera: display -> linear (relative to 255), light, optics, noise, back.

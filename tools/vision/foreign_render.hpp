@@ -77,6 +77,7 @@ struct ForeignEffects {
 /// What render() did with the effects (for the tests and the campaign's diagnostics).
 struct ForeignEffectsReport {
   double occlusion_reached = 0.0;   ///< fraction of the square's image area the object hides (its hard mask)
+  double h_hidden = 0.0;            ///< fraction of the H's image area the object hides (its hard mask)
   bool occluder_is_rod = false;
 };
 
@@ -99,6 +100,8 @@ class ForeignRenderer {
   // The object in front: composited into `display` (CV_32FC3), its coverage in `alpha` (CV_32F);
   // returns the fraction of the square's image area its hard mask hides.
   double occlude(const std::array<Vec2, 4>& square_px, double fraction, Rng& rng, cv::Mat& display, cv::Mat& alpha, bool& rod);
+  // The fraction of the H's image area (the polygon of its 12 corners at T_C_D) under `hidden`.
+  double h_fraction_under(const Pose& T_C_D, const cv::Mat& hidden) const;
   CameraModel camera_;
   HelipadGeometry geometry_;
   int texture_px_;
