@@ -1,9 +1,10 @@
 #!/bin/bash
 # The vision stage's release campaigns (docs/vision.md "Measured figures"), one command each part:
-#   tools/vision/closing_campaigns.sh BUILD_DIR OUT_DIR [detect] [robust] [fp] [peers] [looks]
+#   tools/vision/closing_campaigns.sh BUILD_DIR OUT_DIR [detect] [robust] [fp] [peers] [looks] [foreign]
 # detect: detect_eval --paper-frames 300 (~1-2 min idle); robust: robust_eval 200/case at seeds 7, 3,
 # 11 (~2-6 min); fp: 22 decoy streams of 5000 (~20 min); peers: the peers hard table (~1 min);
-# looks: the helideck and printed pad, 200/case and 3 decoy streams each (~6 min). Outputs in
+# looks: the helideck and printed pad, 200/case and 3 decoy streams each (~6 min); foreign: the foreign
+# generator's frames, its looks and camera and its hard effects on both bases (~8 min). Outputs in
 # OUT_DIR; progress.txt gets a line per part. Not part of CI (too long).
 set -u
 mkdir -p "$2"
@@ -38,7 +39,10 @@ for part in "$@"; do
         negatives "$lk plain" --seed 7 --look "$lk" >> "$O/looks_fp.txt"
         for e in contamination occlusion; do negatives "$lk $e" --seed 7 --look "$lk" --negative-effect "$e" >> "$O/looks_fp.txt"; done
       done ;;
-    *) echo "closing_campaigns.sh: unknown part '$part' (detect robust fp peers looks)" >&2; exit 2 ;;
+    foreign)
+      "$B/tools/vision/foreign_eval" --per-band 40 > "$O/foreign_real.txt" 2> "$O/foreign_real.err"
+      "$B/tools/vision/foreign_eval" --per-band 40 --conditions occluded,dirty,shadowed --hard-on ideal > "$O/foreign_ideal.txt" 2> "$O/foreign_ideal.err" ;;
+    *) echo "closing_campaigns.sh: unknown part '$part' (detect robust fp peers looks foreign)" >&2; exit 2 ;;
   esac
   echo "$(date +%H:%M) $part done" >> "$O/progress.txt"
 done
