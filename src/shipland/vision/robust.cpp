@@ -578,7 +578,18 @@ bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
   std::array<double, kProbes> delta{};
   std::array<int, kProbes> probe{};  // the kept probes' indices j
   std::array<double, kMaxSamples> P{};
-  int n = 0;
+  // vspeed10: every probe's segment first (its ends a, b and the mid circle's point m, image px),
+  // then the profiles, each prefetched kAhead probes before it is sampled (prefetch_profile, as
+  // 5a and 5b do): the frame's lines across the ring were read one profile at a time, each
+  // sample waiting for memory. The same positions and samples as computing each probe in turn.
+  struct ProbeSeg {
+    Vec2 a, m, u;
+    double len = 0, step = 0;
+    int ns = 0;
+  };
+  std::array<ProbeSeg, kProbes> seg{};
+  std::array<int, kProbes> seg_probe{};  // the probe index j of each segment
+  int n_seg = 0;
   for (int j = 0; j < kProbes; ++j) {
     const Basis& bj = kProbeBasis[static_cast<std::size_t>(j)];
     const Vec3 dir(bj(1), bj(2), 0.0);
@@ -588,9 +599,31 @@ bool Detector::Impl::ring_shape_ok(const cv::Mat& bgr, const Pose& T) {
       continue;
     const double len = (b - a).norm();
     if (!(len > 2.0)) continue;
-    const Vec2 u = (b - a) / len;
-    const int ns = std::clamp(static_cast<int>(len / 0.25) + 1, 9, kMaxSamples);
-    const double step = len / (ns - 1);
+    ProbeSeg& sg = seg[static_cast<std::size_t>(n_seg)];
+    sg.a = a;
+    sg.m = m;
+    sg.len = len;
+    sg.u = (b - a) / len;
+    sg.ns = std::clamp(static_cast<int>(len / 0.25) + 1, 9, kMaxSamples);
+    sg.step = len / (sg.ns - 1);
+    seg_probe[static_cast<std::size_t>(n_seg++)] = j;
+  }
+  constexpr int kAhead = 3;  // profiles prefetched ahead of use
+  const auto prefetch = [&](int k) {
+    const ProbeSeg& sg = seg[static_cast<std::size_t>(k)];
+    prefetch_profile(bgr, sg.a, sg.u * sg.step, sg.ns);
+  };
+  for (int k = 0; k < std::min(kAhead, n_seg); ++k) prefetch(k);
+  int n = 0;
+  for (int k = 0; k < n_seg; ++k) {
+    if (k + kAhead < n_seg) prefetch(k + kAhead);
+    const int j = seg_probe[static_cast<std::size_t>(k)];
+    const ProbeSeg& sg = seg[static_cast<std::size_t>(k)];
+    const Vec2& a = sg.a;
+    const Vec2& m = sg.m;
+    const Vec2& u = sg.u;
+    const double len = sg.len, step = sg.step;
+    const int ns = sg.ns;
     sample_profile(bgr, a, u * step, ns, dark, P.data());
     bool inside = true;
     double hi = 0;
