@@ -414,30 +414,24 @@ bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_fo
   std::array<double, 36> gs{};
   std::array<double, 32> rs{};
   int nh = 0, ng = 0, nr = 0;
-  // vspeed10: every sample's image position first (the same projections), each one's two pixel
-  // rows prefetched as it is placed, then the samples read in the order they were taken before
-  // (one projection and one bilinear read each): the ~145 reads of a cold frame were issued one
-  // call at a time. The same positions and values.
-  struct Placed {
+  const auto sample = [&](double x, double y) {
     Vec2 uv;
-    bool ok = false;
+    if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
+    return sample_intensity(bgr, uv, dark);
   };
-  const std::size_t row = bgr.step[0];
-  const double xmax = bgr.cols - 1.001, ymax = bgr.rows - 1.001;
-  const auto place = [&](double x, double y) {
-    Placed q;
-    q.ok = camera.project(T * Vec3(x, y, 0), q.uv);
-    if (q.ok && q.uv.x() >= 0.0 && q.uv.y() >= 0.0 && q.uv.x() <= xmax && q.uv.y() <= ymax) {
-      // sample_intensity's 2 x 2 pixels: rows y0 and y0 + 1 from column x0
-      const uchar* a = bgr.data + static_cast<std::size_t>(q.uv.y()) * row + 3 * static_cast<std::size_t>(q.uv.x());
-      __builtin_prefetch(a);
-      __builtin_prefetch(a + row);
-    }
-    return q;
-  };
-  const auto value = [&](const Placed& q) { return q.ok ? sample_intensity(bgr, q.uv, dark) : -1.0; };
   const double yb = 0.5 * g.h_width_frac * S - 0.5 * g.h_stroke_frac * S;  // bar centre lines
   const double xb = 0.5 * g.h_height_frac * S;
+  for (int i = 0; i < 6; ++i) {
+    const double x = (-0.8 + 0.32 * i) * xb;
+    for (double y : {yb, -yb}) {
+      const double v = sample(x, y);
+      if (v >= 0) hs[static_cast<std::size_t>(nh++)] = v;
+    }
+  }
+  for (double y : {-0.5 * (yb - 0.5 * g.h_stroke_frac * S), 0.0, 0.5 * (yb - 0.5 * g.h_stroke_frac * S)}) {
+    const double v = sample(0.0, y);
+    if (v >= 0) hs[static_cast<std::size_t>(nh++)] = v;
+  }
   const double r_gap = 0.5 * (0.5 * std::hypot(g.h_height_frac, g.h_width_frac) + g.ring_inner_frac) * S;
   const double r_out = 0.5 * (g.ring_outer_frac + 0.5) * S;
   const double r_ring = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * S;
@@ -451,51 +445,26 @@ bool Detector::Impl::model_check(const cv::Mat& bgr, const Pose& T, bool ring_fo
     return u;
   };
   static const std::array<Vec2, 32> kGround = unit_circle(16, 0.5), kRing = unit_circle(32, 0.0);
-  // The positions: the H's 15, the ground's 34, the ring's 32 and (verify_ring_local_ground) the
-  // ground beside each ring sample, inside and outside.
-  std::array<Placed, 15> ph;
-  std::array<Placed, 34> pg;
-  std::array<Placed, 32> pr, pr_in, pr_out;
-  {
-    int i = 0;
-    for (int k = 0; k < 6; ++k) {
-      const double x = (-0.8 + 0.32 * k) * xb;
-      for (double y : {yb, -yb}) ph[static_cast<std::size_t>(i++)] = place(x, y);
-    }
-    for (double y : {-0.5 * (yb - 0.5 * g.h_stroke_frac * S), 0.0, 0.5 * (yb - 0.5 * g.h_stroke_frac * S)})
-      ph[static_cast<std::size_t>(i++)] = place(0.0, y);
-    i = 0;
-    for (int k = 0; k < 16; ++k) {
-      const Vec2& u = kGround[static_cast<std::size_t>(k)];
-      pg[static_cast<std::size_t>(i++)] = place(r_gap * u.x(), r_gap * u.y());
-      pg[static_cast<std::size_t>(i++)] = place(r_out * u.x(), r_out * u.y());
-    }
-    for (double x : {0.6 * xb, -0.6 * xb}) pg[static_cast<std::size_t>(i++)] = place(x, 0.0);
-    for (int k = 0; k < 32; ++k) {
-      const Vec2& u = kRing[static_cast<std::size_t>(k)];
-      const std::size_t j = static_cast<std::size_t>(k);
-      pr[j] = place(r_ring * u.x(), r_ring * u.y());
-      if (params.verify_ring_local_ground && pr[j].ok) {
-        pr_in[j] = place(r_gap * u.x(), r_gap * u.y());
-        pr_out[j] = place(r_out * u.x(), r_out * u.y());
-      }
-    }
+  for (int k = 0; k < 16; ++k) {
+    const Vec2& u = kGround[static_cast<std::size_t>(k)];
+    double v = sample(r_gap * u.x(), r_gap * u.y());
+    if (v >= 0) gs[static_cast<std::size_t>(ng++)] = v;
+    v = sample(r_out * u.x(), r_out * u.y());
+    if (v >= 0) gs[static_cast<std::size_t>(ng++)] = v;
   }
-  for (const Placed& q : ph) {  // the bars (6 x 2), then the crossbar (3)
-    const double v = value(q);
-    if (v >= 0) hs[static_cast<std::size_t>(nh++)] = v;
-  }
-  for (const Placed& q : pg) {  // the gap and outside the ring (16 x 2), then between the bars (2)
-    const double v = value(q);
+  for (double x : {0.6 * xb, -0.6 * xb}) {  // between the bars, fore and aft of the crossbar
+    const double v = sample(x, 0.0);
     if (v >= 0) gs[static_cast<std::size_t>(ng++)] = v;
   }
   // lead: with verify_ring_local_ground, the ground beside each ring sample (inside and outside the
   // ring at its azimuth, the ground samples' radii): the brighter of the two seen, or -1 if neither.
   std::array<double, 32> rg{};
-  for (std::size_t j = 0; j < 32; ++j) {
-    const double v = value(pr[j]);
+  for (int k = 0; k < 32; ++k) {
+    const Vec2& u = kRing[static_cast<std::size_t>(k)];
+    const double v = sample(r_ring * u.x(), r_ring * u.y());
     if (v < 0) continue;
-    rg[static_cast<std::size_t>(nr)] = params.verify_ring_local_ground ? std::max(value(pr_in[j]), value(pr_out[j])) : -1.0;
+    rg[static_cast<std::size_t>(nr)] =
+        params.verify_ring_local_ground ? std::max(sample(r_gap * u.x(), r_gap * u.y()), sample(r_out * u.x(), r_out * u.y())) : -1.0;
     rs[static_cast<std::size_t>(nr++)] = v;
   }
   if (nh < 10 || ng < 12) return false;
