@@ -407,6 +407,9 @@ struct Detector::Impl {
   // sides and the ring fix the pose; the quarter test replaces the H's fraction limits).
   bool quarter_check = false;
   bool quarter_decides = false;  // ... and the partial pose measured the square's 4 sides: the H's evidence needs no fraction, only nothing seen against
+  // vocc4: the quarter test accepted a square-outline partial pose's own quarter at its final pose
+  // (params verify_dense_h): the pair test and the local 5d's H need no minimum of all samples.
+  bool dense_h_confirmed = false;
   bool quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coarse, detail::QuarterCounts& qc) const;
 
   // --- vcont (partial_pose.cpp, robust.cpp's verification): evidence under dirt ---

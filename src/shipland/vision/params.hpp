@@ -507,6 +507,19 @@ struct DetectorParams {
   /// none of those seen contradicts it (the rest covered), instead of verify_covered_min_fraction of all.
   int occluded_h_min_support = 8;
   int occluded_pairs_min_support = 16;
+  /// vocc4: the dense H test confirms a square-outline partial pose (partial_pose.cpp). Where an
+  /// occluder hides most of the H, its 21 local samples and 48 edge pairs are too coarse a count:
+  /// a pose fixed by 3 or more H lines, the square's sides and the ring may show 7 supporting
+  /// samples, 14 covered and none against (robust_eval --seed 7 occlusion frames 90, 122, 199),
+  /// short of occluded_h_min_support and of verify_covered_min_fraction of all. The quarter test
+  /// (quarter_test.hpp, limits square_quarter) at the pose's final homography reads the whole
+  /// ring's inner disc a quarter stroke apart: if it accepts the pose's quarter (nothing seen
+  /// against the canonical H, enough paint inside it, the H turned by 90 degrees clearly
+  /// contradicted), that replaces the "of all" minimum (verify_covered_min_fraction,
+  /// square_covered_min_fraction, occluded_*_min_support) in the pair test and in the local 5d's
+  /// H. The fractions of what is seen (partial_edge_min_fraction, verify_local_h_fraction), the
+  /// ring's limits and every other check are unchanged. Off: those minima as before.
+  bool verify_dense_h = true;
 
   // --- vcont3: the partial pose's corners at an occluder (partial_pose.cpp) ---
   /// A partial pose whose H-corner RMS is above its limit (max_reprojection_rms_px, or

@@ -124,7 +124,9 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
                       seen - n_ok <= params.sparse_max_contradictions;
   // vocc: a square-outline pose under an occluder: no pair seen contradicts it (occluded_pairs_min_support).
   const bool occluded = square_check && params.occluded_edges_covered && n_ok >= params.occluded_pairs_min_support && seen == n_ok;
-  return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && (n_ok >= min_all * n || sparse || occluded);
+  // vocc4: the dense quarter test confirmed the pose's H (params verify_dense_h).
+  const bool dense = square_check && dense_h_confirmed;
+  return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && (n_ok >= min_all * n || sparse || occluded || dense);
 }
 
 // vcont: paint in the H's notch where a partial pose puts it (params verify_notch_paint*; every
@@ -452,6 +454,7 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // square's sides.
   const auto done = [&](int status) {
     h_edge_covered_valid = false;
+    dense_h_confirmed = false;
     return status;
   };
   // vcont3: a corner RMS above the limit without the corners at an occluder (params
@@ -579,9 +582,17 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
   if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);
   // vocc: quarter mode: the quarter test at the final pose (quarter_test.hpp).
+  // vocc4: on any other square-outline pose the same test, if it accepts the pose's quarter,
+  // confirms the H where its local samples and edge pairs are too few (params verify_dense_h;
+  // used by partial_edges_ok and model_check_local below).
+  dense_h_confirmed = false;
   if (quarter_check) {
     QuarterCounts qc;
     if (!quarter_test(bgr, Hu, false, qc) || !quarter_accepts(qc, params.square_quarter)) return done(kLevelModelCheck);
+    dense_h_confirmed = square_check && params.verify_dense_h;
+  } else if (square_check && params.verify_dense_h) {
+    QuarterCounts qc;
+    dense_h_confirmed = quarter_test(bgr, Hu, false, qc) && quarter_accepts(qc, params.square_quarter);
   }
   // vcont: a partial pose needs a notch edge of the H where the pose puts it (params
   // verify_notch_min_lines): outline edges 3-5 and 9-11 (h_corners_D: the bars' inner sides and
@@ -615,6 +626,7 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   const int status = finish_pose(bgr, T, n_corners, diag_full, ring_found, det);
   partial_check = false;
   h_edge_covered_valid = false;
+  dense_h_confirmed = false;
   if (status == kLevelCount) det.partial_pose = true;
   return status;
 }

@@ -2,8 +2,12 @@
 // found from the ring, the square's sides and what remains of the H, against the renderer's ground
 // truth; decoys of other H proportions that such a pose would fit, rejected by its edge test.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -669,6 +673,92 @@ TEST(OccluderCorners, APoseDegreesOffBesideADiscIsNotAcceptedWithoutTheCornersAt
   if (d.detected) {
     EXPECT_LT(angle_error_deg(d, truth), 0.5);
   }
+}
+
+// vocc4: the dense H test confirms a square-outline partial pose (verify_dense_h). robust_eval
+// --seed 7 occlusion_25 frames 90, 122 and 199: an occluder over most of the H; partial poses from
+// 4-6 H lines, 2-3 square sides and the ring (0.005-0.036 deg from the truth) whose local 5d saw 7
+// of its 21 H samples support them, 14 covered, none against (8 needed), refused before; the
+// quarter test at the final pose reads 182-245 paint points inside the canonical H and none against
+// it (measured). Found with the rule, refused with it off. Each frame with two paint discs added on
+// the bare pad beside the H's bars (outside the canonical H at both quarters, away from the local
+// samples' partners and the edge pairs; an H of other proportions shows paint there) is refused,
+// and found when the quarter test tolerates contradictions (so the discs are refused by it alone).
+TEST(DenseH, OccludedHelipadsWithFewHSamplesSeenAreConfirmedByTheQuarterTest) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  DetectorParams off;
+  off.verify_dense_h = false;
+  DetectorParams tolerant;  // the control: the quarter test tolerates the discs' paint outside the H
+  tolerant.square_quarter.max_contradictions = 100000;
+  Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp), det_tolerant(tolerant, camera, mlp);
+  const HelipadGeometry g;
+  const double S = g.size_m, st = g.h_stroke_frac * S;
+  cv::Mat img;
+  int found = 0;
+  for (const int n : {90, 122, 199}) {
+    const auto truth = seed7_occlusion_frame(renderer, n, img);
+    EXPECT_FALSE(det_off.detect(img).detected) << "frame " << n << ", verify_dense_h off";
+    const Detection d = det.detect(img);
+    EXPECT_TRUE(d.detected) << "frame " << n << ": " << d.reason;
+    if (!d.detected) continue;
+    ++found;
+    EXPECT_TRUE(d.partial_pose && d.square_outline) << n;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << n;
+    EXPECT_LT(angle_error_deg(d, truth), 0.5) << n;
+    // The deck point under a pixel (the ray's intersection with the deck plane).
+    const auto deck_of = [&](int x, int y, Vec2& P) {
+      const Vec3 ray = camera.ray_from_pixel(Vec2(x, y));
+      const Vec3 ray_D = truth.T_C_D.R.transpose() * ray, o_D = -(truth.T_C_D.R.transpose() * truth.T_C_D.t);
+      if (std::abs(ray_D.z()) < 1e-12) return false;
+      const double s = -o_D.z() / ray_D.z();
+      P = (o_D + s * ray_D).head<2>();
+      return s > 0;
+    };
+    // The ring's paint colour: the median (by sum) of its unoccluded pixels at mid radius.
+    const cv::Mat& hidden = renderer.occluder_mask();
+    std::vector<cv::Vec3b> ring;
+    const double r_mid = 0.5 * (g.ring_inner_frac + g.ring_outer_frac) * S;
+    for (int j = 0; j < 128; ++j) {
+      const double phi = 2.0 * std::numbers::pi * j / 128;
+      Vec2 uv;
+      if (!camera.project(truth.T_C_D * Vec3(r_mid * std::cos(phi), r_mid * std::sin(phi), 0), uv)) continue;
+      const cv::Point p(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+      if (p.x >= 0 && p.y >= 0 && p.x < img.cols && p.y < img.rows && !hidden.at<uchar>(p)) ring.push_back(img.at<cv::Vec3b>(p));
+    }
+    ASSERT_GE(ring.size(), 32u) << n;
+    std::nth_element(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(ring.size() / 2), ring.end(),
+                     [](const cv::Vec3b& a, const cv::Vec3b& b) { return a[0] + a[1] + a[2] < b[0] + b[1] + b[2]; });
+    const cv::Vec3b paint = ring[ring.size() / 2];
+    // Discs of radius 0.6 stroke centred 1.5 strokes beyond a bar's outer side (|y| = 0.2625 S), at
+    // x = -0.12, 0, 0.12 S, painted where the occluder does not hide them; the two with the most
+    // pixels seen are kept.
+    std::array<std::pair<int, int>, 6> seen{};
+    const std::array<Vec2, 6> centres = {Vec2(-0.12 * S, 0.2625 * S), Vec2(0, 0.2625 * S), Vec2(0.12 * S, 0.2625 * S),
+                                         Vec2(-0.12 * S, -0.2625 * S), Vec2(0, -0.2625 * S), Vec2(0.12 * S, -0.2625 * S)};
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        Vec2 P;
+        if (hidden.at<uchar>(y, x) || !deck_of(x, y, P)) continue;
+        for (std::size_t k = 0; k < centres.size(); ++k)
+          if ((P - centres[k]).norm() < 0.6 * st) ++seen[k].first;
+      }
+    for (std::size_t k = 0; k < seen.size(); ++k) seen[k].second = static_cast<int>(k);
+    std::sort(seen.begin(), seen.end(), std::greater<>());
+    ASSERT_GT(seen[1].first, 20) << "frame " << n << ": two discs mostly seen";
+    cv::Mat odd = img.clone();
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        Vec2 P;
+        if (hidden.at<uchar>(y, x) || !deck_of(x, y, P)) continue;
+        for (int k = 0; k < 2; ++k)
+          if ((P - centres[static_cast<std::size_t>(seen[static_cast<std::size_t>(k)].second)]).norm() < 0.6 * st) odd.at<cv::Vec3b>(y, x) = paint;
+      }
+    EXPECT_FALSE(det.detect(odd).detected) << "frame " << n << " with paint beside the H";
+    EXPECT_TRUE(det_tolerant.detect(odd).detected) << "frame " << n << " with paint beside the H, its contradictions tolerated";
+  }
+  EXPECT_EQ(found, 3);
 }
 
 }  // namespace

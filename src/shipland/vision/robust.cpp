@@ -444,7 +444,9 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
                         // vocc: a square-outline pose with part of the H under an occluder: none of the H's samples seen against it.
                         (square_check && params.occluded_edges_covered && e.h_ok >= params.occluded_h_min_support && e.h_ok == h_seen) ||
                         // vocc: quarter mode (quarter_test.cpp decided the quarter): none of the H's samples seen against.
-                        (quarter_decides && e.h_ok == h_seen);
+                        (quarter_decides && e.h_ok == h_seen) ||
+                        // vocc4: the dense quarter test at the final pose confirmed the H (params verify_dense_h).
+                        (square_check && dense_h_confirmed);
   return params.verify_allow_covered && ring_found && e.h_ok >= params.verify_local_h_fraction * h_seen &&
          e.r_ok >= need_ring * r_seen && h_enough && e.r_ok >= min_all * e.r_n;
 }
