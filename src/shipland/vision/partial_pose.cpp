@@ -467,17 +467,18 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // px) detect_eval --paper-frames 300 occlusion_25 frame 59 (a dark disc over half the H) passed
   // 4.9 deg off, 1.40 px over the 8 corners left (one left out). The lines themselves are judged
   // by the H-edge test below.
-  if (corners_deferred) {
-    if (!h_edge_covered_valid) return done(kLevelPose);
+  // The RMS of the refined corners not at an occluder (n_left of them); false if a corner does not
+  // project.
+  const auto corners_left_rms = [&](double& rms_left, int& n_left) {
     double css_left = 0;
-    int n_left = 0;
+    n_left = 0;
     for (int k = 0; k < 12; ++k) {
       if (!valid[static_cast<std::size_t>(k)]) continue;
       // Corner k ends edge k-1 (its last pair) and starts edge k (its first pair).
       const auto e_in = static_cast<std::size_t>((k + 11) % 12), e_out = static_cast<std::size_t>(k);
       const bool at_occluder = end_verdict[e_in][1] == 0 || end_verdict[e_out][0] == 0;
       Vec2 uv;
-      if (!camera.project(T * deck[static_cast<std::size_t>(k)], uv)) return done(kLevelPose);
+      if (!camera.project(T * deck[static_cast<std::size_t>(k)], uv)) return false;
       const double err_px = (uv - image_px(cu[static_cast<std::size_t>(k)])).norm();
       VQ_LOG("  OC corner %d: err %.2f end pairs %d %d%s\n", k, err_px, end_verdict[e_in][1], end_verdict[e_out][0],
              at_occluder ? ": at an occluder" : "");
@@ -485,8 +486,15 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
       css_left += err_px * err_px;
       ++n_left;
     }
-    const double rms_left = n_left > 0 ? std::sqrt(css_left / (2.0 * n_left)) : 0.0;
+    rms_left = n_left > 0 ? std::sqrt(css_left / (2.0 * n_left)) : 0.0;
     VQ_LOG("  OC: corner rms %.2f -> %.2f over the %d not at an occluder\n", det.reprojection_rms_px, rms_left, n_left);
+    return true;
+  };
+  if (corners_deferred) {
+    if (!h_edge_covered_valid) return done(kLevelPose);
+    double rms_left = 0;
+    int n_left = 0;
+    if (!corners_left_rms(rms_left, n_left)) return done(kLevelPose);
     if (n_left < params.occluder_corners_min_left || rms_left > params.verify_max_rms_px) return done(kLevelPose);
   }
   // vcont: on a pose fixed by the square's 4 sides and the ring (square_relaxed), an H edge off
@@ -580,7 +588,16 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   if (!agree && have_levels && params.partial_border_edges && !corners_deferred && set_aside_border_edges() > 0) agree = edges_agree();
   if (!agree) return done(kLevelModelCheck);
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
-  if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);
+  // vocc4: that limit too is judged without the corners at an occluder (occluder_corners_set_aside):
+  // the occluder whose border the set-aside edge followed cuts the H there, and the corners where
+  // its border crosses the H's edges are its, not the H's (robust_eval --seed 7 occlusion_25 frames
+  // 188 and 194: corner RMS 0.94 and 1.23 px).
+  if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) {
+    double rms_left = std::numeric_limits<double>::infinity();
+    int n_left = 0;
+    if (params.occluder_corners_set_aside && h_edge_covered_valid && !corners_left_rms(rms_left, n_left)) return done(kLevelModelCheck);
+    if (n_left < params.occluder_corners_min_left || rms_left > params.occluded_max_corner_rms_px) return done(kLevelModelCheck);
+  }
   // vocc: quarter mode: the quarter test at the final pose (quarter_test.hpp).
   // vocc4: on any other square-outline pose the same test, if it accepts the pose's quarter,
   // confirms the H where its local samples and edge pairs are too few (params verify_dense_h;

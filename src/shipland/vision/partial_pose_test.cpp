@@ -761,5 +761,27 @@ TEST(DenseH, OccludedHelipadsWithFewHSamplesSeenAreConfirmedByTheQuarterTest) {
   EXPECT_EQ(found, 3);
 }
 
+// vocc4: the occluded edge rule's corner limit (occluded_max_corner_rms_px) judged without the
+// corners at an occluder too (occluder_corners_set_aside). robust_eval --seed 7 occlusion_25 frame
+// 194: an H edge set aside as occluded, the corner RMS 1.23 px over all corners (0.8 allowed), the
+// pose 0.075 deg from the truth (measured). Found, and refused with the switch off.
+TEST(OccluderCorners, TheOccludedEdgesCornerLimitLeavesOutTheCornersAtTheOccluder) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  DetectorParams off;
+  off.occluder_corners_set_aside = false;
+  Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
+  cv::Mat img;
+  const auto truth = seed7_occlusion_frame(renderer, 194, img);
+  EXPECT_FALSE(det_off.detect(img).detected) << "occluder_corners_set_aside off";
+  const Detection d = det.detect(img);
+  ASSERT_TRUE(d.detected) << d.reason;
+  EXPECT_TRUE(d.partial_pose && d.square_outline);
+  EXPECT_GT(d.reprojection_rms_px, DetectorParams{}.occluded_max_corner_rms_px);  // the RMS of all corners is reported
+  EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth));
+  EXPECT_LT(angle_error_deg(d, truth), 0.5);
+}
+
 }  // namespace
 }  // namespace shipland::vision
