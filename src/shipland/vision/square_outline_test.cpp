@@ -242,12 +242,19 @@ TEST(SquareOutline, OccludedHEdgesAreSetAsideWhereTheOccluderCoversThem) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  // vocc4: the dense H test (verify_dense_h) finds 28, 50 and 154 without the occluded rules too;
+  // it is off in `without`, so that these rules alone are tested, and `without_but_dense` checks
+  // that what it finds there is right.
   DetectorParams off;
   off.occluded_edges_covered = false;
+  off.verify_dense_h = false;
+  DetectorParams off_but_dense = off;
+  off_but_dense.verify_dense_h = true;
   DetectorParams no_gate;
   no_gate.occluded_max_corner_rms_px = 100.0;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   Detector with(DetectorParams{}, camera, mlp), without(off, camera, mlp), ungated(no_gate, camera, mlp);
+  Detector without_but_dense(off_but_dense, camera, mlp);
   cv::Mat img;
   for (const int index : {28, 50, 94, 154}) {
     const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
@@ -257,6 +264,11 @@ TEST(SquareOutline, OccludedHEdgesAreSetAsideWhereTheOccluderCoversThem) {
     EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
     EXPECT_LE(angle_error_deg(d, truth), 0.3) << "frame " << index;
     EXPECT_FALSE(without.detect(img).detected) << "frame " << index;
+    const Detection dd = without_but_dense.detect(img);
+    if (dd.detected) {
+      EXPECT_LE(corner_error_px(dd, truth), 0.05 * side_px(truth)) << "frame " << index << ", the dense H test";
+      EXPECT_LE(angle_error_deg(dd, truth), 0.3) << "frame " << index << ", the dense H test";
+    }
   }
   const auto truth = robust_eval_frame(renderer, 7, 6, 93, occluder, img);
   EXPECT_FALSE(with.detect(img).detected);
@@ -301,10 +313,15 @@ TEST(SquareOutline, ColouredOccludersOverTheHAreCovered) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
-  DetectorParams off;
+  // vocc4: the dense H test (verify_dense_h) finds 114 without the colour rule too, and in grey:
+  // it is off in `with_only` and `without`, so that the colour rule alone is tested; what the
+  // default detector finds in grey must be right.
+  DetectorParams only;
+  only.verify_dense_h = false;
+  DetectorParams off = only;
   off.foreign_colour_covered = false;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
-  Detector with(DetectorParams{}, camera, mlp), without(off, camera, mlp);
+  Detector with(DetectorParams{}, camera, mlp), with_only(only, camera, mlp), without(off, camera, mlp);
   cv::Mat img, grey, grey_bgr;
   for (const int index : {4, 114, 158, 166}) {
     const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
@@ -312,10 +329,16 @@ TEST(SquareOutline, ColouredOccludersOverTheHAreCovered) {
     ASSERT_TRUE(d.detected) << "frame " << index;
     EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
     EXPECT_LE(angle_error_deg(d, truth), 0.1) << "frame " << index;
+    EXPECT_TRUE(with_only.detect(img).detected) << "frame " << index;
     EXPECT_FALSE(without.detect(img).detected) << "frame " << index;
     cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
     cv::cvtColor(grey, grey_bgr, cv::COLOR_GRAY2BGR);
-    EXPECT_FALSE(with.detect(grey_bgr).detected) << "frame " << index << " in grey";
+    EXPECT_FALSE(with_only.detect(grey_bgr).detected) << "frame " << index << " in grey";
+    const Detection dg = with.detect(grey_bgr);
+    if (dg.detected) {
+      EXPECT_LE(corner_error_px(dg, truth), 0.05 * side_px(truth)) << "frame " << index << " in grey, the dense H test";
+      EXPECT_LE(angle_error_deg(dg, truth), 0.3) << "frame " << index << " in grey, the dense H test";
+    }
   }
 }
 
