@@ -531,7 +531,9 @@ struct DetectorParams {
   /// occluder_corners_min_left corners must be left, and their RMS within verify_max_rms_px (the
   /// limit on a complete H's corners in the 5d); the occluder-border rule (partial_border_edges)
   /// does not act on such a pose. The reported corner RMS stays that of all corners (every later
-  /// gate sees it). Off: the limit on all corners. Measured: docs/vision.md "Robustness".
+  /// gate sees it). vocc4: the occluded-edge rule's own corner limit (occluded_max_corner_rms_px)
+  /// is judged the same way, without the corners at an occluder. Off: both limits on all corners.
+  /// Measured: docs/vision.md "Robustness".
   bool occluder_corners_set_aside = true;
   int occluder_corners_min_left = 3;
 
