@@ -111,6 +111,8 @@ int main(int argc, char** argv) {
   bool no_open_quads = false;                                        // vocc: --no-open-quads (square_open_quads off)
   bool no_merge = false, no_quarter = false, no_border = false;      // lead: --no-merge, --no-quarter, --no-border-edges
   bool no_ring_local = false;                                        // lead: --no-ring-local-ground (verify_ring_local_ground off)
+  bool no_pad_colour = false;                                        // vcont4: --no-pad-colour (pad_colour_covered off)
+  bool no_pad_by_border = false;                                     // vcont4: --no-pad-by-border (square_pad_by_border off)
   bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
   std::string look_name = "paper";                                   // lead: --look
@@ -181,6 +183,14 @@ int main(int argc, char** argv) {
       no_sides_at_pose = true;
       continue;
     }
+    if (a == "--no-pad-colour") {  // vcont4: without the pad's colour model (pad_colour_covered)
+      no_pad_colour = true;
+      continue;
+    }
+    if (a == "--no-pad-by-border") {  // vcont4: the square's pad always the upper level (square_pad_by_border)
+      no_pad_by_border = true;
+      continue;
+    }
     if (a == "--no-foreign-colour") {  // vocc: without the foreign-colour rule (foreign_colour_covered)
       no_foreign = true;
       continue;
@@ -226,7 +236,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-pad-colour] [--no-pad-by-border] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -300,6 +310,8 @@ int main(int argc, char** argv) {
   if (no_quarter) params.square_quarter_test = false;
   if (no_border) params.partial_border_edges = false;
   if (no_foreign) params.foreign_colour_covered = false;
+  if (no_pad_colour) params.pad_colour_covered = false;
+  if (no_pad_by_border) params.square_pad_by_border = false;
   if (no_sparse_h) params.sparse_h_evidence = false;
   if (occ_min_covered >= 0) params.occluded_edge_min_covered = occ_min_covered;
   if (occ_pairs_min >= 0) params.occluded_pairs_min_support = occ_pairs_min;

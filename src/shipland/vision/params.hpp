@@ -481,6 +481,15 @@ struct DetectorParams {
   /// at the quarter turn a dense test of the H's area picks, for an H mostly hidden; the partial
   /// pose then needs no fraction of H evidence, only nothing seen against it. Off: no such pose.
   bool square_quarter_test = true;
+  /// vcont4: the square hypothesis's pad level (robust.cpp square_hypothesis). Below the marks'
+  /// threshold a zone holding the deck has two levels, the deck's and the pad's; the deck
+  /// surrounds the pad, so the zone's own border (its pixels next to one outside it or on the
+  /// image's edge) votes for the deck's level. The pad is brighter than the deck on the paper's
+  /// pad (the mask: the zone's pixels above Otsu's split) but darker in the detector's intensity
+  /// on a printed pad (white paper, inverted, on a greyer floor): where the border's votes for the
+  /// upper level are more than twice those for the lower, the mask is the pixels below the split
+  /// and the marks' (at or above the marks' threshold) instead. Off: always the upper level.
+  bool square_pad_by_border = true;
   QuarterLimits square_quarter;
   /// A foreign colour is covered (the partial pose's H-edge pairs, partial_pose.cpp h_edge_pairs):
   /// a pair that does not support the pose, one of whose two samples is more coloured (max - min
@@ -490,6 +499,17 @@ struct DetectorParams {
   /// and counts as covered instead of against the pose.
   bool foreign_colour_covered = true;
   double foreign_chroma_margin_dn = 12.0;
+  /// vcont4: the pad's colour model (foreign_colour.hpp; only with foreign_colour_covered): a
+  /// sample that does not support the pose (an H-edge pair's side, a local 5d or yaw-test sample or
+  /// one of its partners), whose colour (max - min of B, G, R) is off the colour that the pad, the
+  /// mark or a mixture of the two would have at its luma (in less light: scaled towards black) by
+  /// more than foreign_chroma_margin_dn, has something else over it and counts as covered, as a
+  /// more coloured one does. Pad and mark: the medians of the supporting samples' places, each
+  /// mark its own (a yellow ring beside a white H). Brown dirt on a green helideck (sRGB 38, 82,
+  /// 52: luma 65, colour 44) has about the green's luma but a third of its colour: the intensity
+  /// alone reads it as bare pad, i.e. as evidence against the pose. On a grey pad with white marks
+  /// (both colours about 0) it is about the test above. Off: that test alone.
+  bool pad_colour_covered = true;
   /// The square-outline poses' H under an occluder (partial_pose.cpp, robust.cpp's H-edge test;
   /// only where partial_pose starts from the square's outline): (1) an H edge whose line lies off
   /// the pose but whose pairs at the pose show something over it that is neither pad nor mark

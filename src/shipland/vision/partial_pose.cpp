@@ -14,6 +14,7 @@
 #include <numbers>
 
 #include "shipland/vision/detector_impl.hpp"
+#include "shipland/vision/foreign_colour.hpp"
 #include "shipland/vision/reconstruction.hpp"
 
 #include <cstdio>
@@ -87,6 +88,24 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
       }
     chroma_limit = foreign_chroma_limit(ml.data(), k, gl.data(), k, params.foreign_chroma_margin_dn);
   }
+  // vcont4: the pad's colour at each place's luma (foreign_colour.hpp): the pad's and the H's
+  // (luma, colour), medians over the supporting pairs' outside and inside.
+  detail::PadColourModel pad_colour;
+  if (params.foreign_colour_covered && params.pad_colour_covered) {
+    std::array<double, EdgePairs::kMax> yo{}, yi{}, co{}, ci{};
+    int k = 0;
+    for (int i = 0; i < ep.n; ++i)
+      if (ep.verdict[static_cast<std::size_t>(i)] > 0) {
+        const auto j = static_cast<std::size_t>(k++), ii = static_cast<std::size_t>(i);
+        yo[j] = dark ? 255.0 - ep.out[ii] : ep.out[ii];
+        yi[j] = dark ? 255.0 - ep.in[ii] : ep.in[ii];
+        co[j] = ep.chroma_out[ii];
+        ci[j] = ep.chroma_in[ii];
+      }
+    pad_colour = detail::pad_colour_model(detail::median_of(yo.data(), k), detail::median_of(co.data(), k), detail::median_of(yi.data(), k),
+                                          detail::median_of(ci.data(), k), params.foreign_chroma_margin_dn);
+  }
+  const auto raw = [&](double v) { return dark ? 255.0 - v : v; };
   for (int i = 0; i < ep.n; ++i) {
     auto& v = ep.verdict[static_cast<std::size_t>(i)];
     if (v > 0) continue;
@@ -94,7 +113,9 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
     const bool dark_inside = vi <= ground - tol;
     const bool flat = std::abs(vi - vo) < std::max(c_min, ratio * std::max(vi, vo));
     const bool at_level = std::abs(vi - ground) < tol || std::abs(vi - mark) < c_min;
-    const bool foreign = ep.chroma_in[static_cast<std::size_t>(i)] > chroma_limit || ep.chroma_out[static_cast<std::size_t>(i)] > chroma_limit;
+    const bool foreign = ep.chroma_in[static_cast<std::size_t>(i)] > chroma_limit || ep.chroma_out[static_cast<std::size_t>(i)] > chroma_limit ||
+                         pad_colour.foreign(raw(vi), ep.chroma_in[static_cast<std::size_t>(i)]) ||
+                         pad_colour.foreign(raw(vo), ep.chroma_out[static_cast<std::size_t>(i)]);
     v = (dark_inside || (flat && !at_level) || foreign) ? 0 : -1;
   }
   return true;

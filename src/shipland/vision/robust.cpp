@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "shipland/vision/detector_impl.hpp"
+#include "shipland/vision/foreign_colour.hpp"
 #include "shipland/vision/ellipse_fit.hpp"
 #include "shipland/vision/reconstruction.hpp"
 
@@ -191,7 +192,25 @@ struct EvidenceScratch {
   std::array<double, 64> mark_chroma{}, flat_chroma{}, contra_chroma{};
   std::array<double, 128> ground_chroma{};
   int n_mark_chroma = 0, n_ground_chroma = 0;
+  // vcont4 (pad_colour_covered): raw luma and colour (DN) of the supporting samples by mark (H,
+  // ring) and of their partners (the pad), and of each flat and contradicting sample's places
+  // (the sample and up to 2 partners), for the pad's colour model (foreign_colour.hpp).
+  // Not zeroed (about 8 KB per call): each entry is read only after it was written.
+  std::array<double, 64> mark_y_h, mark_c_h, mark_y_r, mark_c_r;
+  int n_mark_h = 0, n_mark_r = 0;
+  std::array<double, 128> ground_y, ground_c;
+  int n_ground_yc = 0;
+  std::array<std::array<double, 3>, 64> flat_py, flat_pc, contra_py, contra_pc;
+  std::array<int, 64> flat_np{}, contra_np{};  // places recorded per flat / contradicting sample (0: none)
 };
+
+// vcont4: whether one of a flat or contradicting sample's places is off the pad's colour model.
+bool off_pad_colour(const detail::PadColourModel& m, const std::array<double, 3>& y, const std::array<double, 3>& c, int n) {
+  if (!m.valid) return false;
+  for (int j = 0; j < n; ++j)
+    if (m.foreign(y[static_cast<std::size_t>(j)], c[static_cast<std::size_t>(j)])) return true;
+  return false;
+}
 
 // A flat sample is "covered" (dirt, an occluder) only if it does not look like the bare pad: one
 // at the ground level of the supporting samples' partners shows the pad where a mark should be,
@@ -211,12 +230,23 @@ struct EvidenceScratch {
 // their partners) by chroma_margin has something foreign over it (an occluder as light as the
 // marks reads as paint on both sides): it counts as covered.
 void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min, double ratio, bool bare_contradicts,
-                             bool dark_covered, bool marklike_contradicts, double chroma_margin) {
+                             bool dark_covered, bool marklike_contradicts, double chroma_margin, bool pad_colour) {
   if (sc.n_ground == 0) return;
   const double chroma_limit =
       chroma_margin > 0
           ? foreign_chroma_limit(sc.mark_chroma.data(), sc.n_mark_chroma, sc.ground_chroma.data(), sc.n_ground_chroma, chroma_margin)
           : std::numeric_limits<double>::infinity();
+  // vcont4: the pad's colour model with each mark's own paint (a yellow ring beside a white H); a
+  // mark without supporting samples takes the other's.
+  detail::PadColourModel model_h, model_r;
+  if (pad_colour && chroma_margin > 0 && sc.n_ground_yc > 0 && sc.n_mark_h + sc.n_mark_r > 0) {
+    const double gy = detail::median_of(sc.ground_y.data(), sc.n_ground_yc), gc = detail::median_of(sc.ground_c.data(), sc.n_ground_yc);
+    const bool h = sc.n_mark_h > 0, r = sc.n_mark_r > 0;
+    const double hy = h ? detail::median_of(sc.mark_y_h.data(), sc.n_mark_h) : 0, hc = h ? detail::median_of(sc.mark_c_h.data(), sc.n_mark_h) : 0;
+    const double ry = r ? detail::median_of(sc.mark_y_r.data(), sc.n_mark_r) : 0, rc = r ? detail::median_of(sc.mark_c_r.data(), sc.n_mark_r) : 0;
+    model_h = detail::pad_colour_model(gy, gc, h ? hy : ry, h ? hc : rc, chroma_margin);
+    model_r = detail::pad_colour_model(gy, gc, r ? ry : hy, r ? rc : hc, chroma_margin);
+  }
   double* g = sc.ground.data();
   std::nth_element(g, g + sc.n_ground / 2, g + sc.n_ground);
   const double level = g[sc.n_ground / 2];
@@ -232,6 +262,9 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
   };
   for (int i = 0; i < sc.n_flat; ++i) {
     if (sc.flat_chroma[i] > chroma_limit) continue;  // vocc: foreign: stays covered
+    if (off_pad_colour(sc.flat_is_h[i] ? model_h : model_r, sc.flat_py[static_cast<std::size_t>(i)], sc.flat_pc[static_cast<std::size_t>(i)],
+                       sc.flat_np[static_cast<std::size_t>(i)]))
+      continue;  // vcont4: neither the pad's nor the mark's colour: stays covered
     const bool bare = bare_contradicts && std::abs(sc.flat_value[i] - level) < tol;
     const bool marklike = marklike_contradicts && std::abs(sc.flat_value[i] - mark_level) < c_min;
     if (bare || marklike) {
@@ -240,7 +273,9 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
     }
   }
   for (int i = 0; i < sc.n_contra; ++i)
-    if ((dark_covered && sc.contra_value[i] <= level - tol) || sc.contra_chroma[i] > chroma_limit) {
+    if ((dark_covered && sc.contra_value[i] <= level - tol) || sc.contra_chroma[i] > chroma_limit ||
+        off_pad_colour(sc.contra_is_h[i] ? model_h : model_r, sc.contra_py[static_cast<std::size_t>(i)], sc.contra_pc[static_cast<std::size_t>(i)],
+                       sc.contra_np[static_cast<std::size_t>(i)])) {
         (sc.contra_is_h[i] ? e.h_covered : e.r_covered) += 1;
         mark(sc.contra_slot[i], '0');
       }
@@ -265,18 +300,47 @@ int judge(double m, const double* g, int n, double c_min, double ratio, Beats&& 
 // vocc: `chroma(x, y)` the colour at a deck point (sample_chroma), used where chroma_margin > 0.
 template <class Sample, class Chroma>
 LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double ratio, bool with_ring, bool bare_contradicts,
-                             bool dark_covered, bool marklike_contradicts, double chroma_margin, Sample&& sample, Chroma&& chroma) {
+                             bool dark_covered, bool marklike_contradicts, double chroma_margin, bool pad_colour, bool dark,
+                             Sample&& sample, Chroma&& chroma) {
   LocalEvidence e;
   EvidenceScratch sc;
+  const auto raw = [dark](double v) { return dark ? 255.0 - v : v; };  // vcont4: the image's luma
   // vocc: the colours of a sample's place (x, y) and its partners' (px, py), if used.
-  const auto colours = [&](int verdict, double x, double y, const double* px, const double* py, int np) {
+  // vcont4: m and gs the intensities of the sample and its partners, is_h its mark.
+  const auto colours = [&](int verdict, double m, const double* gs, bool is_h, double x, double y, const double* px, const double* py, int np) {
     if (!(chroma_margin > 0)) return;
     const double cm = chroma(x, y);
     double c_max = cm;
+    std::array<double, 3> pl_y{raw(m), 0, 0}, pl_c{cm, 0, 0};
     for (int i = 0; i < np; ++i) {
       const double cg = chroma(px[i], py[i]);
       c_max = std::max(c_max, cg);
       if (verdict > 0 && sc.n_ground_chroma < static_cast<int>(sc.ground_chroma.size())) sc.ground_chroma[sc.n_ground_chroma++] = cg;
+      pl_y[static_cast<std::size_t>(i + 1)] = raw(gs[i]);
+      pl_c[static_cast<std::size_t>(i + 1)] = cg;
+      if (pad_colour && verdict > 0 && sc.n_ground_yc < static_cast<int>(sc.ground_y.size())) {
+        sc.ground_y[static_cast<std::size_t>(sc.n_ground_yc)] = raw(gs[i]);
+        sc.ground_c[static_cast<std::size_t>(sc.n_ground_yc++)] = cg;
+      }
+    }
+    if (pad_colour && verdict > 0) {
+      auto& ny = is_h ? sc.n_mark_h : sc.n_mark_r;
+      if (ny < 64) {
+        (is_h ? sc.mark_y_h : sc.mark_y_r)[static_cast<std::size_t>(ny)] = raw(m);
+        (is_h ? sc.mark_c_h : sc.mark_c_r)[static_cast<std::size_t>(ny++)] = cm;
+      }
+    }
+    if (pad_colour && verdict == 0 && sc.n_flat > 0) {
+      const auto k = static_cast<std::size_t>(sc.n_flat - 1);
+      sc.flat_py[k] = pl_y;
+      sc.flat_pc[k] = pl_c;
+      sc.flat_np[k] = np + 1;
+    }
+    if (pad_colour && verdict < 0 && sc.n_contra > 0) {
+      const auto k = static_cast<std::size_t>(sc.n_contra - 1);
+      sc.contra_py[k] = pl_y;
+      sc.contra_pc[k] = pl_c;
+      sc.contra_np[k] = np + 1;
     }
     if (verdict > 0 && sc.n_mark_chroma < static_cast<int>(sc.mark_chroma.size())) sc.mark_chroma[sc.n_mark_chroma++] = cm;
     if (verdict == 0 && sc.n_flat > 0) sc.flat_chroma[sc.n_flat - 1] = c_max;
@@ -331,7 +395,7 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
       const int v = note(judge(m, gs, np, c_min, ratio, beats), m, gs, np, true, slot);
       {
         const double px[2] = {x, x}, py[2] = {side * (yb + st), side * (yb - st)};
-        colours(v, x, side * yb, px, py, np);
+        colours(v, m, gs, true, x, side * yb, px, py, np);
       }
       e.h_verdicts[static_cast<std::size_t>(slot)] = mark_of(v);
       count_h(v);
@@ -346,13 +410,13 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     const int v = note(judge(m, gs, 2, c_min, ratio, beats), m, gs, 2, true, 18 + k);
     {
       const double px[2] = {xc + 0.5 * st, -xc - 0.5 * st}, py[2] = {y, y};
-      colours(v, 0.0, y, px, py, 2);
+      colours(v, m, gs, true, 0.0, y, px, py, 2);
     }
     e.h_verdicts[static_cast<std::size_t>(18 + k)] = mark_of(v);
     count_h(v);
   }
   if (!with_ring) {
-    reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin);
+    reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin, pad_colour);
     return e;
   }
   // The ring: 32 samples on its centre circle, partners inside and outside it.
@@ -368,13 +432,13 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     const int v = note(judge(m, gs, 2, c_min, ratio, beats), m, gs, 2, false);
     {
       const double px[2] = {(r_mid - off) * c, (r_mid + off) * c}, py[2] = {(r_mid - off) * s, (r_mid + off) * s};
-      colours(v, r_mid * c, r_mid * s, px, py, 2);
+      colours(v, m, gs, false, r_mid * c, r_mid * s, px, py, 2);
     }
     ++e.r_n;
     e.r_ok += v > 0;
     e.r_covered += v == 0;
   }
-  reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin);
+  reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin, pad_colour);
   return e;
 }
 
@@ -416,7 +480,7 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   const LocalEvidence e = local_evidence(params.helipad, params.min_verify_contrast * 255.0, params.verify_local_ratio, true,
                                          params.verify_covered_not_bare, params.verify_dark_is_covered,
                                          partial_check && params.partial_marklike_contradicts,
-                                         params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0,
+                                         params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0, params.pad_colour_covered, dark,
                                          [&](double x, double y) {
                                            Vec2 uv;
                                            if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
@@ -821,7 +885,7 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
     Rphi << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
     const Eigen::Matrix2d A = Rth * D * Rphi;
     const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
-                                            params.verify_covered_not_bare, params.verify_dark_is_covered, false, 0.0,
+                                            params.verify_covered_not_bare, params.verify_dark_is_covered, false, 0.0, false, false,
                                             [&](double x, double y) {
                                               const Vec2 q = c + A * Vec2(x, y);
                                               return sample_gray(gray_open, q.x(), q.y());
@@ -954,7 +1018,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   const int rows = gray_open.rows, cols = gray_open.cols;
   // The pad's level split from the deck's in each zone, below the zone's marks threshold; a zone
   // with one level there (the deck not of the zone's colour) is the pad as it is.
-  std::array<int, 256> t_pad{};
+  std::array<int, 256> t_pad{}, t_hi{};
   std::array<std::array<int, 256>, 2> band_lo{}, band_hi{};  // vocc: [lo, hi) per zone, two readings
   const double contrast = params.min_mark_contrast * 255.0;
   bool any_band = false;
@@ -964,6 +1028,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     double m0 = 0, m1 = 0;
     const bool split = otsu_below(zone_hist[static_cast<std::size_t>(z)].data(), hi, t, m0, m1) && m1 - m0 >= contrast;
     t_pad[static_cast<std::size_t>(z)] = split ? t : 0;
+    t_hi[static_cast<std::size_t>(z)] = hi;
     // vocc: the pad's band, two readings: (0) Otsu's three classes over all levels (deck, pad,
     // marks and anything as light: a large light occluder moves the marks threshold itself); (1)
     // the split above, up to the pad's mean + square_band_above_pad x (pad - deck).
@@ -984,6 +1049,37 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     }
     VQ_LOG("  SQ: zone %d: marks threshold %d, pad from %d (deck %.0f, pad %.0f); bands [%d, %d) [%d, %d)\n", z, hi, t, m0, m1, band_lo[0][zi],
            band_hi[0][zi], band_lo[1][zi], band_hi[1][zi]);
+  }
+  // vcont4 (square_pad_by_border): which of the two levels below the marks is the pad's. The
+  // deck surrounds the pad, so the zone's own border (its pixels next to one outside the zone or
+  // on the image's edge) is mostly deck: those below the marks' threshold vote for their level,
+  // and the pad is the other. It is the upper level on a grey pad on a darker deck (the paper's)
+  // and the lower one on a printed sheet (its white paper, inverted, is darker than the deck it
+  // lies on). Only where the upper level wins by twice the votes is the pad's mask the zone's
+  // pixels below the split and the marks (which lie on the pad) instead of those above it.
+  std::array<bool, 256> pad_below{};
+  if (params.square_pad_by_border) {
+    std::array<int, 256> vote_lo{}, vote_hi{};
+    for (int y = 0; y < rows; ++y) {
+      const uchar* gr = gray_open.ptr<uchar>(y);
+      const uchar* l = zone_labels.ptr<uchar>(y);
+      const uchar* lu = zone_labels.ptr<uchar>(std::max(0, y - 1));
+      const uchar* ld = zone_labels.ptr<uchar>(std::min(rows - 1, y + 1));
+      const bool edge_row = y == 0 || y == rows - 1;
+      for (int x = 0; x < cols; ++x) {
+        const int z = l[x];
+        if (z == 0) continue;
+        const auto zi = static_cast<std::size_t>(z);
+        if (t_pad[zi] == 0 || gr[x] >= t_hi[zi]) continue;
+        const bool border = edge_row || x == 0 || x == cols - 1 || l[x - 1] != z || l[x + 1] != z || lu[x] != z || ld[x] != z;
+        if (border) ++(gr[x] < t_pad[zi] ? vote_lo : vote_hi)[zi];
+      }
+    }
+    for (int z = 1; z <= n_zones; ++z) {
+      const auto zi = static_cast<std::size_t>(z);
+      pad_below[zi] = t_pad[zi] > 0 && vote_hi[zi] > 2 * vote_lo[zi];
+      VQ_LOG("  SQ: zone %d: its border %d below the split, %d above: pad %s\n", z, vote_lo[zi], vote_hi[zi], pad_below[zi] ? "below" : "above");
+    }
   }
   constexpr int kMaxOutlines = 16;
   std::array<std::pair<double, int>, kMaxOutlines> outl{};
@@ -1006,7 +1102,8 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
         const auto& up = band_hi[static_cast<std::size_t>(band)];
         for (int x = 0; x < cols; ++x) m[x] = l[x] && gr[x] >= lo[l[x]] && gr[x] < up[l[x]] ? 255 : 0;
       } else {
-        for (int x = 0; x < cols; ++x) m[x] = l[x] && gr[x] >= t_pad[l[x]] ? 255 : 0;
+        for (int x = 0; x < cols; ++x)
+          m[x] = l[x] && (pad_below[l[x]] ? (gr[x] < t_pad[l[x]] || gr[x] >= t_hi[l[x]]) : gr[x] >= t_pad[l[x]]) ? 255 : 0;
       }
     }
     median3x3_binary(sq_mask, sq_mask_clean);
@@ -1152,7 +1249,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       const Mat3& Hu = h.Hu;
       const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
                                               params.verify_covered_not_bare, params.verify_dark_is_covered, false,
-                                              params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0,  // vocc
+                                              params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0, params.pad_colour_covered, dark,  // vocc
                                               [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); },
                                               [&](double x, double y) { return sample_chroma(bgr, image_px(apply_homography(Hu, Vec2(x, y)))); });
       VQ_LOG("  SQ: outline %d quad %d/%d sides %x yaw %d: h %d/%d cov %d\n", o, qi, variant, measured, r, ev.h_ok, ev.h_n, ev.h_covered);
