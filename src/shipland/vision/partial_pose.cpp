@@ -89,7 +89,10 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
     chroma_limit = foreign_chroma_limit(ml.data(), k, gl.data(), k, params.foreign_chroma_margin_dn);
   }
   // vcont4: the pad's colour at each place's luma (foreign_colour.hpp): the pad's and the H's
-  // (luma, colour), medians over the supporting pairs' outside and inside.
+  // (luma, colour), medians over the supporting pairs' outside and inside. review12: only from at
+  // least kMinPadColourPairs supporting pairs (with none, the medians were 0 and every coloured
+  // place read as foreign, i.e. covered).
+  constexpr int kMinPadColourPairs = 3;
   detail::PadColourModel pad_colour;
   if (params.foreign_colour_covered && params.pad_colour_covered) {
     std::array<double, EdgePairs::kMax> yo{}, yi{}, co{}, ci{};
@@ -102,8 +105,9 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
         co[j] = ep.chroma_out[ii];
         ci[j] = ep.chroma_in[ii];
       }
-    pad_colour = detail::pad_colour_model(detail::median_of(yo.data(), k), detail::median_of(co.data(), k), detail::median_of(yi.data(), k),
-                                          detail::median_of(ci.data(), k), params.foreign_chroma_margin_dn);
+    if (k >= kMinPadColourPairs)
+      pad_colour = detail::pad_colour_model(detail::median_of(yo.data(), k), detail::median_of(co.data(), k), detail::median_of(yi.data(), k),
+                                            detail::median_of(ci.data(), k), params.foreign_chroma_margin_dn);
   }
   const auto raw = [&](double v) { return dark ? 255.0 - v : v; };
   for (int i = 0; i < ep.n; ++i) {
@@ -614,6 +618,9 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // its border crosses the H's edges are its, not the H's (robust_eval --seed 7 occlusion_25 frames
   // 188 and 194: corner RMS 0.94 and 1.23 px).
   if (last_h_lines_occluded > 0 && det.reprojection_rms_px > params.occluded_max_corner_rms_px) {
+    // review12: not on a pose whose corners were already judged without those at an occluder
+    // (vcont3's rule above): lines set aside and corners left out together are refused there too.
+    if (corners_deferred) return done(kLevelModelCheck);
     double rms_left = std::numeric_limits<double>::infinity();
     int n_left = 0;
     if (params.occluder_corners_set_aside && h_edge_covered_valid && !corners_left_rms(rms_left, n_left)) return done(kLevelModelCheck);

@@ -236,16 +236,17 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
       chroma_margin > 0
           ? foreign_chroma_limit(sc.mark_chroma.data(), sc.n_mark_chroma, sc.ground_chroma.data(), sc.n_ground_chroma, chroma_margin)
           : std::numeric_limits<double>::infinity();
-  // vcont4: the pad's colour model with each mark's own paint (a yellow ring beside a white H); a
-  // mark without supporting samples takes the other's.
+  // vcont4: the pad's colour model with each mark's own paint (a yellow ring beside a white H).
+  // review12: a mark without supporting samples has no model (borrowing the other mark's made
+  // white paint foreign beside a yellow ring: a contradiction read as covered).
   detail::PadColourModel model_h, model_r;
   if (pad_colour && chroma_margin > 0 && sc.n_ground_yc > 0 && sc.n_mark_h + sc.n_mark_r > 0) {
     const double gy = detail::median_of(sc.ground_y.data(), sc.n_ground_yc), gc = detail::median_of(sc.ground_c.data(), sc.n_ground_yc);
     const bool h = sc.n_mark_h > 0, r = sc.n_mark_r > 0;
     const double hy = h ? detail::median_of(sc.mark_y_h.data(), sc.n_mark_h) : 0, hc = h ? detail::median_of(sc.mark_c_h.data(), sc.n_mark_h) : 0;
     const double ry = r ? detail::median_of(sc.mark_y_r.data(), sc.n_mark_r) : 0, rc = r ? detail::median_of(sc.mark_c_r.data(), sc.n_mark_r) : 0;
-    model_h = detail::pad_colour_model(gy, gc, h ? hy : ry, h ? hc : rc, chroma_margin);
-    model_r = detail::pad_colour_model(gy, gc, r ? ry : hy, r ? rc : hc, chroma_margin);
+    if (h) model_h = detail::pad_colour_model(gy, gc, hy, hc, chroma_margin);
+    if (r) model_r = detail::pad_colour_model(gy, gc, ry, rc, chroma_margin);
   }
   double* g = sc.ground.data();
   std::nth_element(g, g + sc.n_ground / 2, g + sc.n_ground);
