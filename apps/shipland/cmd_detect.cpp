@@ -80,6 +80,9 @@ void load_helipad_file(const std::filesystem::path& path, vision::DetectorParams
   // may be another paint (a yellow ring beside a white H).
   // Validated by DetectorParams::check below, with the file named.
   m.read("ring_contrast_ratio", p.verify_ring_contrast_ratio);
+  // The pad's colour model under dirt and occluders (DetectorParams::pad_colour_covered): for a
+  // coloured pad (a green helideck), off by default.
+  m.read("pad_colour_model", p.pad_colour_covered);
   m.finish();
   with_source(path.string(), [&] {
     p.helipad.check();

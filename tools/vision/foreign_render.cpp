@@ -378,8 +378,8 @@ double ForeignRenderer::h_fraction_under(const Pose& T_C_D, const cv::Mat& hidde
   const double scale = static_cast<double>(1 << kShift);
   std::vector<cv::Point> pts;
   for (const Vec3& p : geometry_.h_corners_D()) {
-    Vec2 uv;
-    camera_.project(T_C_D * p, uv);
+    Vec2 uv = Vec2::Zero();
+    if (!camera_.project(T_C_D * p, uv)) return 0.0;  // a corner behind the camera: no H area to hide
     pts.emplace_back(static_cast<int>(std::lround(uv.x() * scale)), static_cast<int>(std::lround(uv.y() * scale)));
   }
   cv::Mat h = cv::Mat::zeros(hidden.size(), CV_8UC1);

@@ -64,7 +64,7 @@ struct ForeignCamera {
 /// - an object in front of the deck (image space, before the camera: its gain, noise and JPEG
 ///   apply): an irregular blob (a star-shaped polygon with random harmonics) or a rod across the
 ///   pad, a flat or shaded colour from dark to bright or saturated, its edge defocused;
-/// - stains painted on the deck (texture space, before the warp): oil, rubber and soot marks,
+/// - stains painted on the deck (texture space, before the warp): oil, rubber and grime marks,
 ///   irregular polygons, dark and partly transparent, anywhere on the square;
 /// - a cast shadow (linear light, after the warp): a straight edge or a band (a rail, a mast)
 ///   across the pad with a penumbra, the shadowed light 0.25-0.6 of the lit.
@@ -77,7 +77,7 @@ struct ForeignEffects {
 /// What render() did with the effects (for the tests and the campaign's diagnostics).
 struct ForeignEffectsReport {
   double occlusion_reached = 0.0;   ///< fraction of the square's image area the object hides (its hard mask)
-  double h_hidden = 0.0;            ///< fraction of the H's image area the object hides (its hard mask)
+  double h_hidden = 0.0;            ///< fraction of the H's image area under the object (its coverage >= 0.5)
   bool occluder_is_rod = false;
 };
 

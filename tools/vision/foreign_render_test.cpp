@@ -182,14 +182,15 @@ TEST(ForeignRender, HardEffectsHideDarkenAndShadeAsAsked) {
       }
     EXPECT_LE(max_ratio, 1.0 + 1.0 / 60) << "frame " << i;
     EXPECT_GE(min_ratio, 0.25 - 0.02) << "frame " << i;
+    EXPECT_LE(min_ratio, 0.6 + 0.02) << "frame " << i << ": the shadow's core is on the pad";
   }
 }
 
 // lead: the detector on the foreign generator's hard effects (foreign_eval --conditions
 // occluded,dirty,shadowed): damage it was not developed on. No wrong pose is the requirement; the
 // rates are floors under this test's own measurement (seed 17 streams 11-13, 30 frames each at
-// 1024 texels; main d4d6514: 9, 18 and 24 of 30, 0 wrong) to catch a regression, far below issue
-// 5's 97 %.
+// 1024 texels; main d4d6514: 9, 18 and 24 of 30; with vocc4's and vcont4's rules (c966540): 13,
+// 23 and 26, 0 wrong) to catch a regression, far below issue 5's 97 %.
 TEST(ForeignRender, HardEffectsGiveNoWrongPoses) {
   const Tally occluded = run(true, 30, 2.0, 8.0, 11, 1024, Hard::kOccluded);
   const Tally dirty = run(true, 30, 2.0, 8.0, 12, 1024, Hard::kDirty);
@@ -197,9 +198,9 @@ TEST(ForeignRender, HardEffectsGiveNoWrongPoses) {
   EXPECT_EQ(occluded.wrong, 0);
   EXPECT_EQ(dirty.wrong, 0);
   EXPECT_EQ(shadowed.wrong, 0);
-  EXPECT_GE(occluded.rate(), 0.2);
-  EXPECT_GE(dirty.rate(), 0.5);
-  EXPECT_GE(shadowed.rate(), 0.5);
+  EXPECT_GE(occluded.rate(), 0.35);
+  EXPECT_GE(dirty.rate(), 0.65);
+  EXPECT_GE(shadowed.rate(), 0.75);
 }
 
 }  // namespace

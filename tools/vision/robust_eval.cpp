@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
   bool no_open_quads = false;                                        // vocc: --no-open-quads (square_open_quads off)
   bool no_merge = false, no_quarter = false, no_border = false;      // lead: --no-merge, --no-quarter, --no-border-edges
   bool no_ring_local = false;                                        // lead: --no-ring-local-ground (verify_ring_local_ground off)
-  bool no_pad_colour = false;                                        // vcont4: --no-pad-colour (pad_colour_covered off)
+  int pad_colour = -1;                                               // vcont4: --no-pad-colour 0, lead: --pad-colour 1, else the look's file
   bool no_pad_by_border = false;                                     // vcont4: --no-pad-by-border (square_pad_by_border off)
   bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
@@ -197,8 +197,8 @@ int main(int argc, char** argv) {
       no_sides_at_pose = true;
       continue;
     }
-    if (a == "--no-pad-colour") {  // vcont4: without the pad's colour model (pad_colour_covered)
-      no_pad_colour = true;
+    if (a == "--no-pad-colour" || a == "--pad-colour") {  // vcont4: without / lead: with the pad's colour model (pad_colour_covered)
+      pad_colour = a == "--pad-colour" ? 1 : 0;
       continue;
     }
     if (a == "--no-pad-by-border") {  // vcont4: the square's pad always the upper level (square_pad_by_border)
@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-pad-colour] [--no-pad-by-border] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-pad-colour|--pad-colour] [--no-pad-by-border] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -327,7 +327,6 @@ int main(int argc, char** argv) {
   if (no_quarter) params.square_quarter_test = false;
   if (no_border) params.partial_border_edges = false;
   if (no_foreign) params.foreign_colour_covered = false;
-  if (no_pad_colour) params.pad_colour_covered = false;
   if (no_pad_by_border) params.square_pad_by_border = false;
   if (no_sparse_h) params.sparse_h_evidence = false;
   if (occ_min_covered >= 0) params.occluded_edge_min_covered = occ_min_covered;
@@ -365,6 +364,8 @@ int main(int argc, char** argv) {
     return std::fprintf(stderr, "robust_eval: %s\n", e.what()), 2;
   }
   if (zone_hull >= 0) params.zone_fill_convex = zone_hull == 1;
+  // After the helipad file, which sets the pad's colour model (helideck_green.yaml: on).
+  if (pad_colour >= 0) params.pad_colour_covered = pad_colour == 1;
   if (!negative_effect.empty() && negative_effect != "contamination" && negative_effect != "occlusion")
     return std::fprintf(stderr, "robust_eval: --negative-effect contamination|occlusion\n"), 2;
   try {

@@ -22,3 +22,6 @@ polarity: bright_marks
 # The deck around the pad is not of the pad's colour: fill each zone blob's convex hull, so that
 # marks beside an occluder or dirt on the pad's border stay in the zone (docs/vision.md).
 zone_fill: convex_hull
+# The pad is coloured: dirt as bright as the green but of another colour counts as covered, not as
+# bare pad (the pad's colour model, DetectorParams::pad_colour_covered; off on a grey pad).
+pad_colour_model: true

@@ -108,5 +108,26 @@ TEST(SquareOutline, APrintedPadsSquareIsTheLevelAwayFromTheZonesBorder) {
   }
 }
 
+// review12 (lead): the pad's colour model is for a coloured pad and is off on the canonical grey
+// one (DetectorParams default; helideck_green.yaml turns it on). With it on, robust_eval --seed 31
+// --negative-effect contamination negative 3928 (a letter in a ring under dirt) passed as a helipad
+// (a square-outline partial pose: the model's H-edge pairs read its contradictions as covered);
+// with the default it is refused. The control shows the frame still exercises the rule.
+TEST(PadColour, IsOffOnTheGreyPadWhereItLetADecoyUnderDirtThrough) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const render::FrameSpec spec = testing::robust_eval_negative(31, 3928, testing::NegativeEffect::kContamination);
+  cv::Mat img;
+  const auto r = renderer.render(spec, img);
+  ASSERT_GE(r.decoys.size(), 1u);
+  EXPECT_EQ(r.decoys[0], "letter_in_ring");
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  EXPECT_FALSE(DetectorParams{}.pad_colour_covered);
+  EXPECT_FALSE(Detector(DetectorParams{}, camera, mlp).detect(img).detected);
+  DetectorParams on;
+  on.pad_colour_covered = true;
+  EXPECT_TRUE(Detector(on, camera, mlp).detect(img).detected) << "control: the model on lets the decoy through";
+}
+
 }  // namespace
 }  // namespace shipland::vision

@@ -509,7 +509,13 @@ struct DetectorParams {
   /// 52: luma 65, colour 44) has about the green's luma but a third of its colour: the intensity
   /// alone reads it as bare pad, i.e. as evidence against the pose. On a grey pad with white marks
   /// (both colours about 0) it is about the test above. Off: that test alone.
-  bool pad_colour_covered = true;
+  /// review12: off by default, on in a coloured pad's helipad file (helideck_green.yaml's
+  /// pad_colour_model: true). On the canonical grey pad it also judged places the test above does
+  /// not (a pair's outside, a sample's partners) and let a decoy under dirt through (robust_eval
+  /// --seed 31 --negative-effect contamination, negative 3928, a letter in a ring), for 3 frames
+  /// gained (seed 7 occlusion 197, seed 3 87 and 196); on the printed pad it gains 1 (seed 7
+  /// contamination). The helideck's gains are its own (seed 7 contamination 73 -> 120).
+  bool pad_colour_covered = false;
   /// The square-outline poses' H under an occluder (partial_pose.cpp, robust.cpp's H-edge test;
   /// only where partial_pose starts from the square's outline): (1) an H edge whose line lies off
   /// the pose but whose pairs at the pose show something over it that is neither pad nor mark
@@ -533,9 +539,9 @@ struct DetectorParams {
   /// samples, 14 covered and none against (robust_eval --seed 7 occlusion frames 90, 122, 199),
   /// short of occluded_h_min_support and of verify_covered_min_fraction of all. The quarter test
   /// (quarter_test.hpp, limits square_quarter) at the pose's final homography reads the whole
-  /// ring's inner disc a quarter stroke apart: if it accepts the pose's quarter (nothing seen
-  /// against the canonical H, enough paint inside it, the H turned by 90 degrees clearly
-  /// contradicted), that replaces the "of all" minimum (verify_covered_min_fraction,
+  /// ring's inner disc an eighth of a stroke apart (QuarterLimits::step_frac): if it accepts the
+  /// pose's quarter (nothing seen against the canonical H, enough paint inside it, the H turned by
+  /// 90 degrees clearly contradicted), that replaces the "of all" minimum (verify_covered_min_fraction,
   /// square_covered_min_fraction, occluded_*_min_support) in the pair test and in the local 5d's
   /// H. The fractions of what is seen (partial_edge_min_fraction, verify_local_h_fraction), the
   /// ring's limits and every other check are unchanged. Off: those minima as before.

@@ -4,8 +4,8 @@
 // them up to a quarter turn about the deck normal (square and ring are 90-degree symmetric). When
 // an occluder or dirt hides most of the H, the H's 21 local samples and its 12 edges are too
 // coarse to pick the quarter (a bar's end: 2 of 21 samples). This test samples a grid over the
-// ring's inner disc, a quarter of a stroke apart, and reads each point as paint (the ring's level
-// and colour), bare pad (the ground's level and colour) or nothing (dirt, a shadow, an occluder).
+// ring's inner disc, an eighth of a stroke apart (QuarterLimits::step_frac), and reads each point
+// as paint (the ring's level and colour), bare pad (the ground's level and colour) or nothing (dirt, a shadow, an occluder).
 // Against the canonical H at the pose's quarter (q = 0) and at the other one (q = 1, the H turned
 // by 90 degrees; the H is 180-degree symmetric, so these are the only two), a point deeper than a
 // band inside the H is supported by paint and contradicted by bare pad, a point farther than the

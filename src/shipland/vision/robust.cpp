@@ -195,7 +195,7 @@ struct EvidenceScratch {
   // vcont4 (pad_colour_covered): raw luma and colour (DN) of the supporting samples by mark (H,
   // ring) and of their partners (the pad), and of each flat and contradicting sample's places
   // (the sample and up to 2 partners), for the pad's colour model (foreign_colour.hpp).
-  // Not zeroed (about 8 KB per call): each entry is read only after it was written.
+  // Not zeroed (about 10 KB per call): each entry is read only after it was written.
   std::array<double, 64> mark_y_h, mark_c_h, mark_y_r, mark_c_r;
   int n_mark_h = 0, n_mark_r = 0;
   std::array<double, 128> ground_y, ground_c;

@@ -243,8 +243,11 @@ TEST(SquareOutline, OccludedHEdgesAreSetAsideWhereTheOccluderCoversThem) {
   render::FrameRenderer renderer(camera);
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
   // vocc4: the dense H test (verify_dense_h) finds 28, 50 and 154 without the occluded rules too;
-  // it is off in `without`, so that these rules alone are tested, and `without_but_dense` checks
-  // that what it finds there is right.
+  // it is off in `without` and `occluded_only`, so that these rules alone are tested (review12:
+  // the default detector finding them no longer showed it), and `without_but_dense` checks that
+  // it finds those three, right.
+  DetectorParams occluded_only;
+  occluded_only.verify_dense_h = false;
   DetectorParams off;
   off.occluded_edges_covered = false;
   off.verify_dense_h = false;
@@ -254,7 +257,7 @@ TEST(SquareOutline, OccludedHEdgesAreSetAsideWhereTheOccluderCoversThem) {
   no_gate.occluded_max_corner_rms_px = 100.0;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   Detector with(DetectorParams{}, camera, mlp), without(off, camera, mlp), ungated(no_gate, camera, mlp);
-  Detector without_but_dense(off_but_dense, camera, mlp);
+  Detector without_but_dense(off_but_dense, camera, mlp), with_occluded_only(occluded_only, camera, mlp);
   cv::Mat img;
   for (const int index : {28, 50, 94, 154}) {
     const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
@@ -263,12 +266,16 @@ TEST(SquareOutline, OccludedHEdgesAreSetAsideWhereTheOccluderCoversThem) {
     EXPECT_TRUE(d.square_outline) << "frame " << index;
     EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
     EXPECT_LE(angle_error_deg(d, truth), 0.3) << "frame " << index;
+    const Detection dr = with_occluded_only.detect(img);
+    ASSERT_TRUE(dr.detected) << "frame " << index << ", the occluded rules alone";
+    EXPECT_LE(corner_error_px(dr, truth), 0.05 * side_px(truth)) << "frame " << index << ", the occluded rules alone";
+    EXPECT_LE(angle_error_deg(dr, truth), 0.3) << "frame " << index << ", the occluded rules alone";
     EXPECT_FALSE(without.detect(img).detected) << "frame " << index;
+    if (index == 94) continue;  // the dense H test alone does not find 94
     const Detection dd = without_but_dense.detect(img);
-    if (dd.detected) {
-      EXPECT_LE(corner_error_px(dd, truth), 0.05 * side_px(truth)) << "frame " << index << ", the dense H test";
-      EXPECT_LE(angle_error_deg(dd, truth), 0.3) << "frame " << index << ", the dense H test";
-    }
+    ASSERT_TRUE(dd.detected) << "frame " << index << ", the dense H test";
+    EXPECT_LE(corner_error_px(dd, truth), 0.05 * side_px(truth)) << "frame " << index << ", the dense H test";
+    EXPECT_LE(angle_error_deg(dd, truth), 0.3) << "frame " << index << ", the dense H test";
   }
   const auto truth = robust_eval_frame(renderer, 7, 6, 93, occluder, img);
   EXPECT_FALSE(with.detect(img).detected);
@@ -334,7 +341,12 @@ TEST(SquareOutline, ColouredOccludersOverTheHAreCovered) {
     cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
     cv::cvtColor(grey, grey_bgr, cv::COLOR_GRAY2BGR);
     EXPECT_FALSE(with_only.detect(grey_bgr).detected) << "frame " << index << " in grey";
+    // review12: the comment's claim checked: the dense H test finds 114 in grey (and, right, any
+    // other frame it finds there).
     const Detection dg = with.detect(grey_bgr);
+    if (index == 114) {
+      EXPECT_TRUE(dg.detected) << "frame 114 in grey, the dense H test";
+    }
     if (dg.detected) {
       EXPECT_LE(corner_error_px(dg, truth), 0.05 * side_px(truth)) << "frame " << index << " in grey, the dense H test";
       EXPECT_LE(angle_error_deg(dg, truth), 0.3) << "frame " << index << " in grey, the dense H test";

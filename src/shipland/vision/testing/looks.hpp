@@ -20,7 +20,7 @@ inline const char* helipad_file_of(const render::HelipadLook& look) {
 }
 
 /// The default parameters with the look's helipad file's detector settings (polarity, zone colour
-/// and fill, ring contrast ratio); the geometry stays the canonical one, as the looks render it.
+/// and fill, ring contrast ratio, the pad's colour model); the geometry stays the canonical one, as the looks render it.
 inline DetectorParams params_for(const render::HelipadLook& look) {
   DetectorParams p;
   const std::string file = helipad_file_of(look);
@@ -30,6 +30,7 @@ inline DetectorParams params_for(const render::HelipadLook& look) {
   } else if (file == "helideck_green.yaml") {
     p.zone_hsv = {90, 190, 0.25, 1.0, 0.06, 0.9};
     p.zone_fill_convex = true;  // the file's zone_fill: convex_hull
+    p.pad_colour_covered = true;  // the file's pad_colour_model: true
   }
   return p;
 }
