@@ -83,6 +83,10 @@ void load_helipad_file(const std::filesystem::path& path, vision::DetectorParams
   // The pad's colour model under dirt and occluders (DetectorParams::pad_colour_covered): for a
   // coloured pad (a green helideck), off by default.
   m.read("pad_colour_model", p.pad_colour_covered);
+  // The square hypothesis's pad level voted by the zone's border (DetectorParams::
+  // square_pad_by_border): for a pad darker than its floor in the detector's intensity (a printed
+  // sheet read inverted), off by default.
+  m.read("pad_level_by_border", p.square_pad_by_border);
   m.finish();
   with_source(path.string(), [&] {
     p.helipad.check();

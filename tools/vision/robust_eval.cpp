@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   bool no_merge = false, no_quarter = false, no_border = false;      // lead: --no-merge, --no-quarter, --no-border-edges
   bool no_ring_local = false;                                        // lead: --no-ring-local-ground (verify_ring_local_ground off)
   int pad_colour = -1;                                               // vcont4: --no-pad-colour 0, lead: --pad-colour 1, else the look's file
-  bool no_pad_by_border = false;                                     // vcont4: --no-pad-by-border (square_pad_by_border off)
+  int pad_by_border = -1;                                            // vcont4: --no-pad-by-border 0, lead: --pad-by-border 1, else the look's file
   bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
   std::string look_name = "paper";                                   // lead: --look
@@ -201,8 +201,8 @@ int main(int argc, char** argv) {
       pad_colour = a == "--pad-colour" ? 1 : 0;
       continue;
     }
-    if (a == "--no-pad-by-border") {  // vcont4: the square's pad always the upper level (square_pad_by_border)
-      no_pad_by_border = true;
+    if (a == "--no-pad-by-border" || a == "--pad-by-border") {  // vcont4: the square's pad always the upper level / lead: voted by the border (square_pad_by_border)
+      pad_by_border = a == "--pad-by-border" ? 1 : 0;
       continue;
     }
     if (a == "--no-foreign-colour") {  // vocc: without the foreign-colour rule (foreign_colour_covered)
@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-pad-colour|--pad-colour] [--no-pad-by-border] [--negative-effect contamination|occlusion] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -327,7 +327,6 @@ int main(int argc, char** argv) {
   if (no_quarter) params.square_quarter_test = false;
   if (no_border) params.partial_border_edges = false;
   if (no_foreign) params.foreign_colour_covered = false;
-  if (no_pad_by_border) params.square_pad_by_border = false;
   if (no_sparse_h) params.sparse_h_evidence = false;
   if (occ_min_covered >= 0) params.occluded_edge_min_covered = occ_min_covered;
   if (occ_pairs_min >= 0) params.occluded_pairs_min_support = occ_pairs_min;
@@ -366,8 +365,9 @@ int main(int argc, char** argv) {
   if (zone_hull >= 0) params.zone_fill_convex = zone_hull == 1;
   // After the helipad file, which sets the pad's colour model (helideck_green.yaml: on).
   if (pad_colour >= 0) params.pad_colour_covered = pad_colour == 1;
-  if (!negative_effect.empty() && negative_effect != "contamination" && negative_effect != "occlusion")
-    return std::fprintf(stderr, "robust_eval: --negative-effect contamination|occlusion\n"), 2;
+  if (pad_by_border >= 0) params.square_pad_by_border = pad_by_border == 1;
+  if (!negative_effect.empty() && negative_effect != "contamination" && negative_effect != "occlusion" && negative_effect != "shadows")
+    return std::fprintf(stderr, "robust_eval: --negative-effect contamination|occlusion|shadows\n"), 2;
   try {
     params.check();
   } catch (const std::exception& e) {
@@ -499,6 +499,7 @@ int main(int argc, char** argv) {
     using vision::testing::NegativeEffect;
     const NegativeEffect neg_effect = negative_effect == "contamination" ? NegativeEffect::kContamination
                                       : negative_effect == "occlusion"   ? NegativeEffect::kOcclusion
+                                      : negative_effect == "shadows"     ? NegativeEffect::kShadows
                                                                          : NegativeEffect::kNone;
     int fp = 0;
     std::vector<double> times;

@@ -20,3 +20,6 @@ polarity: dark_marks
 # halfway level between sheet and ink. The deck around a printed sheet is usually darker than the
 # sheet, i.e. between sheet and ink, and passed for ring at the default 0.25 (docs/vision.md).
 ring_contrast_ratio: 0.5
+# Read inverted, the white sheet is darker than the floor around it: the square's pad is the level
+# that the zone's border does not vote for (DetectorParams::square_pad_by_border; off elsewhere).
+pad_level_by_border: true

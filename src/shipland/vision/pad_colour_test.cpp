@@ -129,5 +129,24 @@ TEST(PadColour, IsOffOnTheGreyPadWhereItLetADecoyUnderDirtThrough) {
   EXPECT_TRUE(Detector(on, camera, mlp).detect(img).detected) << "control: the model on lets the decoy through";
 }
 
+// lead: the square's pad level by the zone's border is for a pad darker than its floor (the printed
+// sheet, read inverted; printed_dark.yaml turns it on) and off on the canonical pad: there, under
+// two cast shadows, the border's vote flipped and robust_eval --seed 3 --negative-effect shadows
+// negative 605 (a grey square, a letter in a ring and lines) passed as a square-outline pose. With
+// the default it is refused; the control shows the frame still exercises the rule.
+TEST(SquareOutline, ThePadByTheBorderIsOffOnTheGreyPadWhereShadowsFlippedItsVote) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const render::FrameSpec spec = testing::robust_eval_negative(3, 605, testing::NegativeEffect::kShadows);
+  cv::Mat img;
+  renderer.render(spec, img);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  EXPECT_FALSE(DetectorParams{}.square_pad_by_border);
+  EXPECT_FALSE(Detector(DetectorParams{}, camera, mlp).detect(img).detected);
+  DetectorParams on;
+  on.square_pad_by_border = true;
+  EXPECT_TRUE(Detector(on, camera, mlp).detect(img).detected) << "control: the vote on lets the decoy through";
+}
+
 }  // namespace
 }  // namespace shipland::vision

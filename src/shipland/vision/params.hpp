@@ -489,7 +489,11 @@ struct DetectorParams {
   /// on a printed pad (white paper, inverted, on a greyer floor): where the border's votes for the
   /// upper level are more than twice those for the lower, the mask is the pixels below the split
   /// and the marks' (at or above the marks' threshold) instead. Off: always the upper level.
-  bool square_pad_by_border = true;
+  /// lead (end of the 18 Dec 09:48 session): off by default, on in the printed pad's helipad file
+  /// (printed_dark.yaml pad_level_by_border: true), where it is needed. On the canonical pad, under
+  /// cast shadows the vote flipped and a decoy passed (robust_eval --seed 3 --negative-effect
+  /// shadows, negative 605; 0 there without it), for 1 frame gained (seed 7 occlusion).
+  bool square_pad_by_border = false;
   QuarterLimits square_quarter;
   /// A foreign colour is covered (the partial pose's H-edge pairs, partial_pose.cpp h_edge_pairs):
   /// a pair that does not support the pose, one of whose two samples is more coloured (max - min

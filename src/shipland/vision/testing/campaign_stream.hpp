@@ -51,16 +51,18 @@ inline render::FrameSpec random_view_between(Rng& rng, double lo_sizes, double h
 
 /// What robust_eval's negatives put on their first decoy (where the heliport would be), as the
 /// helipad has in its contamination and occlusion cases (`--negative-effect`).
-enum class NegativeEffect { kNone, kContamination, kOcclusion };
+enum class NegativeEffect { kNone, kContamination, kOcclusion, kShadows };  // lead: kShadows, 2 cast shadows (review12)
 
 /// The next frame of robust_eval's negatives stream (Rng(seed, 99) for `--seed seed`): a view at
-/// 2-10 sizes without the helipad, 1-4 decoys, the first under 6 dirt blobs or a 25% occluder.
+/// 2-10 sizes without the helipad, 1-4 decoys, the first under 6 dirt blobs or a 25% occluder, or
+/// the scene under 2 cast shadows.
 inline render::FrameSpec next_robust_eval_negative(Rng& rng, NegativeEffect effect) {
   render::FrameSpec spec = random_view_in(rng, 2.0, 10.0);
   spec.scene.helipad = false;
   spec.scene.decoys = 1 + static_cast<int>(rng.below(4));
   if (effect == NegativeEffect::kContamination) spec.scene.dirt_blobs = 6;
   if (effect == NegativeEffect::kOcclusion) spec.effects.occlusion_fraction = 0.25;
+  if (effect == NegativeEffect::kShadows) spec.scene.shadows = 2;  // as robust_eval's shadows case
   return spec;
 }
 

@@ -20,13 +20,14 @@ inline const char* helipad_file_of(const render::HelipadLook& look) {
 }
 
 /// The default parameters with the look's helipad file's detector settings (polarity, zone colour
-/// and fill, ring contrast ratio, the pad's colour model); the geometry stays the canonical one, as the looks render it.
+/// and fill, ring contrast ratio, the pad's colour model, the pad's level by the border); the geometry stays the canonical one, as the looks render it.
 inline DetectorParams params_for(const render::HelipadLook& look) {
   DetectorParams p;
   const std::string file = helipad_file_of(look);
   if (file == "printed_dark.yaml") {
     p.polarity = Polarity::kDarkMarks;
     p.verify_ring_contrast_ratio = 0.5;  // the file's ring_contrast_ratio
+    p.square_pad_by_border = true;       // the file's pad_level_by_border: true
   } else if (file == "helideck_green.yaml") {
     p.zone_hsv = {90, 190, 0.25, 1.0, 0.06, 0.9};
     p.zone_fill_convex = true;  // the file's zone_fill: convex_hull
