@@ -47,7 +47,7 @@ inline PadColourModel pad_colour_model(double y_pad, double c_pad, double y_mark
   return m;
 }
 
-// The median of v[0..n) (reorders v); 0 for n <= 0.
+// The median of v[0..n) (reorders v); 0 for n <= 0. Also quarter_test.cpp's.
 inline double median_of(double* v, int n) {
   if (n <= 0) return 0.0;
   std::nth_element(v, v + n / 2, v + n);

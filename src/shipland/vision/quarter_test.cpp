@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "shipland/vision/detector_impl.hpp"
+#include "shipland/vision/foreign_colour.hpp"  // detail::median_of
 #include "shipland/vision/quarter_test.hpp"
 #include "shipland/vision/reconstruction.hpp"
 
@@ -38,11 +39,6 @@ struct HShape {
     return std::min(bar, cross);
   }
 };
-
-double median_of(double* v, int n) {
-  std::nth_element(v, v + n / 2, v + n);
-  return v[n / 2];
-}
 
 }  // namespace
 
