@@ -11,6 +11,7 @@
 // rate, wrong poses (a corner off by > 5% of the square's side), position RMS (% of distance),
 // angle RMS, mean NEES of the reported covariance, and the reasons of the misses.
 //   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--conditions a,b] [--hard-on real|ideal] [--dump DIR] [--no-square-bias]
+//     [--no-measured-square] [--verbose] [--frames n,m]
 // (also the mean signed range error and the fitted square edge bias, Detection::square_edge_bias_px)
 #include <algorithm>
 #include <cmath>
@@ -41,7 +42,13 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of the poses, looks and cameras");
   bool no_square_bias = false;
   app.add_flag("--no-square-bias", no_square_bias, "square's sides fitted undilated (DetectorParams::estimate_square_edge_bias false)");
+  bool no_measured_square = false;
+  app.add_flag("--no-measured-square", no_measured_square, "the occluded-H rules and the dense H test only from the square's outline (DetectorParams::occluded_rules_on_measured_square false)");
   app.add_option("--dump", dump, "write the missed and wrong frames (PNG) into this folder");
+  bool verbose = false;
+  app.add_flag("--verbose", verbose, "one line per frame on stderr: band, frame, found/missed/WRONG, reason, the H's hidden fraction, rod or blob, angle error");
+  std::vector<int> only_frames;
+  app.add_option("--frames", only_frames, "detect only these frame numbers of each band (the others are rendered, not detected)")->delimiter(',');
   // lead: each condition keeps its own streams whichever are chosen.
   const std::vector<std::string> all_conditions{"ideal", "look", "real", "occluded", "dirty", "shadowed"};
   std::vector<std::string> conditions = all_conditions;
@@ -58,6 +65,7 @@ int main(int argc, char** argv) {
   foreign::ForeignRenderer renderer(camera, pad);
   vision::DetectorParams params;
   params.estimate_square_edge_bias = !no_square_bias;
+  params.occluded_rules_on_measured_square = !no_measured_square;
   vision::Detector det(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const std::vector<std::pair<double, double>> bands{{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};
   const double deg = std::numbers::pi / 180.0;
@@ -87,6 +95,8 @@ int main(int argc, char** argv) {
         const foreign::ForeignEffectsReport fr = renderer.render(T, look, cam, fx, rng, img);
         occlusion_sum += fr.occlusion_reached;
         const bool h_half = cond_name == "occluded" && fr.h_hidden <= 0.5;
+        if (!only_frames.empty() && std::find(only_frames.begin(), only_frames.end(), n) == only_frames.end()) continue;
+        if (verbose) std::fprintf(stderr, "--- %s band %zu frame %03d\n", cond, b, n);
         const vision::Detection d = det.detect(img);
         bool ok = false;
         if (d.detected) {
@@ -125,6 +135,16 @@ int main(int argc, char** argv) {
             nees += err.dot(ldlt.solve(err));
             ++n_nees;
           }
+        }
+        if (verbose) {
+          double ang = 0;
+          if (d.detected) {
+            const Pose alt = vision::rotated_180_about_deck_z(T);
+            ang = std::min(pose_difference(d.T_C_D, T).rotation_rad, pose_difference(d.T_C_D, alt).rotation_rad) / deg;
+          }
+          std::fprintf(stderr, "%s band %zu frame %03d: %s%s (h hidden %.2f, %s, angle error %.3f deg, partial %d, square %d, ring %d, bar %d, rms %.3f, lines %d bad %d)\n", cond, b, n,
+                       ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.detected ? "" : d.reason, fr.h_hidden, fr.occluder_is_rod ? "rod" : "blob", ang,
+                       d.partial_pose, d.square_outline, d.ring_fallback, d.bar_marks, d.reprojection_rms_px, d.h_lines_measured, d.h_lines_inconsistent);
         }
         if (!ok && !dump.empty()) cv::imwrite(fmt::format("{}/{}_{}_{:03d}{}.png", dump, cond, b, n, d.detected ? "_WRONG" : ""), img);
       }

@@ -410,6 +410,10 @@ struct Detector::Impl {
   // vocc4: the quarter test accepted a square-outline partial pose's own quarter at its final pose
   // (params verify_dense_h): the pair test and the local 5d's H need no minimum of all samples.
   bool dense_h_confirmed = false;
+  // vocc5: the occluded-H rules and the dense H test apply to this partial pose: it started from
+  // the square's outline, or its last round measured the square's 4 sides
+  // (params occluded_rules_on_measured_square). Set in partial_pose, false outside it.
+  bool occluded_check = false;
   bool quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coarse, detail::QuarterCounts& qc) const;
 
   // --- vcont (partial_pose.cpp, robust.cpp's verification): evidence under dirt ---

@@ -550,6 +550,14 @@ struct DetectorParams {
   /// H. The fractions of what is seen (partial_edge_min_fraction, verify_local_h_fraction), the
   /// ring's limits and every other check are unchanged. Off: those minima as before.
   bool verify_dense_h = true;
+  /// vocc5: the occluded-H rules (occluded_edges_covered's (1)-(3)) and the dense H test
+  /// (verify_dense_h) also judge a partial pose that did not start from the square's outline (the
+  /// ring fallback's) when its last round measured all 4 of the square's sides: the square's sides
+  /// and the ring then fix the pose as they fix a square-outline pose, whatever start found it, and
+  /// the H only has to show nothing against it. The square's looser limits (square_relaxed:
+  /// square_max_bad_line_fraction, square_covered_min_fraction, square_max_corner_rms_px) stay with
+  /// square-outline poses. false: these rules only where the partial pose started from the square's outline.
+  bool occluded_rules_on_measured_square = true;
 
   // --- vcont3: the partial pose's corners at an occluder (partial_pose.cpp) ---
   /// A partial pose whose H-corner RMS is above its limit (max_reprojection_rms_px, or

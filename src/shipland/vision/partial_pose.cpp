@@ -148,9 +148,9 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
   const bool sparse = square_relaxed && params.sparse_h_evidence && n_ok >= params.sparse_pairs_min_support &&
                       seen - n_ok <= params.sparse_max_contradictions;
   // vocc: a square-outline pose under an occluder: no pair seen contradicts it (occluded_pairs_min_support).
-  const bool occluded = square_check && params.occluded_edges_covered && n_ok >= params.occluded_pairs_min_support && seen == n_ok;
+  const bool occluded = occluded_check && params.occluded_edges_covered && n_ok >= params.occluded_pairs_min_support && seen == n_ok;
   // vocc4: the dense quarter test confirmed the pose's H (params verify_dense_h).
-  const bool dense = square_check && dense_h_confirmed;
+  const bool dense = occluded_check && dense_h_confirmed;
   return n >= 24 && n_ok >= params.partial_edge_min_fraction * seen && (n_ok >= min_all * n || sparse || occluded || dense);
 }
 
@@ -298,6 +298,12 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   if (!params.partial_pose || params.pose_method != PoseMethod::kRefined) return kLevelPose;
   square_relaxed = false;
   quarter_decides = false;  // lead: set per round below; not left over from an earlier call
+  // vocc5: set after the last round below; false again on every return (no later check sees it).
+  occluded_check = false;
+  struct ClearOnReturn {
+    bool& flag;
+    ~ClearOnReturn() { flag = false; }
+  } const clear_occluded{occluded_check};
   const auto& g = params.helipad;
   const auto deck = g.h_corners_D();
   const auto sq_D = g.square_corners_D();
@@ -406,6 +412,9 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   det.reprojection_rms_px = nk > 0 ? std::sqrt(css / (2.0 * nk)) : 0.0;
   // vsquare: a pose fixed by the square's 4 sides (and the ring) takes the square_* limits.
   square_relaxed = square_check && n_sq == 4;
+  // vocc5: the square's 4 sides measured fix the pose with the ring whatever started it (params
+  // occluded_rules_on_measured_square).
+  occluded_check = square_check || (params.occluded_rules_on_measured_square && n_sq == 4);
   const double corner_limit_px = square_relaxed ? params.square_max_corner_rms_px : params.max_reprojection_rms_px;
   // vcont3: a corner RMS above the limit is judged again below, without the corners at an
   // occluder, where the pose's H-edge pairs are known (params occluder_corners_set_aside).
@@ -635,7 +644,7 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     QuarterCounts qc;
     if (!quarter_test(bgr, Hu, false, qc) || !quarter_accepts(qc, params.square_quarter)) return done(kLevelModelCheck);
     dense_h_confirmed = square_check && params.verify_dense_h;
-  } else if (square_check && params.verify_dense_h) {
+  } else if (occluded_check && params.verify_dense_h) {
     QuarterCounts qc;
     dense_h_confirmed = quarter_test(bgr, Hu, false, qc) && quarter_accepts(qc, params.square_quarter);
   }

@@ -507,11 +507,11 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   const bool h_enough = e.h_ok >= min_all * e.h_n ||
                         (square_relaxed && params.sparse_h_evidence && sparse_h_supports(e, params.sparse_h_min_support, params.sparse_max_contradictions)) ||
                         // vocc: a square-outline pose with part of the H under an occluder: none of the H's samples seen against it.
-                        (square_check && params.occluded_edges_covered && e.h_ok >= params.occluded_h_min_support && e.h_ok == h_seen) ||
+                        (occluded_check && params.occluded_edges_covered && e.h_ok >= params.occluded_h_min_support && e.h_ok == h_seen) ||
                         // vocc: quarter mode (quarter_test.cpp decided the quarter): none of the H's samples seen against.
                         (quarter_decides && e.h_ok == h_seen) ||
                         // vocc4: the dense quarter test at the final pose confirmed the H (params verify_dense_h).
-                        (square_check && dense_h_confirmed);
+                        (occluded_check && dense_h_confirmed);
   return params.verify_allow_covered && ring_found && e.h_ok >= params.verify_local_h_fraction * h_seen &&
          e.r_ok >= need_ring * r_seen && h_enough && e.r_ok >= min_all * e.r_n;
 }
@@ -562,7 +562,7 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
       // vocc: on a square-outline pose, an edge with several pairs under something neither pad
       // nor mark (an occluder) may be set aside whatever its scatter, but only if the test fails
       // with it counted (params.hpp occluded_edges_covered).
-      const bool occluded = !dirty && square_check && params.occluded_edges_covered &&
+      const bool occluded = !dirty && occluded_check && params.occluded_edges_covered &&
                             h_edge_pairs_covered[e] >= params.occluded_edge_min_covered;
       n_occluded += occluded;
       VQ_LOG("  EC edge %zu: rms %.2f own sd %.2f n %d pairs ok %d cov %d bad %d%s\n", e, rms, sd_own, L.count,
@@ -1339,7 +1339,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       reach(kLevelPose);
       square_check = true;
       const int status = partial_pose(bgr, Hu, diag_full, true, det);
-      square_check = square_relaxed = quarter_decides = false;
+      square_check = square_relaxed = quarter_decides = occluded_check = false;
       if (status == kLevelCount) {
         det.square_outline = true;
         return true;
