@@ -4,8 +4,11 @@
 // tuned to the render stage's quirks fails them.
 #include "foreign_render.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -202,6 +205,53 @@ TEST(ForeignRender, HardEffectsGiveNoWrongPoses) {
   EXPECT_GE(occluded.rate(), 0.25);
   EXPECT_GE(dirty.rate(), 0.5);
   EXPECT_GE(shadowed.rate(), 0.7);
+}
+
+// vocc5: the occluded-H rules on a partial pose that measured the square's 4 sides, whatever
+// started it (DetectorParams::occluded_rules_on_measured_square). foreign_eval --per-band 40
+// --conditions occluded (real base, seed 1) bands 2 and 3 (4-5 and 5-6 sizes), frames 12 and 0:
+// a rod over 57-61 % of the H; the ring fallback's partial pose (5 H lines, the square's 4 sides,
+// the ring; 0.07 and 0.37 deg from the truth, measured) had 21 and 23 of its 48 H-edge pairs
+// supporting, the rest covered, none against: refused by the pair test's minimum of all pairs
+// before, which square-outline poses are spared under an occluder. Found with the rule, within 5 %
+// of the square's side and 0.5 deg; refused with it off.
+TEST(ForeignRender, OccludedRingFallbackPosesWithTheSquaresFourSidesTakeTheOccludedRules) {
+  const CameraModel camera = CameraModel::paper_default();
+  const HelipadGeometry pad;
+  ForeignRenderer renderer(camera, pad);  // 2048 px: foreign_eval's texture
+  const auto mlp = vision::MlpClassifier::load(vision::MlpClassifier::default_path());
+  vision::DetectorParams off;
+  off.occluded_rules_on_measured_square = false;
+  vision::Detector det(vision::DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
+  const std::pair<double, double> bands[] = {{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};
+  cv::Mat img;
+  for (const auto& [band, frame] : {std::pair{2, 12}, std::pair{3, 0}}) {
+    Rng rng(1, 1000 * 3 + static_cast<std::uint64_t>(band));  // foreign_eval's stream of "occluded" (condition 3), this band
+    Pose T;
+    for (int n = 0; n <= frame; ++n) {
+      T = sample_pose(rng, camera, pad, bands[band].first, bands[band].second, 45.0, 0.5);
+      const ForeignLook look = ForeignLook::random(rng);
+      const ForeignCamera cam = ForeignCamera::random(rng);
+      ForeignEffects fx;
+      fx.occlusion_fraction = 0.25;
+      renderer.render(T, look, cam, fx, rng, img);
+    }
+    EXPECT_FALSE(det_off.detect(img).detected) << "band " << band << " frame " << frame << ", rule off";
+    const vision::Detection d = det.detect(img);
+    ASSERT_TRUE(d.detected) << "band " << band << " frame " << frame << ": " << d.reason;
+    EXPECT_TRUE(d.partial_pose && !d.square_outline) << band;
+    const auto truth = renderer.square_corners_px(T);
+    double side = 0, worst = 1e30;
+    for (int k = 0; k < 4; ++k) side += 0.25 * (truth[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>((k + 1) % 4)]).norm();
+    for (int shift : {0, 2}) {
+      double w = 0;
+      for (int k = 0; k < 4; ++k) w = std::max(w, (d.corners_px[static_cast<std::size_t>((k + shift) % 4)] - truth[static_cast<std::size_t>(k)]).norm());
+      worst = std::min(worst, w);
+    }
+    EXPECT_LE(worst, 0.05 * side) << band;
+    const double angle = std::min(pose_difference(d.T_C_D, T).rotation_rad, pose_difference(d.T_C_D, vision::rotated_180_about_deck_z(T)).rotation_rad);
+    EXPECT_LT(angle * 180.0 / std::numbers::pi, 0.5) << band;
+  }
 }
 
 }  // namespace
