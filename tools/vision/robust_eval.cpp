@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
   bool no_remeasure = false, no_sides_at_pose = false;  // vcont
   bool no_occluder_corners = false;                      // vcont3
   bool no_dense_h = false;                               // vocc4
+  bool no_quick_unfiltered = false;                      // vspeed11
   int occ_min_covered = -1, occ_pairs_min = -1, occ_h_min = -1;  // vocc
   double occ_max_rms = -1;
   // lead: a "correct" pose (corners within 5 % of the side) can still be degrees off in angle (a
@@ -179,6 +180,10 @@ int main(int argc, char** argv) {
     }
     if (a == "--no-notch-paint") {  // vcont: without the paint-in-the-notch check (notch_paint_ok)
       no_notch_paint = true;
+      continue;
+    }
+    if (a == "--no-quick-unfiltered") {  // vspeed11: the quick try's step 3 once, with the median (quick_unfiltered_marks)
+      no_quick_unfiltered = true;
       continue;
     }
     if (a == "--no-dense-h") {  // vocc4: the quarter test does not stand for the H's minimum counts (verify_dense_h)
@@ -250,7 +255,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -343,6 +348,7 @@ int main(int argc, char** argv) {
   if (no_remeasure) params.verify_remeasure_off_edges = false;  // vcont
   if (no_occluder_corners) params.occluder_corners_set_aside = false;  // vcont3
   if (no_dense_h) params.verify_dense_h = false;  // vocc4
+  if (no_quick_unfiltered) params.quick_unfiltered_marks = false;  // vspeed11
   if (no_sides_at_pose) params.square_edges_at_pose = false;    // vcont
   if (max_bias > 0) params.max_square_edge_bias_px = max_bias;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;

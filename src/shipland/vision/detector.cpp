@@ -43,6 +43,13 @@ constexpr const char* kReasonLevel[kLevelCount] = {
 
 using namespace detail;
 
+// The quick try keeps only a clean pose: all 12 H corners refined, no outlier dropped, a corner
+// RMS of at most quick_max_corner_rms_px (px).
+bool Detector::Impl::quick_pose_kept(const Detection& det) const {
+  return det.h_corners_refined == 12 && det.pose_outliers_dropped == 0 &&
+         det.reprojection_rms_px <= params.quick_max_corner_rms_px;
+}
+
 // One attempt of steps 1-5 on a region at a decimation. Returns true on a detection.
 // vspeed4: first the quick try (params.quick_first_try: one row per block, the paper's path
 // only); when it finds nothing, its traces (rejection counts, the furthest level, "finer may
@@ -61,8 +68,7 @@ bool Detector::Impl::attempt(const cv::Mat& bgr, cv::Rect region, int dec, Detec
     const int quick_furthest = furthest;
     quick_pass = false;
     box_pass = box_before;
-    if (found && det.h_corners_refined == 12 && det.pose_outliers_dropped == 0 &&
-        det.reprojection_rms_px <= params.quick_max_corner_rms_px) {
+    if (found && quick_pose_kept(det)) {
       furthest = std::max(furthest_before, quick_furthest);
       return det.quick_try = true;
     }
@@ -134,6 +140,37 @@ bool Detector::Impl::attempt_once(const cv::Mat& bgr, cv::Rect region, int dec, 
     split_pass = false;
     det.times.marks_ms += ms_since(t0);
     if (n_split > 0 && find_in_blobs(bgr, det)) return true;
+  }
+  // vspeed11: the quick try's marks too thin for the median (params.quick_unfiltered_marks): step 3
+  // again on the same thresholds (the primary, then the split ones) without the median, then
+  // steps 4-5. Only when no H candidate
+  // reached the pose and finer may help. It keeps only the quick try's clean pose; otherwise its
+  // traces (the detection's fields and counts, the furthest level, "finer may help") are undone,
+  // so that the quick try's decision (attempt(): skip the full run or not) and the search after
+  // it are those without it.
+  if (quick_pass && params.quick_unfiltered_marks && params.marks_median_kernel_px > 1 && finer_may_help &&
+      furthest < kLevelPose) {
+    const Detection before = det;  // no heap members: a plain copy
+    const int furthest_before = furthest;
+    // The primary thresholds, then (villum) the second ones where a zone has them, as above.
+    for (int pass = 0; pass < (any_split ? 2 : 1); ++pass) {
+      t0 = Clock::now();
+      unfiltered_pass = true;
+      split_pass = pass == 1;
+      const int n_unfiltered = extract_marks(n_zones);
+      split_pass = false;
+      unfiltered_pass = false;
+      det.times.marks_ms += ms_since(t0);
+      if (n_unfiltered > 0 && find_in_blobs(bgr, det)) {
+        if (quick_pose_kept(det)) return true;
+        break;  // a pose the quick try does not keep: undone, as when none is found
+      }
+    }
+    const StageTimes times = det.times;  // what it cost stays counted
+    det = before;
+    det.times = times;
+    furthest = furthest_before;
+    finer_may_help = true;
   }
   if (box_pass) return false;  // vspeed3: the ladder's box attempt is the paper's path only
   return robust_attempt(bgr, n_zones, det);  // the paper's marks gave nothing: robust.cpp

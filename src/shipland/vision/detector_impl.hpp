@@ -448,6 +448,8 @@ struct Detector::Impl {
 
   // --- vspeed4: the quick first try of an attempt (params.quick_first_try; detector.cpp) ---
   bool quick_pass = false;  // step 1 averages one row per block (decimation >= row_pair_min_decimation)
+  bool unfiltered_pass = false;  // vspeed11: step 3 again on the same threshold, without the marks' median
+  bool quick_pose_kept(const Detection& det) const;  // the quick try's clean pose (detector.cpp)
   bool attempt_once(const cv::Mat& bgr, cv::Rect region, int dec, Detection& det);  // attempt() without the quick try
 };
 

@@ -680,11 +680,14 @@ TEST(DetectorQuickTry, MostFramesAreFoundQuicklyTheRestAsWithoutIt) {
 // vspeed5: far helipads whose marks the quick try at decimation 4 sees too small skip the full run
 // there (DetectorParams::quick_skip_when_too_small): found at decimation 2 with one attempt less,
 // as accurately as without the skip.
+// (vspeed11: without quick_unfiltered_marks, which finds some of these frames at decimation 4.)
 TEST(DetectorQuickTry, MarksTooSmallForTheQuickTrySkipTheFullRunAtThatDecimation) {
   Fixture& f = fixture();
-  DetectorParams off;
+  DetectorParams on;
+  on.quick_unfiltered_marks = false;
+  DetectorParams off = on;
   off.quick_skip_when_too_small = false;
-  Detector with(DetectorParams{}, f.camera, f.classifier), without(off, f.camera, f.classifier);
+  Detector with(on, f.camera, f.classifier), without(off, f.camera, f.classifier);
   cv::Mat img;
   int skipped = 0;
   for (int k = 0; k < 12; ++k) {  // H diagonals ~40-70 px at 640 x 480
@@ -706,6 +709,42 @@ TEST(DetectorQuickTry, MarksTooSmallForTheQuickTrySkipTheFullRunAtThatDecimation
   }
   std::printf("full run skipped after the quick try: %d of 12 frames\n", skipped);
   EXPECT_GE(skipped, 6);
+}
+
+// vspeed11: far helipads (6-11.75 sizes, H diagonals ~52-103 px at 640 x 480) where the marks'
+// 3 x 3 median erases parts of the H's strokes (2-3 working px at decimation 4): the quick try's
+// second step 3 without the median (DetectorParams::quick_unfiltered_marks) finds them at
+// decimation 4 (5 of these 24 frames when written; without it they are found at decimation 2 in
+// the marks' box), as accurately; every other frame gets exactly the result it gets without it.
+TEST(DetectorQuickTry, ThinMarksWithoutTheMedianAreFoundByTheQuickTry) {
+  Fixture& f = fixture();
+  DetectorParams off;
+  off.quick_unfiltered_marks = false;
+  Detector with(DetectorParams{}, f.camera, f.classifier), without(off, f.camera, f.classifier);
+  cv::Mat img;
+  int gained = 0, frames = 0;
+  for (int k = 0; k < 24; ++k) {
+    const double dist = 6.0 + 0.25 * k, tilt = 0.6 * std::fmod(k * 0.382, 1.0);
+    const Pose T = render::look_at_pad(dist * f.pad.size_m, tilt, 2 * std::numbers::pi * std::fmod(k * 0.271, 1.0), 0.7 * k);
+    const auto truth = f.renderer.render(T, f.pad, render::HelipadLook::paper(), img);
+    const Detection a = with.detect(img), b = without.detect(img);
+    ++frames;
+    ASSERT_TRUE(a.detected && b.detected) << "frame " << k << ": " << a.reason << " / " << b.reason;
+    EXPECT_LT(corner_error_px(a, truth), 0.5) << "frame " << k;
+    EXPECT_LT(corner_error_px(b, truth), 0.5) << "frame " << k;
+    if (a.quick_try && !b.quick_try) {
+      ++gained;
+      EXPECT_EQ(a.decimation, 4) << "frame " << k;
+      EXPECT_EQ(b.decimation, 2) << "frame " << k;  // without it: the marks' box at decimation 2
+      EXPECT_LT(a.attempts, b.attempts) << "frame " << k;  // one attempt instead of two
+    } else {
+      EXPECT_EQ(a.quick_try, b.quick_try) << "frame " << k;
+      EXPECT_EQ(a.T_C_D.t, b.T_C_D.t) << "frame " << k;
+      EXPECT_EQ(a.decimation, b.decimation) << "frame " << k;
+    }
+  }
+  std::printf("thin marks found by the quick try without the median: %d of %d frames\n", gained, frames);
+  EXPECT_GE(gained, 3);
 }
 
 }  // namespace

@@ -596,6 +596,20 @@ struct DetectorParams {
   /// full run always follows a failed quick try (vspeed4's behaviour).
   bool quick_skip_when_too_small = true;
 
+  // --- vspeed11: the quick try's marks without their median where the strokes are thin ---
+  /// When the quick try's step 3 gives no H candidate that reaches the pose and it saw marks too
+  /// small or too coarse for this decimation ("finer may help"), its step 3 is run again on the
+  /// same thresholds (the primary ones, then marks_upper_split's where a zone has them) without
+  /// the median filter (marks_median_kernel_px), the opening kept, then steps 4-5 as in the quick
+  /// try. At decimation 4 an H stroke of 2.4-2.8 working px
+  /// (H diagonal ~65-72 px at 640 x 480) loses its bars to the 3 x 3 median and the H fails the
+  /// MLP or its signature; without the median it passes and the helipad is found there instead
+  /// of at decimation 2 in the marks' box (bench_peers views 9 and 15). What it finds is kept
+  /// only as the quick try's pose is (12 corners refined, no outlier, corner RMS at most
+  /// quick_max_corner_rms_px); otherwise its traces are undone and the search goes on as
+  /// without it. false = the quick try's step 3 once, with the median (vspeed10's behaviour).
+  bool quick_unfiltered_marks = true;
+
   // --- vbias: the heliport square's edge bias (step 5c) ---
   /// With estimate_dilation, the square's four sides share one more fitted parameter, an edge bias
   /// (px, along each side's normal from its brighter region to its darker one; prior

@@ -145,7 +145,8 @@ int Detector::Impl::extract_marks(int n_zones) {
   marks_in.create(gray_open.size(), CV_8UC1);
   // (villum: the split pass reuses the first pass's image and histograms; vspeed4: so does the
   // robust pass's bar form, which reads neither: it follows the paper's pass of the same attempt.)
-  const bool reuse = split_pass || bar_pass;
+  // (vspeed11: so does the quick try's pass without the median: the same thresholds.)
+  const bool reuse = split_pass || bar_pass || unfiltered_pass;
   for (int z = 0; z <= n_zones && !reuse; ++z) zone_hist[static_cast<std::size_t>(z)].fill(0);
   // vspeed4: the sizes in locals (the stores could alias the members: they were reloaded per
   // pixel), and marks_in (figure 14) only for the debug images, its only reader.
@@ -239,7 +240,9 @@ int Detector::Impl::extract_marks(int n_zones) {
     }
   }
   const int raw_mark_pixels = cv::countNonZero(marks);
-  if (params.marks_median_kernel_px == 3) {
+  if (unfiltered_pass) {
+    // vspeed11: no median (params.quick_unfiltered_marks): thin strokes keep their pixels
+  } else if (params.marks_median_kernel_px == 3) {
     median3x3_binary(marks, marks_tmp);
     std::swap(marks, marks_tmp);
   } else if (params.marks_median_kernel_px > 1) {
