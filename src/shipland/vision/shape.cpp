@@ -7,16 +7,38 @@
 
 namespace shipland::vision {
 
+namespace {
+
+// vspeed11: the length of a contour step (dx, dy) in pixels, std::hypot(dx, dy). Border following
+// with CHAIN_APPROX_SIMPLE gives steps along the 8 directions, mostly a few pixels long: those
+// with |dx|, |dy| < kStepTable come from a table filled by std::hypot itself (the same doubles,
+// without the library call, which was ~1 % of the peers' frame time), longer ones from hypot.
+constexpr int kStepTable = 16;
+
+struct StepLengths {
+  double len[kStepTable][kStepTable];
+  StepLengths() {
+    for (int a = 0; a < kStepTable; ++a)
+      for (int b = 0; b < kStepTable; ++b) len[a][b] = std::hypot(static_cast<double>(a), static_cast<double>(b));
+  }
+};
+
+double step_length(cv::Point d) {
+  static const StepLengths table;
+  const int ax = d.x < 0 ? -d.x : d.x, ay = d.y < 0 ? -d.y : d.y;
+  if (ax < kStepTable && ay < kStepTable) return table.len[ax][ay];  // hypot(|a|, |b|) = hypot(a, b)
+  return std::hypot(static_cast<double>(d.x), static_cast<double>(d.y));
+}
+
+}  // namespace
+
 void resample_closed_contour(const std::vector<cv::Point>& contour, int n, std::vector<cv::Point2f>& out) {
   out.resize(static_cast<std::size_t>(std::max(n, 0)));
   const std::size_t m = contour.size();
   if (n <= 0 || m == 0) return;
   // Perimeter of the closed polygon.
   double perimeter = 0.0;
-  for (std::size_t i = 0; i < m; ++i) {
-    const cv::Point d = contour[(i + 1) % m] - contour[i];
-    perimeter += std::hypot(static_cast<double>(d.x), static_cast<double>(d.y));
-  }
+  for (std::size_t i = 0; i < m; ++i) perimeter += step_length(contour[(i + 1) % m] - contour[i]);
   if (perimeter <= 0.0) {
     std::fill(out.begin(), out.end(), cv::Point2f(static_cast<float>(contour[0].x), static_cast<float>(contour[0].y)));
     return;
@@ -28,7 +50,7 @@ void resample_closed_contour(const std::vector<cv::Point>& contour, int n, std::
     const double s = k * step;
     for (;;) {
       const cv::Point d = contour[(seg + 1) % m] - contour[seg];
-      const double len = std::hypot(static_cast<double>(d.x), static_cast<double>(d.y));
+      const double len = step_length(d);
       if (s <= seg_start + len || seg + 1 >= m) {
         const double a = len > 0 ? std::clamp((s - seg_start) / len, 0.0, 1.0) : 0.0;
         out[static_cast<std::size_t>(k)] = cv::Point2f(static_cast<float>(contour[seg].x + a * d.x),
