@@ -131,6 +131,7 @@ void read_detector_params(io::YamlMap& m, vision::DetectorParams& p) {
   m.read("verify_ring_contrast_ratio", p.verify_ring_contrast_ratio);  // the helipad file's ring_contrast_ratio
   m.read("max_reprojection_rms_px", p.max_reprojection_rms_px);
   m.read("pixel_sigma_floor_px", p.pixel_sigma_floor_px);
+  m.read("square_edge_bias_anisotropic", p.square_edge_bias_anisotropic);
   m.read("prefer_deck_x_up", p.prefer_deck_x_up);
   m.read("tracking", p.tracking);
   m.read("track_margin_frac", p.track_margin_frac);

@@ -50,6 +50,10 @@ struct Tally {
   double max_ring_ell = 0, max_ring_ell_low = 0;  // vcont: the largest ring ellipticity (Detection::ring_ellipticity) over them
   double max_angle_deg = 0;  // lead: the largest angle error of the correct detections (modulo the H's 180 deg)
   int over_angle = 0;        // lead: correct detections more than g_suspect_angle_deg off
+  // lead: the reported covariance against the truth over the correct detections: NEES (chi-square 6
+  // if honest), summed over those with a usable covariance, and the count above its 99.9 % quantile.
+  double sum_nees = 0;
+  int n_nees = 0, over_nees = 0;
   nlohmann::json json() const {
     const int ok = std::max(1, detected - wrong);
     return {{"frames", frames},
@@ -60,6 +64,8 @@ struct Tally {
             {"angle_rms_deg", std::sqrt(sum_rot2 / ok) / kDeg},
             {"max_angle_error_deg_correct", max_angle_deg},
             {"correct_over_suspect_angle", over_angle},
+            {"mean_nees_correct", n_nees ? sum_nees / n_nees : std::nan("")},
+            {"correct_over_nees_999", over_nees},
             {"mean_corner_error_px", sum_corner / ok},
             {"max_chi2_per_dof_correct", max_chi2},
             {"max_ring_ellipticity_correct", max_ring_ell},
@@ -86,6 +92,9 @@ void score(Tally& t, const vision::Detection& d, const render::GroundTruth& trut
   t.sum_rot2 += e.rotation_rad * e.rotation_rad;
   t.max_angle_deg = std::max(t.max_angle_deg, e.rotation_rad / kDeg);
   if (e.rotation_rad / kDeg > g_suspect_angle_deg) ++t.over_angle;
+  const double nees = vision::testing::nees(d, truth);
+  if (std::isfinite(nees)) t.sum_nees += nees, ++t.n_nees;
+  if (!(nees <= vision::testing::kChi2Dof6Q999)) ++t.over_nees;  // NaN: no usable covariance
   t.sum_corner += ce;
   t.max_chi2 = std::max(t.max_chi2, d.pose_chi2_per_dof);
   t.max_ring_ell = std::max(t.max_ring_ell, d.ring_ellipticity);

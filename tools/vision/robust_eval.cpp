@@ -60,12 +60,24 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// NaN (null in the JSON) when empty.
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (const double x : v) s += x;
+  return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+}
+
 struct CaseTally {
   int frames = 0, correct = 0, wrong = 0, by_fallback = 0, by_ring = 0, by_partial = 0, by_square = 0;
   double sum_pos_rel2 = 0, sum_rot2 = 0;  // over the correct detections: (error / distance)^2, rad^2
   double max_ring_ellipticity = 0, max_ring_ellipticity_low = 0;  // vcont: over the correct detections (Detection::ring_ellipticity)
   double max_angle_deg = 0;  // lead: the largest angle error of the correct detections (modulo the H's 180 deg)
   int over_angle = 0;        // lead: correct detections more than --suspect-angle-deg off
+  // lead: the reported covariance against the truth over the correct detections (NEES, chi-square 6
+  // if honest): its mean, its median, and how many are above the 99.9 % quantile (of all, and of the
+  // robust path's); what an EKF fed with these poses would get.
+  std::vector<double> nees;
+  int over_nees = 0, over_nees_robust = 0, robust_correct = 0;
   std::array<long, vision::kLevelCount> rejections{};
   std::map<std::string, int> reasons;
   std::vector<double> t_paper, t_fallback, t_missed, fallback_part;
@@ -81,6 +93,10 @@ struct CaseTally {
             {"angle_rms_deg", std::sqrt(sum_rot2 / std::max(1, correct)) / kDeg},
             {"max_angle_error_deg_correct", max_angle_deg},
             {"correct_over_suspect_angle", over_angle},
+            {"mean_nees_correct", mean(nees)},
+            {"median_nees_correct", nees.empty() ? std::nan("") : median(nees)},
+            {"correct_over_nees_999", over_nees},
+            {"robust_path_correct_over_nees_999", over_nees_robust},
             {"found_by_bar_marks", by_fallback},
             {"found_by_ring_fallback", by_ring},
             {"found_by_partial_pose", by_partial},
@@ -110,6 +126,7 @@ int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
   bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, no_square_bias = false;
+  bool no_square_edges = false, no_dilation = false, square_bias_isotropic = false;
   bool no_complete = false, no_band = false, no_occluded = false;  // vocc
   int dump_max = 20;                                                 // vocc: --dump-max N missed frames per case
   bool no_open_quads = false;                                        // vocc: --no-open-quads (square_open_quads off)
@@ -155,6 +172,18 @@ int main(int argc, char** argv) {
     }
     if (a == "--no-incomplete-lines") {  // vquad: without verify_lines_when_incomplete
       no_incomplete = true;
+      continue;
+    }
+    if (a == "--no-square-edges") {  // lead: the pose without the square's sides (use_square_edges false)
+      no_square_edges = true;
+      continue;
+    }
+    if (a == "--square-bias-isotropic") {  // lead: one scalar square edge bias (square_edge_bias_anisotropic false)
+      square_bias_isotropic = true;
+      continue;
+    }
+    if (a == "--no-dilation") {  // lead: the marks' dilation not fitted (estimate_dilation false)
+      no_dilation = true;
       continue;
     }
     if (a == "--no-square-bias") {  // lead: the square's sides fitted undilated (estimate_square_edge_bias false)
@@ -250,7 +279,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -334,6 +363,9 @@ int main(int argc, char** argv) {
   if (occ_h_min >= 0) params.occluded_h_min_support = occ_h_min;
   if (ring_fit) params.ring_ellipse_fit = *ring_fit;
   if (no_square_bias) params.estimate_square_edge_bias = false;
+  if (no_square_edges) params.use_square_edges = false;
+  if (no_dilation) params.estimate_dilation = false;
+  if (square_bias_isotropic) params.square_edge_bias_anisotropic = false;
   if (max_aniso > 0) params.max_mark_dilation_anisotropy_px = max_aniso;
   if (max_ring_ell > 0) params.verify_ring_max_ellipticity = max_ring_ell;
   if (no_ring_shape) params.verify_ring_shape = false;
@@ -424,6 +456,7 @@ int main(int argc, char** argv) {
       for (int l = 0; l < vision::kLevelCount; ++l) t.rejections[static_cast<std::size_t>(l)] += d.rejections[static_cast<std::size_t>(l)];
       const bool ok = d.detected && corner_error_px(d, r.truth) <= 0.05 * side_px(r.truth);
       double angle_err_deg = 0;  // vocc: for --verbose
+      double nees_value = std::nan("");  // lead: for --verbose
       if (d.detected && !ok) ++t.wrong;
       if (ok) {
         ++t.correct;
@@ -435,10 +468,16 @@ int main(int argc, char** argv) {
         t.sum_rot2 += e.rotation_rad * e.rotation_rad;
         angle_err_deg = e.rotation_rad / kDeg;
         t.max_angle_deg = std::max(t.max_angle_deg, angle_err_deg);
+        nees_value = vision::testing::nees(d, r.truth);
+        if (std::isfinite(nees_value)) t.nees.push_back(nees_value);
+        const bool over_nees = !(nees_value <= vision::testing::kChi2Dof6Q999);  // NaN: no usable covariance
+        t.over_nees += over_nees;
+        t.over_nees_robust += over_nees && d.bar_marks;
+        t.robust_correct += d.bar_marks;
         if (angle_err_deg > suspect_angle_deg) {
           ++t.over_angle;
-          std::fprintf(stderr, "suspect pose: %s frame %d, correct by its corners but %.2f deg off (partial %d, square %d, bar %d)\n",
-                       name.c_str(), n, angle_err_deg, d.partial_pose, d.square_outline, d.bar_marks);
+          std::fprintf(stderr, "suspect pose: %s frame %d, correct by its corners but %.2f deg off, reported 1-sigma %.2f deg, NEES %.1f (partial %d, square %d, bar %d)\n",
+                       name.c_str(), n, angle_err_deg, vision::testing::angle_sigma_deg(d), nees_value, d.partial_pose, d.square_outline, d.bar_marks);
         }
         t.max_ring_ellipticity = std::max(t.max_ring_ellipticity, d.ring_ellipticity);
         t.max_ring_ellipticity_low = std::max(t.max_ring_ellipticity_low, d.ring_ellipticity - vision::DetectorParams{}.verify_ring_ellipticity_sigmas * d.ring_ellipticity_sigma);
@@ -454,8 +493,8 @@ int main(int argc, char** argv) {
       if (verbose) {
         std::string rej;
         for (int l = 0; l < vision::kLevelCount; ++l) rej += fmt::format(" {}", d.rejections[static_cast<std::size_t>(l)]);
-        std::fprintf(stderr, "%s %03d: %s%s (angle error %.3f deg, dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d) rejections%s\n",
-                     name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, angle_err_deg, d.decimation, d.bar_marks,
+        std::fprintf(stderr, "%s %03d: %s%s (angle error %.3f deg, NEES %.1f, dilation %.2f +- %.2f px, square bias %.2f +- %.2f px, dec %d, bar %d, ring %d, partial %d, square %d, rms %.3f, chi2 %.2f, refined %d, outliers %d, lines %d bad %d) rejections%s\n",
+                     name.c_str(), n, ok ? "ok" : (d.detected ? "WRONG" : "missed: "), d.reason, angle_err_deg, nees_value, d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.square_edge_bias_px, d.square_edge_bias_anisotropy_px, d.decimation, d.bar_marks,
                      d.ring_fallback, d.partial_pose, d.square_outline, d.reprojection_rms_px, d.pose_chi2_per_dof, d.h_corners_refined, d.pose_outliers_dropped,
                      d.h_lines_measured, d.h_lines_inconsistent, rej.c_str());
         std::fprintf(stderr, "    square bias %.3f px, mark dilation %.3f (anisotropy %.3f) px, ring ellipticity %.4f +- %.4f scale %.4f (%d probes), notch lines %d, notch points %d paint %d\n", d.square_edge_bias_px, d.mark_dilation_px, d.mark_dilation_anisotropy_px, d.ring_ellipticity, d.ring_ellipticity_sigma, d.ring_scale_error, d.ring_shape_probes, d.h_notch_lines, d.h_notch_points, d.h_notch_paint);

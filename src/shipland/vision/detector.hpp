@@ -65,7 +65,8 @@ struct Detection {
   double pose_chi2_per_dof = 0.0;      ///< the pose fit's chi-square per degree of freedom (~1 if consistent)
   double mark_dilation_px = 0.0;       ///< fitted outward shift of the marks' edges, mean over directions, px
   double mark_dilation_anisotropy_px = 0.0;  ///< half its spread over directions (motion blur), px
-  double square_edge_bias_px = 0.0;    ///< vbias: fitted shift of the square's sides toward their darker side, px
+  double square_edge_bias_px = 0.0;    ///< vbias: fitted shift of the square's sides toward their darker side, px (mean over directions)
+  double square_edge_bias_anisotropy_px = 0.0;  ///< lead: half its spread over directions (motion blur), px
   int pose_outliers_dropped = 0;       ///< edge lines and ring points the pose fit left out as outliers
   bool ring_found = false;             ///< a ring blob passed levels 6-7 (else: H + model check only)
   /// Always true for the canonical H: the deck yaw is known modulo 180 degrees; T_C_D is the

@@ -612,6 +612,7 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     obs.edge_sigma_px = sigma_h;
     obs.sigmas_known = true;
     obs.estimate_dilation = params.estimate_dilation;
+    obs.square_bias_anisotropic = params.square_edge_bias_anisotropic;
     obs.robust_k_sigma = params.pose_robust_k_sigma;  // vrobust2: Huber loss of the fit
     // 5c. LM on both, with all measurements; the lower cost wins (continuity when ambiguous).
     std::array<PoseFit, 2> fits;
@@ -659,7 +660,8 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     // Outliers against the chosen pose are dropped and both solutions refitted, at most twice.
     for (int round = 0; round < 2; ++round) {
       const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0, params.edge_outlier_px, obs,
-                                        fits[static_cast<std::size_t>(best)].square_bias_px);
+                                        fits[static_cast<std::size_t>(best)].square_bias_px,
+                                            fits[static_cast<std::size_t>(best)].square_blur_ratio);
       det.pose_outliers_dropped += dropped;
       if (dropped == 0) break;
       const int other = 1 - best;
@@ -706,13 +708,15 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
         obs.edge_sigma_px = sigma_h;
         obs.sigmas_known = true;
         obs.estimate_dilation = params.estimate_dilation;
+        obs.square_bias_anisotropic = params.square_edge_bias_anisotropic;
         obs.robust_k_sigma = params.pose_robust_k_sigma;
         const int other = 1 - best;
         bool refit = refine_pose(camera, obs, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], params.pixel_sigma_floor_px);
         if (refit && nc == 2 && ok[static_cast<std::size_t>(other)]) ok[static_cast<std::size_t>(other)] = refine_second(other, best);
         if (refit) {
           const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0,
-                                            params.edge_outlier_px, obs, fits[static_cast<std::size_t>(best)].square_bias_px);
+                                            params.edge_outlier_px, obs, fits[static_cast<std::size_t>(best)].square_bias_px,
+                                            fits[static_cast<std::size_t>(best)].square_blur_ratio);
           det.pose_outliers_dropped += dropped;
           if (dropped > 0) {
             refit = refine_pose(camera, obs, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], params.pixel_sigma_floor_px);
@@ -760,6 +764,7 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
       det.mark_dilation_px = 0.5 * (D.x() + D.z());
       det.mark_dilation_anisotropy_px = std::hypot(0.5 * (D.x() - D.z()), D.y());
       det.square_edge_bias_px = fits[static_cast<std::size_t>(best)].square_bias_px;
+      det.square_edge_bias_anisotropy_px = fits[static_cast<std::size_t>(best)].square_bias_anisotropy_px;
     }
     // The corners' RMS against the final pose (the consistency check of the edges' intersections).
     const double final_rms = corner_rms(T);

@@ -782,6 +782,61 @@ TEST(RangeBias, TheSquaresEdgeBiasTakesUpTheResponsesShiftAtTwiceTheLight) {
   EXPECT_LT(std::abs(b1.mean_square_bias_px), 0.03);
 }
 
+// lead: the printed pad (dark ink on a light sheet, the sheet against a darker floor) under 3 px
+// motion blur. Blur through the response moves every step across its path and not along it; with
+// one scalar edge bias for the square, the difference between its sides across and along the blur
+// became tilt: angle RMS 0.35 deg, mean NEES 458 (robust_eval --look dark_on_light --cases blur_3px,
+// seed 7, 200 frames; 0.017 deg and 2.1 with the square's share of the marks' anisotropy). Here 30
+// views, blur in any direction: angle RMS 0.012 deg, mean NEES 2.0 (chi-square 6 if the covariance
+// is honest), the square's anisotropy 0.13 px with it; 0.26 deg and NEES 280 with the former model
+// (the control).
+struct BlurAccuracy {
+  double angle_rms_deg = 0, mean_nees = 0, mean_square_anisotropy_px = 0;
+  int found = 0;
+};
+
+BlurAccuracy printed_pad_under_blur(const DetectorParams& params, int frames) {
+  Fixture& f = fixture();
+  render::FrameRenderer renderer(f.camera);
+  Detector det(params, f.camera, f.classifier);
+  Rng rng(7, 310);
+  cv::Mat img;
+  BlurAccuracy out;
+  for (int n = 0; n < frames; ++n) {
+    render::FrameSpec spec = testing::random_view_between(rng, 3.0, 8.0);
+    spec.scene.look = render::HelipadLook::dark_on_light();
+    spec.effects.motion_blur_px = 3.0;
+    spec.effects.motion_blur_angle_rad = rng.uniform(0, std::numbers::pi);
+    const auto r = renderer.render(spec, img);
+    const Detection d = det.detect(img);
+    if (!d.detected || corner_error_px(d, r.truth) > 0.05 * testing::side_px(r.truth)) continue;
+    ++out.found;
+    out.angle_rms_deg += std::pow(testing::angle_error_deg(d, r.truth), 2);
+    out.mean_nees += testing::nees(d, r.truth);
+    out.mean_square_anisotropy_px += d.square_edge_bias_anisotropy_px;
+  }
+  if (out.found > 0) {
+    out.angle_rms_deg = std::sqrt(out.angle_rms_deg / out.found);
+    out.mean_nees /= out.found;
+    out.mean_square_anisotropy_px /= out.found;
+  }
+  return out;
+}
+
+TEST(RangeBias, TheSquaresSidesTakeTheMarksBlurOnThePrintedPad) {
+  const DetectorParams p = testing::params_for(render::HelipadLook::dark_on_light());
+  const BlurAccuracy with = printed_pad_under_blur(p, 30);
+  EXPECT_EQ(with.found, 30);
+  EXPECT_LT(with.angle_rms_deg, 0.05);
+  EXPECT_LT(with.mean_nees, 12.0);
+  EXPECT_GT(with.mean_square_anisotropy_px, 0.05);  // the square's bias is direction-dependent
+  DetectorParams scalar = p;
+  scalar.square_edge_bias_anisotropic = false;
+  const BlurAccuracy without = printed_pad_under_blur(scalar, 30);
+  EXPECT_GT(without.angle_rms_deg, 0.15);  // the former model's tilt
+  EXPECT_GT(without.mean_nees, 50.0);
+}
+
 }  // namespace
 }  // namespace shipland::vision
 

@@ -605,6 +605,12 @@ struct DetectorParams {
   /// the scale; the sides then give the pose their position and direction, not their size.
   /// false = the sides fitted undilated (the former model).
   bool estimate_square_edge_bias = true;
+  /// lead: the square's edge bias direction-dependent (PoseObservations::square_bias_anisotropic):
+  /// motion blur moves the sides across its path, not those along it, and one scalar bias turned
+  /// the difference into tilt (the printed pad under 3 px blur, docs/vision.md "Pose accuracy").
+  /// The partial poses (partial_pose) never use it: their few H lines do not measure the blur.
+  /// false = one scalar per pose (vbias).
+  bool square_edge_bias_anisotropic = true;
   /// lead: a pose whose fitted square edge bias exceeds this (px; 5 sigma of the bias' prior
   /// PoseObservations::dilation_prior_px = 0.2 px) is refused (level "pose"): a bias that large is no
   /// camera response but the LM trading the square's size against a wrong scale. Measured

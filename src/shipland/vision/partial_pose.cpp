@@ -341,6 +341,10 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     obs.edge_sigma_px = std::max(sigma_h, params.pixel_sigma_floor_px);
     obs.sigmas_known = true;
     obs.estimate_dilation = params.estimate_dilation;
+    // lead: no blur share for the square here: a few H lines do not measure the marks' tensor
+    // well enough to carry it to the sides, whose sizes it would then trade freely (seed 7
+    // contamination frame 30, a square-outline pose with 2 H lines, was lost with it).
+    obs.square_bias_anisotropic = false;
     obs.robust_k_sigma = params.pose_robust_k_sigma;
     // Candidates: the first round's from IPPE on the guess's image of the H's and the square's
     // corners, later rounds' the previous pose and its mirror.
@@ -372,7 +376,8 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     // Outliers against the chosen pose dropped (a dirt blob's or an occluder's edge), refitted once.
     // vcont: with the square's fitted edge bias, as reconstruct's drop (detector_pose.cpp).
     const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0,
-                                      params.edge_outlier_px, obs, fits[static_cast<std::size_t>(best)].square_bias_px);
+                                      params.edge_outlier_px, obs, fits[static_cast<std::size_t>(best)].square_bias_px,
+                                            fits[static_cast<std::size_t>(best)].square_blur_ratio);
     det.pose_outliers_dropped += dropped;
     if (dropped > 0)
       for (int s = 0; s < nc; ++s)
@@ -419,6 +424,7 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     det.mark_dilation_px = 0.5 * (D.x() + D.z());
     det.mark_dilation_anisotropy_px = std::hypot(0.5 * (D.x() - D.z()), D.y());
     det.square_edge_bias_px = n_sq > 0 ? fit.square_bias_px : 0.0;
+    det.square_edge_bias_anisotropy_px = n_sq > 0 ? fit.square_bias_anisotropy_px : 0.0;
     if (std::abs(det.square_edge_bias_px) > params.max_square_edge_bias_px) return kLevelPose;
     if (det.mark_dilation_anisotropy_px > params.max_mark_dilation_anisotropy_px) return kLevelPose;
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -303,9 +304,14 @@ TEST(PartialPose, BadPartialPoseParametersAreInputErrors) {
 TEST(RingShape, TheOddHDecoyOfRobustEvalsSeed3NegativesUnderDirtIsRefusedByItsRingsShape) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
-  DetectorParams no_check;
+  // With the square's share of the marks' anisotropy (square_edge_bias_anisotropic, lead) this decoy
+  // is refused before the ring's shape is checked; the check is tested here with the scalar bias it
+  // was made against, and the default's refusal without the check asserted at the end.
+  DetectorParams scalar;
+  scalar.square_edge_bias_anisotropic = false;
+  DetectorParams no_check = scalar;
   no_check.verify_ring_shape = false;
-  Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  Detector det(scalar, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_no_check(no_check, camera, MlpClassifier::load(MlpClassifier::default_path()));
   const render::FrameSpec spec = testing::robust_eval_negative(3, 2785, testing::NegativeEffect::kContamination);
   cv::Mat img;
@@ -315,8 +321,13 @@ TEST(RingShape, TheOddHDecoyOfRobustEvalsSeed3NegativesUnderDirtIsRefusedByItsRi
   const Detection without = det_no_check.detect(img);
   EXPECT_TRUE(without.detected);
   EXPECT_FALSE(det.detect(img).detected);
+  DetectorParams default_no_check;
+  default_no_check.verify_ring_shape = false;
+  const Detection d_default = Detector(default_no_check, camera, MlpClassifier::load(MlpClassifier::default_path())).detect(img);
+  EXPECT_FALSE(d_default.detected);  // its corners fit badly (the pose level)
+  EXPECT_NE(std::string(d_default.reason).find("fits the corners badly"), std::string::npos) << d_default.reason;
   // The same frame through the check with the limit out of reach: its figures.
-  DetectorParams loose;
+  DetectorParams loose = scalar;
   loose.verify_ring_max_ellipticity = 1.0;
   Detector det_loose(loose, camera, MlpClassifier::load(MlpClassifier::default_path()));
   const Detection d = det_loose.detect(img);

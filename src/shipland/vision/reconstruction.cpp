@@ -412,16 +412,28 @@ int PoseObservations::line_sample_count() const {
 
 namespace {
 
-// A residual's row: 6 pose + 3 dilation-tensor columns + (vbias) the square's edge bias.
-constexpr int kStates = 10;
+// A residual's row: 6 pose + 3 dilation-tensor columns + (vbias) the square's edge bias + (lead) the
+// square's share of the marks' anisotropy.
+constexpr int kStates = 11;
 using Row8 = Eigen::Matrix<double, 1, kStates>;
 using Mat8 = Eigen::Matrix<double, kStates, kStates>;
 using Vec8 = Eigen::Matrix<double, kStates, 1>;
-using Dil = Eigen::Vector4d;  // the fitted shifts: the marks' tensor (a, b, c), the square's bias b
+// The fitted shifts: the marks' tensor (a, b, c); the square's edge bias s (its mean over
+// directions) and kappa, the ratio of the square's anisotropic shift to the marks' (square_shift).
+using Dil = Eigen::Matrix<double, 5, 1>;
 
 // The marks' dilation along the outward unit normal o: o^T D o with D = [[a, b], [b, c]], and its
 // gradient with respect to (a, b, c).
 Vec3 dilation_gradient(const Vec2& o) { return Vec3(o.x() * o.x(), 2.0 * o.x() * o.y(), o.y() * o.y()); }
+// The anisotropic part of the marks' dilation along o, o^T D o - tr(D) / 2, as the gradient q with
+// respect to (a, b, c): (ox^2 - 1/2, 2 ox oy, oy^2 - 1/2).
+Vec3 anisotropy_gradient(const Vec2& o) { return Vec3(o.x() * o.x() - 0.5, 2.0 * o.x() * o.y(), o.y() * o.y() - 0.5); }
+// lead: the square side's shift along its bright -> dark unit normal o, px: s + kappa (o^T D o -
+// tr(D) / 2). Motion blur widens every step across its path and not along it, the marks' and the
+// square's alike; the marks' tensor D measures its direction and length, and kappa (fitted) how much
+// more or less the square's step (other levels through the same response) moves under it. Without
+// it (PoseObservations::square_bias_anisotropic false) kappa stays 0.
+double square_shift(const Vec2& o, const Dil& dil) { return dil(3) + dil(4) * anisotropy_gradient(o).dot(dil.head<3>()); }
 using Mat36 = Eigen::Matrix<double, 3, 6>;
 enum Group { kPointRow = 0, kEdgeRow = 1, kLineRow = 2 };
 
@@ -538,7 +550,7 @@ inline void sqrt_all(const double* in, double* out, std::size_t n) {
 // Visits every residual (divided by its sigma) with its Jacobian row and group; returns false if a
 // point is behind the camera. edge_xn: the edge points' normalised coordinates (FitConst), or null.
 // The fit's state: the pose, the marks' dilation tensor (a, b, c) (PoseFit::dilation_px) and the
-// square's edge bias (PoseFit::square_bias_px) in dil = (a, b, c, bias).
+// square's edge bias (PoseFit::square_bias_px, square_blur_ratio) in dil = (a, b, c, s, kappa).
 // line_const: the lines' LineConst (FitConst), or null.
 template <typename Visit>
 bool for_each_residual(const CameraModel& camera_model, const PoseObservations& obs, const Pose& T, const Dil& dil,
@@ -767,10 +779,16 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
       r1 -= no * gd.dot(dil.head<3>());
       J.middleCols<3>(6) = -w * sq * no * gd.transpose();
     } else if (obs.estimate_dilation && L.dilation_group == 2) {
-      // vbias: the square's side, moved by the edge bias along its bright -> dark normal.
+      // vbias: the square's side, moved by the edge bias along its bright -> dark normal; lead: and
+      // by kappa times the marks' anisotropic dilation (square_shift).
       const double no = lh.head<2>().dot(L.outward);
-      r1 -= no * dil(3);
+      r1 -= no * square_shift(L.outward, dil);
       J(9) = -w * sq * no;
+      if (obs.square_bias_anisotropic) {
+        const Vec3 qa = anisotropy_gradient(L.outward);
+        J(10) = -w * sq * no * qa.dot(dil.head<3>());
+        J.middleCols<3>(6) = -w * sq * no * dil(4) * qa.transpose();
+      }
     }
     visit(kLineRow, w * sq * r1, J);
     const Eigen::Matrix2d& Lc = lcst.lc;  // scatter = Lc Lc^T
@@ -806,7 +824,7 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
       // and no products with the row's zero entries (adding a zero leaves the sums as they were):
       // the same sums, bit for bit, as the weighted outer product w J^T J and w J^T r, whose
       // entries are (w J_a) J_b and (w J_a) r.
-      // Every row has the pose's 6 columns; the dilation tensor's 3 and the square bias' 1 only
+      // Every row has the pose's 6 columns; the dilation tensor's 3 and the square bias' 2 only
       // for some kinds of row: their blocks are skipped where those columns are zero.
       // (vspeed5: written out over the upper triangle's entries, H(a, b) += (w J_a) J_b for a <= b,
       // instead of the blocks' full outer products: the same products and sums per entry.)
@@ -823,7 +841,7 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
       };
       add_columns(0, 6, 5);
       if (Ji(6) != 0.0 || Ji(7) != 0.0 || Ji(8) != 0.0) add_columns(6, 9, 8);
-      if (Ji(9) != 0.0) add_columns(9, 10, 9);
+      if (Ji(9) != 0.0 || Ji(10) != 0.0) add_columns(9, 11, 10);
       for (int a = 0; a < kStates; ++a) ne.g(a) += wJ(a) * r[i];
       ss += r[i] * r[i];
     }
@@ -849,10 +867,10 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
     add(group, lr.data(), lJ.data(), 3, std::sqrt((lr[0] * lr[0] + lr[1] * lr[1] + lr[2] * lr[2]) / n), n);
     nl = 0;
   });
-  // The dilations' and the square bias' prior (zero, dilation_prior_px), which also keeps an unused
-  // one determined.
-  const double wd = 1.0 / obs.dilation_prior_px;
-  for (int k = 0; k < 4; ++k) {
+  // The dilations' and the square bias' prior (zero, dilation_prior_px) and kappa's (zero,
+  // square_blur_ratio_prior), which also keep an unused one determined.
+  for (int k = 0; k < 5; ++k) {
+    const double wd = 1.0 / (k < 4 ? obs.dilation_prior_px : obs.square_blur_ratio_prior);
     ne.H(6 + k, 6 + k) += wd * wd;
     ne.g(6 + k) += wd * wd * dil(k);
     ne.cost += wd * wd * dil(k) * dil(k);
@@ -897,7 +915,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   }
   for (const Vec3& p : obs.points_D) extent_m = std::max(extent_m, p.norm());
   for (double r : obs.edge_radius_m) extent_m = std::max(extent_m, r);
-  if (!(obs.dilation_prior_px > 0)) return false;
+  if (!(obs.dilation_prior_px > 0) || !(obs.square_blur_ratio_prior > 0)) return false;
   const double f_px = std::max(camera.fx_px, camera.fy_px);
   Dil dil = Dil::Zero();
   const FitConst fc(camera, obs);
@@ -918,7 +936,10 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   // largest change of a, b, c (x 2).
   const auto motion_bound_px = [&](const Vec3& dt, const Vec3& dtheta, const Dil& ddil) {
     const double z_near = std::max(T.t.z() - extent_m, 0.1 * T.t.z());
-    return 2.0 * f_px / std::max(z_near, 1e-9) * (dt.norm() + dtheta.norm() * extent_m) + 2.0 * ddil.cwiseAbs().maxCoeff();
+    // kappa (dimensionless) moves the square's sides by at most its change times the marks' anisotropy.
+    const double anisotropy_px = std::hypot(0.5 * (dil(0) - dil(2)), dil(1));
+    return 2.0 * f_px / std::max(z_near, 1e-9) * (dt.norm() + dtheta.norm() * extent_m) +
+           2.0 * ddil.head<4>().cwiseAbs().maxCoeff() + std::abs(ddil(4)) * anisotropy_px;
   };
   int it = 0;
   for (; it < max_iterations; ++it) {
@@ -932,14 +953,14 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
     const Vec8 d = A.ldlt().solve(-ne.g);
     if (!d.allFinite()) return false;
     const Pose trial = perturbed(T, d.head<6>());
-    const Dil dil_trial = dil + d.tail<4>();
+    const Dil dil_trial = dil + d.tail<5>();
     Normal nt;
     const bool ok = normal_equations(camera, obs, trial, dil_trial, fc, nt);
     if (ok && nt.cost <= ne.cost) {
       T = trial;
       dil = dil_trial;
       // The step's image motion, bounded.
-      const double motion_px = motion_bound_px(d.head<3>(), d.segment<3>(3), d.tail<4>());
+      const double motion_px = motion_bound_px(d.head<3>(), d.segment<3>(3), d.tail<5>());
       const bool small = motion_px < step_tol_px && lambda < 0.1;  // a small undamped step: converged
       const bool flat = ne.cost - nt.cost <= 1e-12 * std::max(ne.cost, 1e-30);
       ne = nt;
@@ -986,7 +1007,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
       const Vec3 lh = l / std::max(1e-300, l.head<2>().norm());
       double d = lh.head<2>().dot(L.centroid_px) + lh.z();
       if (obs.estimate_dilation && L.dilation_group == 1) d -= lh.head<2>().dot(L.outward) * dilation_gradient(L.outward).dot(dil.head<3>());
-      if (obs.estimate_dilation && L.dilation_group == 2) d -= lh.head<2>().dot(L.outward) * dil(3);
+      if (obs.estimate_dilation && L.dilation_group == 2) d -= lh.head<2>().dot(L.outward) * square_shift(L.outward, dil);
       ss += L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>());
     }
     fit.line_rms_px = std::sqrt(ss / n_line);
@@ -998,6 +1019,8 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   fit.sigma_px = std::sqrt(s2);
   fit.dilation_px = dil.head<3>();
   fit.square_bias_px = dil(3);
+  fit.square_blur_ratio = dil(4);
+  fit.square_bias_anisotropy_px = std::abs(dil(4)) * std::hypot(0.5 * (dil(0) - dil(2)), dil(1));
   // The pose's block of the inverse: the dilations marginalised (their uncertainty widens the pose's).
   const Eigen::LDLT<Mat8> ldlt(H);
   if (ldlt.info() != Eigen::Success) return false;
@@ -1008,14 +1031,15 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
 }
 
 int drop_outliers(const CameraModel& camera, const Pose& T, const Vec3& dilation_px, double k_sigma, double min_px,
-                  PoseObservations& obs, double square_bias_px) {
+                  PoseObservations& obs, double square_bias_px, double square_blur_ratio) {
   // Per line: the sum of its three rows' squares times sigma^2 is the samples' sum of squared
   // distances; per edge point: its row times sigma.
   const std::size_t n_points = obs.points_D.size(), n_edges = obs.edge_px.size();
   std::size_t row = 0;
   double line_ss = 0;
   bool any = false;
-  const Dil dil(dilation_px.x(), dilation_px.y(), dilation_px.z(), square_bias_px);
+  Dil dil;
+  dil << dilation_px, square_bias_px, square_blur_ratio;
   // vspeed9: the fit's constants as in refine_pose (the staged edge rows: the same residuals). The
   // edges are marked only once every row's stages have succeeded (a point behind the camera fails
   // the pass before any is marked).

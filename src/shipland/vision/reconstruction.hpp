@@ -95,6 +95,14 @@ struct PoseObservations {
   /// fitted scalar, the square's edge bias b px along their `outward` (bright -> dark), prior
   /// dilation_prior_px too (PoseFit::square_bias_px). Without it the four sides' shift under a
   /// non-linear response (0.06-0.09 px at 1.5-2x illumination in the render) became a range bias.
+  /// lead: with estimate_dilation, the square's edge bias is direction-dependent like the marks':
+  /// s + kappa (o^T D o - tr(D) / 2) px along the side's bright -> dark normal o, D the marks' fitted
+  /// tensor, kappa fitted (prior zero, square_blur_ratio_prior). Motion blur moves every step across
+  /// its path and not along it; the marks measure its direction and length, kappa scales it to the
+  /// square's levels. One scalar s turned the difference into tilt (the printed pad under 3 px blur:
+  /// 0.35 deg angle RMS, mean NEES 458; 0.05 deg without the sides). false = kappa 0 (vbias).
+  bool square_bias_anisotropic = true;
+  double square_blur_ratio_prior = 1.0;  ///< lead: kappa's prior sigma (dimensionless, > 0)
   bool estimate_dilation = false;
   double dilation_prior_px = 0.2;
   /// vrobust2: robust loss (Huber) of the fit, in units of each measurement's sigma; 0 = least
@@ -132,7 +140,9 @@ struct PoseFit {
   Mat6 covariance = Mat6::Identity();
   double sigma_px = 0.0;        ///< the noise scale s used
   Vec3 dilation_px = Vec3::Zero();  ///< the marks' fitted dilation tensor (a, b, c), px; zero unless estimated
-  double square_bias_px = 0.0;      ///< vbias: the square's sides' fitted edge bias (bright side grows), px; 0 unless estimated
+  double square_bias_px = 0.0;      ///< vbias: the square's sides' fitted edge bias (bright side grows), px, mean over directions; 0 unless estimated
+  double square_blur_ratio = 0.0;   ///< lead: kappa (PoseObservations::square_bias_anisotropic); 0 unless estimated
+  double square_bias_anisotropy_px = 0.0;  ///< lead: half the square bias' spread over directions, |kappa| x the marks' anisotropy, px
   /// vspeed3: why the iterations ended early against a rival (LmRival); kNone = the LM's own stop.
   enum class RivalStop { kNone, kAbandoned, kMerged };
   RivalStop rival_stop = RivalStop::kNone;
@@ -166,10 +176,10 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
 /// Drops the measurements the fitted pose T explains badly (a shadow's or a deck line's edge taken
 /// for the pad's, dirt on a mark): a line whose samples' RMS distance to its image exceeds
 /// max(k_sigma x its sigma, min_px), an edge point farther than max(k_sigma x edge_sigma_px, min_px).
-/// Points are kept. Returns how many measurements were dropped (no allocation). square_bias_px: the
-/// fit's PoseFit::square_bias_px (vbias).
+/// Points are kept. Returns how many measurements were dropped (no allocation). square_bias_px and
+/// square_blur_ratio: the fit's PoseFit::square_bias_px (vbias) and square_blur_ratio (lead).
 int drop_outliers(const CameraModel& camera, const Pose& T_C_D, const Vec3& dilation_px, double k_sigma, double min_px,
-                  PoseObservations& obs, double square_bias_px = 0.0);
+                  PoseObservations& obs, double square_bias_px = 0.0, double square_blur_ratio = 0.0);
 
 /// Stacked residuals (each divided by its sigma) and their Jacobian (rows = residual_count()) at T_C_D, the perturbation as in
 /// PoseFit::covariance. Returns false if a point is behind the camera. Exposed for the tests.
