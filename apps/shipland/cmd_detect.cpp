@@ -85,8 +85,11 @@ void load_helipad_file(const std::filesystem::path& path, vision::DetectorParams
   m.read("pad_colour_model", p.pad_colour_covered);
   // The square hypothesis's pad level voted by the zone's border (DetectorParams::
   // square_pad_by_border): for a pad darker than its floor in the detector's intensity (a printed
-  // sheet read inverted), off by default.
+  // sheet read inverted), off by default; vshad5: guarded by square_border_max_minority.
   m.read("pad_level_by_border", p.square_pad_by_border);
+  // vshad5: its guard (DetectorParams::square_border_max_minority: the losing level's largest
+  // fraction of the border's votes).
+  m.read("pad_level_border_max_minority", p.square_border_max_minority);
   m.finish();
   with_source(path.string(), [&] {
     p.helipad.check();

@@ -117,6 +117,8 @@ int main(int argc, char** argv) {
   bool no_ring_local = false;                                        // lead: --no-ring-local-ground (verify_ring_local_ground off)
   int pad_colour = -1;                                               // vcont4: --no-pad-colour 0, lead: --pad-colour 1, else the look's file
   int pad_by_border = -1;                                            // vcont4: --no-pad-by-border 0, lead: --pad-by-border 1, else the look's file
+  bool no_colour_any_light = false;                                  // vshad5: --no-colour-any-light
+  double border_max_minority = -1;                                   // vshad5: --border-max-minority F (else the default)
   bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
   std::string look_name = "paper";                                   // lead: --look
@@ -143,6 +145,7 @@ int main(int argc, char** argv) {
   double max_rms = 0, verify_rms = 0, robust_k = -1, line_max = -1, bad_lines = -1, bar_ratio = -1, size_min = 3.0, size_max = 8.0;
   std::string out = "out/robust_eval.json", dump, cases_arg;
   std::vector<int> only_frames;  // vocc: --frames a,b,...: detect only these frame numbers of each case (the others drawn, not rendered)
+  std::vector<int> only_negatives;  // vshad5: --negative-frames a,b,...: render and detect only these negatives (the others drawn, not rendered)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--baseline") {
@@ -205,6 +208,14 @@ int main(int argc, char** argv) {
       pad_by_border = a == "--pad-by-border" ? 1 : 0;
       continue;
     }
+    if (a == "--no-colour-any-light") {  // vshad5: the pad's colour model in the supporting samples' light only (pad_colour_any_light)
+      no_colour_any_light = true;
+      continue;
+    }
+    if (a == "--border-max-minority" && i + 1 < argc) {  // vshad5: the border vote's guard (square_border_max_minority; 1/3: unguarded)
+      border_max_minority = std::stod(argv[++i]);
+      continue;
+    }
     if (a == "--no-foreign-colour") {  // vocc: without the foreign-colour rule (foreign_colour_covered)
       no_foreign = true;
       continue;
@@ -250,7 +261,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -261,6 +272,8 @@ int main(int argc, char** argv) {
       else if (a == "--cases") cases_arg = argv[++i];
       else if (a == "--frames")
         for (const std::string& f : split(argv[++i])) only_frames.push_back(std::stoi(f));
+      else if (a == "--negative-frames")
+        for (const std::string& f : split(argv[++i])) only_negatives.push_back(std::stoi(f));
       else if (a == "--dump") dump = argv[++i];
       else if (a == "--dump-max") dump_max = std::stoi(argv[++i]);
       else if (a == "--max-rms") max_rms = std::stod(argv[++i]);
@@ -308,6 +321,8 @@ int main(int argc, char** argv) {
     return std::fprintf(stderr, "robust_eval: --suspect-angle-deg must be a finite angle > 0 deg, got %g\n", suspect_angle_deg), 2;
   for (const int f : only_frames)
     if (f < 0 || f >= per_case) return std::fprintf(stderr, "robust_eval: --frames %d is not a frame of 0..%d (--per-case)\n", f, per_case - 1), 2;
+  for (const int f : only_negatives)
+    if (f < 0 || f >= negatives) return std::fprintf(stderr, "robust_eval: --negative-frames %d is not a negative of 0..%d (--negatives)\n", f, negatives - 1), 2;
   cv::setNumThreads(1);
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
@@ -366,6 +381,8 @@ int main(int argc, char** argv) {
   // After the helipad file, which sets the pad's colour model (helideck_green.yaml: on).
   if (pad_colour >= 0) params.pad_colour_covered = pad_colour == 1;
   if (pad_by_border >= 0) params.square_pad_by_border = pad_by_border == 1;
+  if (no_colour_any_light) params.pad_colour_any_light = false;
+  if (border_max_minority > 0) params.square_border_max_minority = border_max_minority;
   if (!negative_effect.empty() && negative_effect != "contamination" && negative_effect != "occlusion" && negative_effect != "shadows")
     return std::fprintf(stderr, "robust_eval: --negative-effect contamination|occlusion|shadows\n"), 2;
   try {
@@ -402,6 +419,7 @@ int main(int argc, char** argv) {
   result["seed"] = seed;
   result["look"] = look_name;
   if (!only_frames.empty()) result["frames_only"] = only_frames;  // a partial run says so
+  if (!only_negatives.empty()) result["negatives_only"] = only_negatives;
   for (std::size_t ci = 0; ci < all_cases.size(); ++ci) {
     const auto& [name, apply] = all_cases[ci];
     if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), name) == wanted.end()) continue;
@@ -509,6 +527,7 @@ int main(int argc, char** argv) {
       // helipad is in the contamination and occlusion cases (the stream is the tests' too).
       render::FrameSpec spec = vision::testing::next_robust_eval_negative(rng, neg_effect);
       spec.scene.look = look;  // lead: --look's colours for the decoys too (their pads, rings and H's)
+      if (!only_negatives.empty() && std::find(only_negatives.begin(), only_negatives.end(), n) == only_negatives.end()) continue;
       const auto rr = renderer.render(spec, img);
       const double c0 = cpu_ms();
       const vision::Detection d = detector.detect(img);

@@ -23,3 +23,9 @@ ring_contrast_ratio: 0.5
 # Read inverted, the white sheet is darker than the floor around it: the square's pad is the level
 # that the zone's border does not vote for (DetectorParams::square_pad_by_border; off elsewhere).
 pad_level_by_border: true
+# The vote's guard (DetectorParams::square_border_max_minority, 0.1 by default): the sheet's zone
+# has holes where dirt lies, whose borders are the sheet's own level and vote for it: up to a fifth
+# of the votes here (robust_eval --look dark_on_light --seed 7, contamination: 185 of 200 found at
+# 0.1, 190 at 0.2 and at the unguarded 1/3). A shadow splitting the border gave 29 % (canonical
+# shadows decoy, seed 3 negative 605).
+pad_level_border_max_minority: 0.2

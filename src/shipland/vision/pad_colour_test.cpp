@@ -4,9 +4,12 @@
 // rule gains (`robust_eval --per-case 200 --seed 7 --cases contamination --look L`, with and
 // without `--no-pad-colour` / `--no-pad-by-border`).
 #include <cstdint>
+#include <limits>
+#include <utility>
 
 #include <gtest/gtest.h>
 
+#include "shipland/core/error.hpp"
 #include "shipland/core/random.hpp"
 #include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
@@ -126,15 +129,17 @@ TEST(PadColour, IsOffOnTheGreyPadWhereItLetADecoyUnderDirtThrough) {
   EXPECT_FALSE(Detector(DetectorParams{}, camera, mlp).detect(img).detected);
   DetectorParams on;
   on.pad_colour_covered = true;
+  on.pad_colour_any_light = false;  // vshad5: in any light the model refuses it too
   EXPECT_TRUE(Detector(on, camera, mlp).detect(img).detected) << "control: the model on lets the decoy through";
 }
 
-// lead: the square's pad level by the zone's border is for a pad darker than its floor (the printed
-// sheet, read inverted; printed_dark.yaml turns it on) and off on the canonical pad: there, under
-// two cast shadows, the border's vote flipped and robust_eval --seed 3 --negative-effect shadows
-// negative 605 (a grey square, a letter in a ring and lines) passed as a square-outline pose. With
-// the default it is refused; the control shows the frame still exercises the rule.
-TEST(SquareOutline, ThePadByTheBorderIsOffOnTheGreyPadWhereShadowsFlippedItsVote) {
+// vshad5: the square's pad level by the zone's border, guarded: the vote counts only when the
+// losing level holds at most square_border_max_minority (0.1) of the border's votes.
+// Under two cast shadows robust_eval --seed 3 --negative-effect shadows negative 605 (a grey
+// square, a letter in a ring and lines) has its border split by a shadow's edge (167 of 569 votes
+// below the split) and passed as a square-outline pose with the unguarded rule (more than twice
+// the votes: square_border_max_minority 1/3); with the guard it is refused.
+TEST(SquareOutline, TheBorderVoteIsRefusedWhereAShadowSplitsTheBorder) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
   const render::FrameSpec spec = testing::robust_eval_negative(3, 605, testing::NegativeEffect::kShadows);
@@ -143,9 +148,75 @@ TEST(SquareOutline, ThePadByTheBorderIsOffOnTheGreyPadWhereShadowsFlippedItsVote
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   EXPECT_FALSE(DetectorParams{}.square_pad_by_border);
   EXPECT_FALSE(Detector(DetectorParams{}, camera, mlp).detect(img).detected);
-  DetectorParams on;
-  on.square_pad_by_border = true;
-  EXPECT_TRUE(Detector(on, camera, mlp).detect(img).detected) << "control: the vote on lets the decoy through";
+  DetectorParams guarded;
+  guarded.square_pad_by_border = true;
+  EXPECT_FALSE(Detector(guarded, camera, mlp).detect(img).detected);
+  DetectorParams unguarded = guarded;
+  unguarded.square_border_max_minority = 1.0 / 3.0;
+  EXPECT_TRUE(Detector(unguarded, camera, mlp).detect(img).detected) << "control: the unguarded vote lets the decoy through";
+}
+
+TEST(SquareOutline, TheBorderVotesGuardOutsideItsDomainIsAnInputError) {
+  for (const double bad : {0.0, -0.1, 0.34, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    DetectorParams p;
+    p.square_border_max_minority = bad;
+    EXPECT_THROW(p.check(), InputError) << bad;
+  }
+  DetectorParams p;
+  p.square_border_max_minority = 1.0 / 3.0;
+  EXPECT_NO_THROW(p.check());
+}
+
+// vshad5: the pad's colour model in any light. A shadow scales luma and colour alike: the green
+// pad in a shadow (0.45 of the light: 29, 20) or in more light (1.3x: 85, 57), and the white H in
+// half light (117, 0) are the helipad's, foreign only without any_light (review12 item 2); brown
+// dirt at the pad's luma (58, 12) stays foreign, and grey (the H in a deep shadow, as dirt) below
+// the pad's luma is left as before. pad_in_other_light: the pad's own ratio at another luma.
+TEST(PadColour, InAnyLightThePadAndTheMarkInAShadowAreNotForeignButDirtIs) {
+  const detail::PadColourModel lit = detail::pad_colour_model(65.3, 44.0, 235.0, 0.0, 12.0);
+  const detail::PadColourModel any = detail::pad_colour_model(65.3, 44.0, 235.0, 0.0, 12.0, true);
+  EXPECT_TRUE(lit.foreign(117.0, 0.0));
+  EXPECT_FALSE(any.foreign(117.0, 0.0));
+  EXPECT_TRUE(lit.foreign(85.0, 57.0));
+  EXPECT_FALSE(any.foreign(85.0, 57.0));
+  EXPECT_FALSE(any.foreign(29.0, 20.0));
+  EXPECT_TRUE(any.foreign(58.0, 12.0));
+  EXPECT_TRUE(any.foreign(50.0, 0.0));
+  // The model measured in a shadow (pad 29, 20; H 106, 0): the lit pad beside it.
+  const detail::PadColourModel shade = detail::pad_colour_model(29.0, 20.0, 106.0, 0.0, 12.0, true);
+  EXPECT_TRUE(detail::pad_colour_model(29.0, 20.0, 106.0, 0.0, 12.0).foreign(65.0, 44.0));
+  EXPECT_FALSE(shade.foreign(65.0, 44.0));
+  EXPECT_TRUE(any.pad_in_other_light(29.0, 20.0));
+  EXPECT_TRUE(shade.pad_in_other_light(65.0, 44.0));
+  EXPECT_FALSE(any.pad_in_other_light(58.0, 12.0));
+  EXPECT_FALSE(any.pad_in_other_light(94.0, 0.0));
+  EXPECT_FALSE(any.pad_in_other_light(10.0, 7.0)) << "the pad's ray within the margin of grey: not told from grey";
+  EXPECT_FALSE(lit.pad_in_other_light(29.0, 20.0)) << "only with any_light";
+}
+
+// vshad5: the helideck's decoys under two cast shadows that the pad's colour model read as covered
+// (robust_eval --per-case 0 --negatives 5000 --negative-effect shadows --look helideck_green):
+// seed 3 negatives 605 and 778 (a letter in a ring on a green square, ring-fallback partial poses:
+// the shadowed green pad where the mark should be counted as covered, not as bare pad) and seed 11
+// negative 1378 (an odd H: the lit pad beside the model's shadowed one read as foreign). Refused
+// with the model in any light (the helideck file's settings), passed without it.
+TEST(PadColour, InAnyLightTheHelidecksDecoysUnderShadowsAreRefused) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const render::HelipadLook look = render::HelipadLook::helideck_green();
+  DetectorParams off = testing::params_for(look);
+  ASSERT_TRUE(off.pad_colour_covered && off.pad_colour_any_light);
+  off.pad_colour_any_light = false;
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector with(testing::params_for(look), camera, mlp), without(off, camera, mlp);
+  cv::Mat img;
+  for (const auto& [seed, index] : {std::pair{3, 605}, std::pair{3, 778}, std::pair{11, 1378}}) {
+    render::FrameSpec spec = testing::robust_eval_negative(static_cast<std::uint64_t>(seed), index, testing::NegativeEffect::kShadows);
+    spec.scene.look = look;
+    renderer.render(spec, img);
+    EXPECT_FALSE(with.detect(img).detected) << "seed " << seed << " negative " << index;
+    EXPECT_TRUE(without.detect(img).detected) << "control: seed " << seed << " negative " << index;
+  }
 }
 
 }  // namespace

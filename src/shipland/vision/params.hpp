@@ -493,7 +493,18 @@ struct DetectorParams {
   /// (printed_dark.yaml pad_level_by_border: true), where it is needed. On the canonical pad, under
   /// cast shadows the vote flipped and a decoy passed (robust_eval --seed 3 --negative-effect
   /// shadows, negative 605; 0 there without it), for 1 frame gained (seed 7 occlusion).
+  /// vshad5: guarded (square_border_max_minority below), still off by default: guarded, on the
+  /// foreign generator's hard effects it lost frames (ForeignRender's streams 11-13: 52 found
+  /// with it, 56 without; the unguarded vote's gains there were on borders the guard refuses).
   bool square_pad_by_border = false;
+  /// vshad5: the border's vote counts only when the losing level holds at most this fraction of
+  /// the border's votes (a deck of one level all round); a border split between the deck's lit and
+  /// shadowed levels (a cast shadow's edge crossing it: robust_eval --seed 3 --negative-effect
+  /// shadows negative 605, 167 of 569 votes below the split) keeps the upper level. Fraction in
+  /// (0, 1/3]; 1/3 is the unguarded rule (more than twice the votes). printed_dark.yaml: 0.2 (its
+  /// zone's holes at dirt vote for the sheet: robust_eval --look dark_on_light --seed 7
+  /// contamination 185 found at 0.1, 190 at 0.2 and 1/3).
+  double square_border_max_minority = 0.1;
   QuarterLimits square_quarter;
   /// A foreign colour is covered (the partial pose's H-edge pairs, partial_pose.cpp h_edge_pairs):
   /// a pair that does not support the pose, one of whose two samples is more coloured (max - min
@@ -520,6 +531,14 @@ struct DetectorParams {
   /// gained (seed 7 occlusion 197, seed 3 87 and 196); on the printed pad it gains 1 (seed 7
   /// contamination). The helideck's gains are its own (seed 7 contamination 73 -> 120).
   bool pad_colour_covered = false;
+  /// vshad5: the pad's colour model in any light (foreign_colour.hpp): a shadow scales a place's
+  /// light, luma and colour alike, not its reflectance's ratio, so a place of the pad's own ratio of
+  /// colour to luma (the pad in a shadow or in more light) and one of the brighter end's ratio
+  /// at or above the darker end's luma (a white H or a yellow ring in a shadow) are the helipad's,
+  /// not foreign, whatever their luma. Off: the segment and the ray below the darker end only (robust_eval
+  /// --seed 11 --negative-effect shadows --look helideck_green, negative 1378: the lit pad beside
+  /// the model's shadowed one read as foreign, a contradiction counted as covered).
+  bool pad_colour_any_light = true;
   /// The square-outline poses' H under an occluder (partial_pose.cpp, robust.cpp's H-edge test;
   /// only where partial_pose starts from the square's outline): (1) an H edge whose line lies off
   /// the pose but whose pairs at the pose show something over it that is neither pad nor mark

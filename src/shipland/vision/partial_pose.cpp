@@ -107,7 +107,8 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
       }
     if (k >= kMinPadColourPairs)
       pad_colour = detail::pad_colour_model(detail::median_of(yo.data(), k), detail::median_of(co.data(), k), detail::median_of(yi.data(), k),
-                                            detail::median_of(ci.data(), k), params.foreign_chroma_margin_dn);
+                                            detail::median_of(ci.data(), k), params.foreign_chroma_margin_dn,
+                                            params.pad_colour_any_light);
   }
   const auto raw = [&](double v) { return dark ? 255.0 - v : v; };
   for (int i = 0; i < ep.n; ++i) {
@@ -120,7 +121,10 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
     const bool foreign = ep.chroma_in[static_cast<std::size_t>(i)] > chroma_limit || ep.chroma_out[static_cast<std::size_t>(i)] > chroma_limit ||
                          pad_colour.foreign(raw(vi), ep.chroma_in[static_cast<std::size_t>(i)]) ||
                          pad_colour.foreign(raw(vo), ep.chroma_out[static_cast<std::size_t>(i)]);
-    v = (dark_inside || (flat && !at_level) || foreign) ? 0 : -1;
+    // vshad5 (pad_colour_any_light): an inside of the pad's own colour ratio is bare pad in a
+    // shadow (or more light), not dirt darker than the pad nor something flat over the mark.
+    const bool shaded_pad = pad_colour.pad_in_other_light(raw(vi), ep.chroma_in[static_cast<std::size_t>(i)]);
+    v = (((dark_inside || (flat && !at_level)) && !shaded_pad) || foreign) ? 0 : -1;
   }
   return true;
 }

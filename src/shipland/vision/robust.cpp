@@ -204,6 +204,10 @@ struct EvidenceScratch {
   std::array<int, 64> flat_np{}, contra_np{};  // places recorded per flat / contradicting sample (0: none)
 };
 
+// vshad5: the pad's colour model's use for local_evidence: 0 off, 1 on (pad_colour_covered), 2 on
+// in any light (and pad_colour_any_light: foreign_colour.hpp).
+int pad_colour_mode(const DetectorParams& p) { return p.pad_colour_covered ? (p.pad_colour_any_light ? 2 : 1) : 0; }
+
 // vcont4: whether one of a flat or contradicting sample's places is off the pad's colour model.
 bool off_pad_colour(const detail::PadColourModel& m, const std::array<double, 3>& y, const std::array<double, 3>& c, int n) {
   if (!m.valid) return false;
@@ -230,7 +234,7 @@ bool off_pad_colour(const detail::PadColourModel& m, const std::array<double, 3>
 // their partners) by chroma_margin has something foreign over it (an occluder as light as the
 // marks reads as paint on both sides): it counts as covered.
 void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min, double ratio, bool bare_contradicts,
-                             bool dark_covered, bool marklike_contradicts, double chroma_margin, bool pad_colour) {
+                             bool dark_covered, bool marklike_contradicts, double chroma_margin, int pad_colour) {
   if (sc.n_ground == 0) return;
   const double chroma_limit =
       chroma_margin > 0
@@ -245,8 +249,8 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
     const bool h = sc.n_mark_h > 0, r = sc.n_mark_r > 0;
     const double hy = h ? detail::median_of(sc.mark_y_h.data(), sc.n_mark_h) : 0, hc = h ? detail::median_of(sc.mark_c_h.data(), sc.n_mark_h) : 0;
     const double ry = r ? detail::median_of(sc.mark_y_r.data(), sc.n_mark_r) : 0, rc = r ? detail::median_of(sc.mark_c_r.data(), sc.n_mark_r) : 0;
-    if (h) model_h = detail::pad_colour_model(gy, gc, hy, hc, chroma_margin);
-    if (r) model_r = detail::pad_colour_model(gy, gc, ry, rc, chroma_margin);
+    if (h) model_h = detail::pad_colour_model(gy, gc, hy, hc, chroma_margin, pad_colour > 1);
+    if (r) model_r = detail::pad_colour_model(gy, gc, ry, rc, chroma_margin, pad_colour > 1);
   }
   double* g = sc.ground.data();
   std::nth_element(g, g + sc.n_ground / 2, g + sc.n_ground);
@@ -266,7 +270,11 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
     if (off_pad_colour(sc.flat_is_h[i] ? model_h : model_r, sc.flat_py[static_cast<std::size_t>(i)], sc.flat_pc[static_cast<std::size_t>(i)],
                        sc.flat_np[static_cast<std::size_t>(i)]))
       continue;  // vcont4: neither the pad's nor the mark's colour: stays covered
-    const bool bare = bare_contradicts && std::abs(sc.flat_value[i] - level) < tol;
+    // vshad5 (pad_colour_any_light): bare pad in a shadow or more light is bare pad too.
+    const bool bare = bare_contradicts && (std::abs(sc.flat_value[i] - level) < tol ||
+                                           (sc.flat_np[static_cast<std::size_t>(i)] > 0 &&
+                                            (sc.flat_is_h[i] ? model_h : model_r)
+                                                .pad_in_other_light(sc.flat_py[static_cast<std::size_t>(i)][0], sc.flat_pc[static_cast<std::size_t>(i)][0])));
     const bool marklike = marklike_contradicts && std::abs(sc.flat_value[i] - mark_level) < c_min;
     if (bare || marklike) {
       (sc.flat_is_h[i] ? e.h_covered : e.r_covered) -= 1;
@@ -274,7 +282,10 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
     }
   }
   for (int i = 0; i < sc.n_contra; ++i)
-    if ((dark_covered && sc.contra_value[i] <= level - tol) || sc.contra_chroma[i] > chroma_limit ||
+    if ((dark_covered && sc.contra_value[i] <= level - tol &&
+         !(sc.contra_np[static_cast<std::size_t>(i)] > 0 &&
+           (sc.contra_is_h[i] ? model_h : model_r)
+               .pad_in_other_light(sc.contra_py[static_cast<std::size_t>(i)][0], sc.contra_pc[static_cast<std::size_t>(i)][0]))) || sc.contra_chroma[i] > chroma_limit ||
         off_pad_colour(sc.contra_is_h[i] ? model_h : model_r, sc.contra_py[static_cast<std::size_t>(i)], sc.contra_pc[static_cast<std::size_t>(i)],
                        sc.contra_np[static_cast<std::size_t>(i)])) {
         (sc.contra_is_h[i] ? e.h_covered : e.r_covered) += 1;
@@ -301,7 +312,7 @@ int judge(double m, const double* g, int n, double c_min, double ratio, Beats&& 
 // vocc: `chroma(x, y)` the colour at a deck point (sample_chroma), used where chroma_margin > 0.
 template <class Sample, class Chroma>
 LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double ratio, bool with_ring, bool bare_contradicts,
-                             bool dark_covered, bool marklike_contradicts, double chroma_margin, bool pad_colour, bool dark,
+                             bool dark_covered, bool marklike_contradicts, double chroma_margin, int pad_colour, bool dark,
                              Sample&& sample, Chroma&& chroma) {
   LocalEvidence e;
   EvidenceScratch sc;
@@ -481,7 +492,7 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   const LocalEvidence e = local_evidence(params.helipad, params.min_verify_contrast * 255.0, params.verify_local_ratio, true,
                                          params.verify_covered_not_bare, params.verify_dark_is_covered,
                                          partial_check && params.partial_marklike_contradicts,
-                                         params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0, params.pad_colour_covered, dark,
+                                         params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0, pad_colour_mode(params), dark,
                                          [&](double x, double y) {
                                            Vec2 uv;
                                            if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
@@ -1093,6 +1104,12 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // and the lower one on a printed sheet (its white paper, inverted, is darker than the deck it
   // lies on). Only where the upper level wins by twice the votes is the pad's mask the zone's
   // pixels below the split and the marks (which lie on the pad) instead of those above it.
+  // vshad5: guarded. The deck round the pad is one level; where a cast shadow's edge crosses the
+  // border, the border is split between the deck's lit and shadowed levels (a shadow scales the
+  // light) and the vote says nothing of the pad: it counts only when the lower level holds at most
+  // square_border_max_minority of the votes. The image's edge still votes (review12 item 6 would
+  // drop it: measured, that lost the printed pad's frames whose floor shows only at the image's
+  // edge, robust_eval --look dark_on_light --seed 7 contamination 190 -> 133, occlusion 163 -> 154).
   std::array<bool, 256> pad_below{};
   if (params.square_pad_by_border) {
     std::array<int, 256> vote_lo{}, vote_hi{};
@@ -1113,7 +1130,8 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     }
     for (int z = 1; z <= n_zones; ++z) {
       const auto zi = static_cast<std::size_t>(z);
-      pad_below[zi] = t_pad[zi] > 0 && vote_hi[zi] > 2 * vote_lo[zi];
+      const int votes = vote_lo[zi] + vote_hi[zi];
+      pad_below[zi] = t_pad[zi] > 0 && votes > 0 && vote_lo[zi] <= params.square_border_max_minority * votes && vote_hi[zi] > 2 * vote_lo[zi];
       VQ_LOG("  SQ: zone %d: its border %d below the split, %d above: pad %s\n", z, vote_lo[zi], vote_hi[zi], pad_below[zi] ? "below" : "above");
     }
   }
@@ -1285,7 +1303,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       const Mat3& Hu = h.Hu;
       const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
                                               params.verify_covered_not_bare, params.verify_dark_is_covered, false,
-                                              params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0, params.pad_colour_covered, dark,  // vocc
+                                              params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0, pad_colour_mode(params), dark,  // vocc
                                               [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); },
                                               [&](double x, double y) { return sample_chroma(bgr, image_px(apply_homography(Hu, Vec2(x, y)))); });
       VQ_LOG("  SQ: outline %d quad %d/%d sides %x yaw %d: h %d/%d cov %d\n", o, qi, variant, measured, r, ev.h_ok, ev.h_n, ev.h_covered);
