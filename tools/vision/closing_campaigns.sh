@@ -1,8 +1,9 @@
 #!/bin/bash
 # The vision stage's release campaigns (docs/vision.md "Measured figures"), one command each part:
-#   tools/vision/closing_campaigns.sh BUILD_DIR OUT_DIR [detect] [robust] [fp] [peers] [looks] [foreign]
+#   tools/vision/closing_campaigns.sh BUILD_DIR OUT_DIR [detect] [robust] [fp] [shadows] [peers] [looks] [foreign]
 # detect: detect_eval --paper-frames 300 (~1-2 min idle); robust: robust_eval 200/case at seeds 7, 3,
-# 11 (~2-6 min); fp: 22 decoy streams of 5000 (~20 min); peers: the peers hard table (~1 min);
+# 11 (~2-6 min); fp: 22 decoy streams of 5000 (~20 min); shadows: 11 decoy streams of 5000 under
+# cast shadows, the canonical pad's, the helideck's and the printed pad's (~8 min); peers: the peers hard table (~1 min);
 # looks: the helideck and printed pad, 200/case and 3 decoy streams each (~6 min); foreign: the foreign
 # generator's frames, its looks and camera and its hard effects on both bases (~8 min). Outputs in
 # OUT_DIR; progress.txt gets a line per part. Not part of CI (too long).
@@ -30,6 +31,11 @@ for part in "$@"; do
       for s in 3 5 7 11 13 17 19 23 29 31 37 41 43; do negatives "contamination $s" --seed "$s" --negative-effect contamination >> "$O/fp.txt"; done
       for s in 3 5 7 11 13; do negatives "occlusion $s" --seed "$s" --negative-effect occlusion >> "$O/fp.txt"; done
       for s in 3 7 11 13; do negatives "plain $s" --seed "$s" >> "$O/fp.txt"; done ;;
+    shadows)
+      : > "$O/fp_shadows.txt"
+      for s in 3 7 11 13 17; do negatives "shadows $s" --seed "$s" --negative-effect shadows >> "$O/fp_shadows.txt"; done
+      for s in 3 7 11 13; do negatives "helideck_green shadows $s" --seed "$s" --look helideck_green --negative-effect shadows >> "$O/fp_shadows.txt"; done
+      for s in 3 7; do negatives "dark_on_light shadows $s" --seed "$s" --look dark_on_light --negative-effect shadows >> "$O/fp_shadows.txt"; done ;;
     peers)
       (cd "$O" && "$B/tools/peers/shipland_peers" --paper-count 150 --no-long \
         --conditions clean,noise,blur,illumination,shadows,contamination,occlusion --per-frame > "$O/peers.txt" 2> "$O/peers.err") ;;
@@ -42,7 +48,7 @@ for part in "$@"; do
     foreign)
       "$B/tools/vision/foreign_eval" --per-band 40 > "$O/foreign_real.txt" 2> "$O/foreign_real.err"
       "$B/tools/vision/foreign_eval" --per-band 40 --conditions occluded,dirty,shadowed --hard-on ideal > "$O/foreign_ideal.txt" 2> "$O/foreign_ideal.err" ;;
-    *) echo "closing_campaigns.sh: unknown part '$part' (detect robust fp peers looks foreign)" >&2; exit 2 ;;
+    *) echo "closing_campaigns.sh: unknown part '$part' (detect robust fp shadows peers looks foreign)" >&2; exit 2 ;;
   esac
   echo "$(date +%H:%M) $part done" >> "$O/progress.txt"
 done
