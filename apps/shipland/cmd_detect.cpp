@@ -90,6 +90,9 @@ void load_helipad_file(const std::filesystem::path& path, vision::DetectorParams
   // vshad5: its guard (DetectorParams::square_border_max_minority: the losing level's largest
   // fraction of the border's votes).
   m.read("pad_level_border_max_minority", p.square_border_max_minority);
+  // lead: the square's sides take the marks' blur (DetectorParams::square_edge_bias_anisotropic): for
+  // a pad whose sheet stands out from its floor (a printed sheet), off by default.
+  m.read("square_blur_share", p.square_edge_bias_anisotropic);
   m.finish();
   with_source(path.string(), [&] {
     p.helipad.check();
@@ -135,6 +138,7 @@ void read_detector_params(io::YamlMap& m, vision::DetectorParams& p) {
   m.read("max_reprojection_rms_px", p.max_reprojection_rms_px);
   m.read("pixel_sigma_floor_px", p.pixel_sigma_floor_px);
   m.read("square_edge_bias_anisotropic", p.square_edge_bias_anisotropic);
+  m.read("square_blur_ratio_prior", p.square_blur_ratio_prior);
   m.read("prefer_deck_x_up", p.prefer_deck_x_up);
   m.read("tracking", p.tracking);
   m.read("track_margin_frac", p.track_margin_frac);

@@ -38,6 +38,21 @@ struct Tally {
 // square alone, so the canonical accuracy test needs the finer texture.
 // lead: `hard`: the foreign generator's hard effects on the real frames (ForeignEffects, as
 // foreign_eval's "occluded", "dirty" and "shadowed").
+// The largest of the square's 4 corner errors (px) against the truth, allowing the H's half turn
+// (corner k may be the truth's k + 2); side_px gets the true square's mean side in the image.
+template <typename Corners>
+double worst_corner_error_px(const vision::Detection& d, const Corners& truth, double& side_px) {
+  side_px = 0;
+  for (int k = 0; k < 4; ++k) side_px += 0.25 * (truth[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>((k + 1) % 4)]).norm();
+  double worst = 1e30;
+  for (int shift : {0, 2}) {
+    double w = 0;
+    for (int k = 0; k < 4; ++k) w = std::max(w, (d.corners_px[static_cast<std::size_t>((k + shift) % 4)] - truth[static_cast<std::size_t>(k)]).norm());
+    worst = std::min(worst, w);
+  }
+  return worst;
+}
+
 enum class Hard { kNone, kOccluded, kDirty, kShadowed };
 Tally run(bool real, int n, double min_sizes, double max_sizes, std::uint64_t stream, int texture_px = 1024, Hard hard = Hard::kNone) {
   const CameraModel camera = CameraModel::paper_default();
@@ -60,13 +75,8 @@ Tally run(bool real, int n, double min_sizes, double max_sizes, std::uint64_t st
     ++t.frames;
     if (!d.detected) continue;
     const auto truth = renderer.square_corners_px(T);
-    double side = 0, worst = 1e30;
-    for (int k = 0; k < 4; ++k) side += 0.25 * (truth[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>((k + 1) % 4)]).norm();
-    for (int shift : {0, 2}) {
-      double w = 0;
-      for (int k = 0; k < 4; ++k) w = std::max(w, (d.corners_px[static_cast<std::size_t>((k + shift) % 4)] - truth[static_cast<std::size_t>(k)]).norm());
-      worst = std::min(worst, w);
-    }
+    double side = 0;
+    const double worst = worst_corner_error_px(d, truth, side);
     if (worst > 0.05 * side) {
       ++t.wrong;
       continue;
@@ -241,13 +251,8 @@ TEST(ForeignRender, OccludedRingFallbackPosesWithTheSquaresFourSidesTakeTheOcclu
     ASSERT_TRUE(d.detected) << "band " << band << " frame " << frame << ": " << d.reason;
     EXPECT_TRUE(d.partial_pose && !d.square_outline) << band;
     const auto truth = renderer.square_corners_px(T);
-    double side = 0, worst = 1e30;
-    for (int k = 0; k < 4; ++k) side += 0.25 * (truth[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>((k + 1) % 4)]).norm();
-    for (int shift : {0, 2}) {
-      double w = 0;
-      for (int k = 0; k < 4; ++k) w = std::max(w, (d.corners_px[static_cast<std::size_t>((k + shift) % 4)] - truth[static_cast<std::size_t>(k)]).norm());
-      worst = std::min(worst, w);
-    }
+    double side = 0;
+    const double worst = worst_corner_error_px(d, truth, side);
     EXPECT_LE(worst, 0.05 * side) << band;
     const double angle = std::min(pose_difference(d.T_C_D, T).rotation_rad, pose_difference(d.T_C_D, vision::rotated_180_about_deck_z(T)).rotation_rad);
     EXPECT_LT(angle * 180.0 / std::numbers::pi, 0.5) << band;

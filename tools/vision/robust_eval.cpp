@@ -75,9 +75,9 @@ struct CaseTally {
   int over_angle = 0;        // lead: correct detections more than --suspect-angle-deg off
   // lead: the reported covariance against the truth over the correct detections (NEES, chi-square 6
   // if honest): its mean, its median, and how many are above the 99.9 % quantile (of all, and of the
-  // robust path's); what an EKF fed with these poses would get.
+  // robust pass's: bar marks, ring fallback, partial or square-outline poses); what an EKF fed with these poses would get.
   std::vector<double> nees;
-  int over_nees = 0, over_nees_robust = 0, robust_correct = 0;
+  int over_nees = 0, over_nees_robust = 0;
   std::array<long, vision::kLevelCount> rejections{};
   std::map<std::string, int> reasons;
   std::vector<double> t_paper, t_fallback, t_missed, fallback_part;
@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
   int per_case = 200, negatives = 1000;
   std::uint64_t seed = 7;
   bool baseline = false, verbose = false, no_partial = false, no_incomplete = false, no_square = false, no_square_bias = false;
-  bool no_square_edges = false, no_dilation = false, square_bias_isotropic = false;
+  bool no_square_edges = false, no_dilation = false, square_bias_isotropic = false, square_blur_share = false;
   bool no_complete = false, no_band = false, no_occluded = false;  // vocc
   int dump_max = 20;                                                 // vocc: --dump-max N missed frames per case
   bool no_open_quads = false;                                        // vocc: --no-open-quads (square_open_quads off)
@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
   int pad_colour = -1;                                               // vcont4: --no-pad-colour 0, lead: --pad-colour 1, else the look's file
   int pad_by_border = -1;                                            // vcont4: --no-pad-by-border 0, lead: --pad-by-border 1, else the look's file
   bool no_colour_any_light = false;                                  // vshad5: --no-colour-any-light
-  double border_max_minority = -1;                                   // vshad5: --border-max-minority F (else the default)
+  double border_max_minority = std::nan("");                         // vshad5: --border-max-minority F (else the default; check() refuses a bad one)
   bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
   std::string look_name = "paper";                                   // lead: --look
@@ -185,6 +185,10 @@ int main(int argc, char** argv) {
     }
     if (a == "--square-bias-isotropic") {  // lead: one scalar square edge bias (square_edge_bias_anisotropic false)
       square_bias_isotropic = true;
+      continue;
+    }
+    if (a == "--square-blur-share") {  // lead: the square's sides take the marks' blur (square_edge_bias_anisotropic true)
+      square_blur_share = true;
       continue;
     }
     if (a == "--no-dilation") {  // lead: the marks' dilation not fitted (estimate_dilation false)
@@ -300,7 +304,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -390,7 +394,6 @@ int main(int argc, char** argv) {
   if (no_square_bias) params.estimate_square_edge_bias = false;
   if (no_square_edges) params.use_square_edges = false;
   if (no_dilation) params.estimate_dilation = false;
-  if (square_bias_isotropic) params.square_edge_bias_anisotropic = false;
   if (max_aniso > 0) params.max_mark_dilation_anisotropy_px = max_aniso;
   if (max_ring_ell > 0) params.verify_ring_max_ellipticity = max_ring_ell;
   if (no_ring_shape) params.verify_ring_shape = false;
@@ -426,7 +429,10 @@ int main(int argc, char** argv) {
   if (pad_colour >= 0) params.pad_colour_covered = pad_colour == 1;
   if (pad_by_border >= 0) params.square_pad_by_border = pad_by_border == 1;
   if (no_colour_any_light) params.pad_colour_any_light = false;
-  if (border_max_minority > 0) params.square_border_max_minority = border_max_minority;
+  if (!std::isnan(border_max_minority)) params.square_border_max_minority = border_max_minority;
+  // lead: after the helipad file too (printed_dark.yaml: square_blur_share on).
+  if (square_bias_isotropic) params.square_edge_bias_anisotropic = false;
+  if (square_blur_share) params.square_edge_bias_anisotropic = true;
   if (!negative_effect.empty() && negative_effect != "contamination" && negative_effect != "occlusion" && negative_effect != "shadows")
     return std::fprintf(stderr, "robust_eval: --negative-effect contamination|occlusion|shadows\n"), 2;
   try {
@@ -502,8 +508,7 @@ int main(int argc, char** argv) {
         if (std::isfinite(nees_value)) t.nees.push_back(nees_value);
         const bool over_nees = !(nees_value <= vision::testing::kChi2Dof6Q999);  // NaN: no usable covariance
         t.over_nees += over_nees;
-        t.over_nees_robust += over_nees && d.bar_marks;
-        t.robust_correct += d.bar_marks;
+        t.over_nees_robust += over_nees && (d.bar_marks || d.ring_fallback || d.partial_pose || d.square_outline);
         if (angle_err_deg > suspect_angle_deg) {
           ++t.over_angle;
           std::fprintf(stderr, "suspect pose: %s frame %d, correct by its corners but %.2f deg off, reported 1-sigma %.2f deg, NEES %.1f (partial %d, square %d, bar %d)\n",

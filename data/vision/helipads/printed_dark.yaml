@@ -29,3 +29,8 @@ pad_level_by_border: true
 # 0.1, 190 at 0.2 and at the unguarded 1/3). A shadow splitting the border gave 29 % (canonical
 # shadows decoy, seed 3 negative 605).
 pad_level_border_max_minority: 0.2
+# The sheet stands out from the floor, so motion blur moves the square's sides across its path as
+# it moves the ink's edges: the sides take a share of the marks' fitted blur
+# (DetectorParams::square_edge_bias_anisotropic; docs/vision.md "Pose accuracy"). Without it, 3 px
+# of blur gave an angle RMS of 0.35 deg against 0.017 deg.
+square_blur_share: true

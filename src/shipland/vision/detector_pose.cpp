@@ -613,6 +613,7 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     obs.sigmas_known = true;
     obs.estimate_dilation = params.estimate_dilation;
     obs.square_bias_anisotropic = params.square_edge_bias_anisotropic;
+    obs.square_blur_ratio_prior = params.square_blur_ratio_prior;
     obs.robust_k_sigma = params.pose_robust_k_sigma;  // vrobust2: Huber loss of the fit
     // 5c. LM on both, with all measurements; the lower cost wins (continuity when ambiguous).
     std::array<PoseFit, 2> fits;
@@ -659,9 +660,7 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     }
     // Outliers against the chosen pose are dropped and both solutions refitted, at most twice.
     for (int round = 0; round < 2; ++round) {
-      const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0, params.edge_outlier_px, obs,
-                                        fits[static_cast<std::size_t>(best)].square_bias_px,
-                                            fits[static_cast<std::size_t>(best)].square_blur_ratio);
+      const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], 3.0, params.edge_outlier_px, obs);
       det.pose_outliers_dropped += dropped;
       if (dropped == 0) break;
       const int other = 1 - best;
@@ -709,14 +708,14 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
         obs.sigmas_known = true;
         obs.estimate_dilation = params.estimate_dilation;
         obs.square_bias_anisotropic = params.square_edge_bias_anisotropic;
+        obs.square_blur_ratio_prior = params.square_blur_ratio_prior;
         obs.robust_k_sigma = params.pose_robust_k_sigma;
         const int other = 1 - best;
         bool refit = refine_pose(camera, obs, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], params.pixel_sigma_floor_px);
         if (refit && nc == 2 && ok[static_cast<std::size_t>(other)]) ok[static_cast<std::size_t>(other)] = refine_second(other, best);
         if (refit) {
-          const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0,
-                                            params.edge_outlier_px, obs, fits[static_cast<std::size_t>(best)].square_bias_px,
-                                            fits[static_cast<std::size_t>(best)].square_blur_ratio);
+          const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], 3.0,
+                                            params.edge_outlier_px, obs);
           det.pose_outliers_dropped += dropped;
           if (dropped > 0) {
             refit = refine_pose(camera, obs, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], params.pixel_sigma_floor_px);
@@ -772,7 +771,8 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     det.reprojection_rms_px = final_rms;
     if (det.reprojection_rms_px > params.max_reprojection_rms_px) return kLevelPose;
     // lead: an implausible square edge bias (params.hpp) means a wrong scale, not a camera response.
-    if (std::abs(det.square_edge_bias_px) > params.max_square_edge_bias_px) return kLevelPose;
+    // review13 S3: the largest shift over directions (the mean and the blur's share).
+    if (std::abs(det.square_edge_bias_px) + det.square_edge_bias_anisotropy_px > params.max_square_edge_bias_px) return kLevelPose;
     // lead: strokes of other widths in one direction than in another: an H of other proportions.
     if (det.mark_dilation_anisotropy_px > params.max_mark_dilation_anisotropy_px) return kLevelPose;
   }

@@ -868,6 +868,7 @@ TEST(RangeBias, TheSquaresSidesTakeTheMarksBlurOnThePrintedPad) {
   EXPECT_EQ(with.found, 30);
   EXPECT_LT(with.angle_rms_deg, 0.05);
   EXPECT_LT(with.mean_nees, 12.0);
+  EXPECT_GT(with.mean_nees, 0.5);  // not bought by a covariance inflated tenfold (review13 S6)
   EXPECT_GT(with.mean_square_anisotropy_px, 0.05);  // the square's bias is direction-dependent
   DetectorParams scalar = p;
   scalar.square_edge_bias_anisotropic = false;

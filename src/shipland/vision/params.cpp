@@ -193,6 +193,8 @@ void DetectorParams::check() const {
   require(std::isfinite(square_merge_max_growth) && square_merge_max_growth >= 1.0 && square_merge_max_growth <= 10.0,
           "square_merge_max_growth", square_merge_max_growth, "[1, 10] (hull area / the pieces' area)");
   square_quarter.check("square_quarter");
+  require(std::isfinite(square_blur_ratio_prior) && square_blur_ratio_prior > 0 && square_blur_ratio_prior <= 100,
+          "square_blur_ratio_prior", square_blur_ratio_prior, "(0, 100] (dimensionless prior sigma)");
   require(std::isfinite(square_border_max_minority) && square_border_max_minority > 0 && square_border_max_minority <= 1.0 / 3.0,
           "square_border_max_minority", square_border_max_minority, "(0, 1/3] (fraction of the border's votes)");
   require(std::isfinite(foreign_chroma_margin_dn) && foreign_chroma_margin_dn > 0 && foreign_chroma_margin_dn <= 255.0,

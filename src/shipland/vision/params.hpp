@@ -540,7 +540,8 @@ struct DetectorParams {
   /// the model's shadowed one read as foreign, a contradiction counted as covered).
   bool pad_colour_any_light = true;
   /// The square-outline poses' H under an occluder (partial_pose.cpp, robust.cpp's H-edge test;
-  /// only where partial_pose starts from the square's outline): (1) an H edge whose line lies off
+  /// only on a partial pose whose occluded_check is set: a square-outline start, or, vocc5, the
+  /// square's 4 sides in the fit, occluded_rules_on_measured_square): (1) an H edge whose line lies off
   /// the pose but whose pairs at the pose show something over it that is neither pad nor mark
   /// (at least occluded_edge_min_covered of its 8 pairs covered: darker than the pad, or flat at
   /// neither level) and none against the pose is set aside as covered whatever its samples'
@@ -556,7 +557,8 @@ struct DetectorParams {
   /// none of those seen contradicts it (the rest covered), instead of verify_covered_min_fraction of all.
   int occluded_h_min_support = 8;
   int occluded_pairs_min_support = 16;
-  /// vocc4: the dense H test confirms a square-outline partial pose (partial_pose.cpp). Where an
+  /// vocc4: the dense H test confirms a partial pose whose occluded_check is set (a square-outline
+  /// start or, vocc5, the square's 4 sides in the fit; partial_pose.cpp). Where an
   /// occluder hides most of the H, its 21 local samples and 48 edge pairs are too coarse a count:
   /// a pose fixed by 3 or more H lines, the square's sides and the ring may show 7 supporting
   /// samples, 14 covered and none against (robust_eval --seed 7 occlusion frames 90, 122, 199),
@@ -650,8 +652,15 @@ struct DetectorParams {
   /// motion blur moves the sides across its path, not those along it, and one scalar bias turned
   /// the difference into tilt (the printed pad under 3 px blur, docs/vision.md "Pose accuracy").
   /// The partial poses (partial_pose) never use it: their few H lines do not measure the blur.
-  /// false = one scalar per pose (vbias).
-  bool square_edge_bias_anisotropic = true;
+  /// Off by default, on in printed_dark.yaml (helipad-file key square_blur_share): on the canonical
+  /// grey pad, whose sides hardly move under blur, its freedom cost angle accuracy and gained none
+  /// (detect_eval blur 0.008 -> 0.013 deg, 20-30 sizes +6-16 %; review13 S2). false = one scalar
+  /// per pose (vbias).
+  bool square_edge_bias_anisotropic = false;
+  /// lead: the prior sigma of kappa, the square's share of the marks' anisotropic dilation
+  /// (PoseObservations::square_blur_ratio_prior; dimensionless, > 0). 1 lets the printed pad's
+  /// measured share (~0.65) through; 0.5 held its occluded poses at 0.76 deg against 0.37.
+  double square_blur_ratio_prior = 1.0;
   /// lead: a pose whose fitted square edge bias exceeds this (px; 5 sigma of the bias' prior
   /// PoseObservations::dilation_prior_px = 0.2 px) is refused (level "pose"): a bias that large is no
   /// camera response but the LM trading the square's size against a wrong scale. Measured

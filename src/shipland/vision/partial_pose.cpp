@@ -151,7 +151,8 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
   // it and at most sparse_max_contradictions of those seen contradict it (most of the H under dirt).
   const bool sparse = square_relaxed && params.sparse_h_evidence && n_ok >= params.sparse_pairs_min_support &&
                       seen - n_ok <= params.sparse_max_contradictions;
-  // vocc: a square-outline pose under an occluder: no pair seen contradicts it (occluded_pairs_min_support).
+  // vocc: a pose with occluded_check (a square-outline start or, vocc5, the square's 4 sides in the
+  // fit) under an occluder: no pair seen contradicts it (occluded_pairs_min_support).
   const bool occluded = occluded_check && params.occluded_edges_covered && n_ok >= params.occluded_pairs_min_support && seen == n_ok;
   // vocc4: the dense quarter test confirmed the pose's H (params verify_dense_h).
   const bool dense = occluded_check && dense_h_confirmed;
@@ -385,9 +386,8 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     if (nc > 1 && ok[0] && ok[1] && fits[1].cost < fits[0].cost) best = 1;
     // Outliers against the chosen pose dropped (a dirt blob's or an occluder's edge), refitted once.
     // vcont: with the square's fitted edge bias, as reconstruct's drop (detector_pose.cpp).
-    const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)].dilation_px, 3.0,
-                                      params.edge_outlier_px, obs, fits[static_cast<std::size_t>(best)].square_bias_px,
-                                            fits[static_cast<std::size_t>(best)].square_blur_ratio);
+    const int dropped = drop_outliers(camera, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], 3.0,
+                                      params.edge_outlier_px, obs);
     det.pose_outliers_dropped += dropped;
     if (dropped > 0)
       for (int s = 0; s < nc; ++s)
@@ -422,8 +422,11 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // vsquare: a pose fixed by the square's 4 sides (and the ring) takes the square_* limits.
   square_relaxed = square_check && n_sq == 4;
   // vocc5: the square's 4 sides measured fix the pose with the ring whatever started it (params
-  // occluded_rules_on_measured_square).
-  occluded_check = square_check || (params.occluded_rules_on_measured_square && n_sq == 4);
+  // occluded_rules_on_measured_square); review13 M1: the 4 sides still in the final fit, after the
+  // outlier drop (its lines are the H's, dilation group 1, then the square's).
+  int n_sq_fit = 0;
+  for (const LineObservation& L : obs.lines) n_sq_fit += L.dilation_group != 1;
+  occluded_check = square_check || (params.occluded_rules_on_measured_square && n_sq == 4 && n_sq_fit == 4);
   const double corner_limit_px = square_relaxed ? params.square_max_corner_rms_px : params.max_reprojection_rms_px;
   // vcont3: a corner RMS above the limit is judged again below, without the corners at an
   // occluder, where the pose's H-edge pairs are known (params occluder_corners_set_aside).

@@ -304,9 +304,10 @@ TEST(PartialPose, BadPartialPoseParametersAreInputErrors) {
 TEST(RingShape, TheOddHDecoyOfRobustEvalsSeed3NegativesUnderDirtIsRefusedByItsRingsShape) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
-  // With the square's share of the marks' anisotropy (square_edge_bias_anisotropic, lead) this decoy
-  // is refused before the ring's shape is checked; the check is tested here with the scalar bias it
-  // was made against, and the default's refusal without the check asserted at the end.
+  // With the square's share of the marks' anisotropy (square_edge_bias_anisotropic, lead; on only
+  // in printed_dark.yaml) this decoy is refused before the ring's shape is checked; the check is
+  // tested here with the scalar bias it was made against (the default), and the share's refusal
+  // without the check asserted at the end.
   DetectorParams scalar;
   scalar.square_edge_bias_anisotropic = false;
   DetectorParams no_check = scalar;
@@ -321,11 +322,12 @@ TEST(RingShape, TheOddHDecoyOfRobustEvalsSeed3NegativesUnderDirtIsRefusedByItsRi
   const Detection without = det_no_check.detect(img);
   EXPECT_TRUE(without.detected);
   EXPECT_FALSE(det.detect(img).detected);
-  DetectorParams default_no_check;
-  default_no_check.verify_ring_shape = false;
-  const Detection d_default = Detector(default_no_check, camera, MlpClassifier::load(MlpClassifier::default_path())).detect(img);
-  EXPECT_FALSE(d_default.detected);  // its corners fit badly (the pose level)
-  EXPECT_NE(std::string(d_default.reason).find("fits the corners badly"), std::string::npos) << d_default.reason;
+  DetectorParams share_no_check;
+  share_no_check.verify_ring_shape = false;
+  share_no_check.square_edge_bias_anisotropic = true;
+  const Detection d_share = Detector(share_no_check, camera, MlpClassifier::load(MlpClassifier::default_path())).detect(img);
+  EXPECT_FALSE(d_share.detected);  // its corners fit badly (the pose level)
+  EXPECT_NE(std::string(d_share.reason).find("fits the corners badly"), std::string::npos) << d_share.reason;
   // The same frame through the check with the limit out of reach: its figures.
   DetectorParams loose = scalar;
   loose.verify_ring_max_ellipticity = 1.0;

@@ -432,8 +432,10 @@ Vec3 anisotropy_gradient(const Vec2& o) { return Vec3(o.x() * o.x() - 0.5, 2.0 *
 // tr(D) / 2). Motion blur widens every step across its path and not along it, the marks' and the
 // square's alike; the marks' tensor D measures its direction and length, and kappa (fitted) how much
 // more or less the square's step (other levels through the same response) moves under it. Without
-// it (PoseObservations::square_bias_anisotropic false) kappa stays 0.
-double square_shift(const Vec2& o, const Dil& dil) { return dil(3) + dil(4) * anisotropy_gradient(o).dot(dil.head<3>()); }
+// it (PoseObservations::square_bias_anisotropic false) the shift is s alone (kappa unused).
+double square_shift(const Vec2& o, const Dil& dil, bool anisotropic) {
+  return anisotropic ? dil(3) + dil(4) * anisotropy_gradient(o).dot(dil.head<3>()) : dil(3);
+}
 using Mat36 = Eigen::Matrix<double, 3, 6>;
 enum Group { kPointRow = 0, kEdgeRow = 1, kLineRow = 2 };
 
@@ -782,7 +784,7 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
       // vbias: the square's side, moved by the edge bias along its bright -> dark normal; lead: and
       // by kappa times the marks' anisotropic dilation (square_shift).
       const double no = lh.head<2>().dot(L.outward);
-      r1 -= no * square_shift(L.outward, dil);
+      r1 -= no * square_shift(L.outward, dil, obs.square_bias_anisotropic);
       J(9) = -w * sq * no;
       if (obs.square_bias_anisotropic) {
         const Vec3 qa = anisotropy_gradient(L.outward);
@@ -903,6 +905,20 @@ bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, cons
   });
 }
 
+bool pose_residuals_at_shifts(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& shifts,
+                              Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+  const int m = obs.residual_count();
+  r.resize(m);
+  if (J) J->resize(m, kStates);
+  int k = 0;
+  const FitConst fc(camera, obs);
+  return for_each_residual(camera, obs, T, shifts, fc.edge_xn, fc.line, [&](int, double ri, const Row8& Ji) {
+    r(k) = ri;
+    if (J) J->row(k) = Ji;
+    ++k;
+  });
+}
+
 bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T, PoseFit& fit,
                  double sigma_floor_px, int max_iterations, double step_tol_px, const LmRival* rival) {
   fit = PoseFit{};
@@ -936,10 +952,12 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   // largest change of a, b, c (x 2).
   const auto motion_bound_px = [&](const Vec3& dt, const Vec3& dtheta, const Dil& ddil) {
     const double z_near = std::max(T.t.z() - extent_m, 0.1 * T.t.z());
-    // kappa (dimensionless) moves the square's sides by at most its change times the marks' anisotropy.
+    // kappa (dimensionless) moves the square's sides by at most its change times the marks'
+    // anisotropy, and a change of D by kappa times the change of D's anisotropy (review13).
     const double anisotropy_px = std::hypot(0.5 * (dil(0) - dil(2)), dil(1));
+    const double d_anisotropy_px = std::hypot(0.5 * (ddil(0) - ddil(2)), ddil(1));
     return 2.0 * f_px / std::max(z_near, 1e-9) * (dt.norm() + dtheta.norm() * extent_m) +
-           2.0 * ddil.head<4>().cwiseAbs().maxCoeff() + std::abs(ddil(4)) * anisotropy_px;
+           2.0 * ddil.head<4>().cwiseAbs().maxCoeff() + std::abs(ddil(4)) * anisotropy_px + std::abs(dil(4)) * d_anisotropy_px;
   };
   int it = 0;
   for (; it < max_iterations; ++it) {
@@ -1007,7 +1025,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
       const Vec3 lh = l / std::max(1e-300, l.head<2>().norm());
       double d = lh.head<2>().dot(L.centroid_px) + lh.z();
       if (obs.estimate_dilation && L.dilation_group == 1) d -= lh.head<2>().dot(L.outward) * dilation_gradient(L.outward).dot(dil.head<3>());
-      if (obs.estimate_dilation && L.dilation_group == 2) d -= lh.head<2>().dot(L.outward) * square_shift(L.outward, dil);
+      if (obs.estimate_dilation && L.dilation_group == 2) d -= lh.head<2>().dot(L.outward) * square_shift(L.outward, dil, obs.square_bias_anisotropic);
       ss += L.count * d * d + lh.head<2>().dot(L.scatter * lh.head<2>());
     }
     fit.line_rms_px = std::sqrt(ss / n_line);
@@ -1030,8 +1048,8 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   return T.R.allFinite() && T.t.allFinite() && fit.covariance.allFinite();
 }
 
-int drop_outliers(const CameraModel& camera, const Pose& T, const Vec3& dilation_px, double k_sigma, double min_px,
-                  PoseObservations& obs, double square_bias_px, double square_blur_ratio) {
+int drop_outliers(const CameraModel& camera, const Pose& T, const PoseFit& fit, double k_sigma, double min_px,
+                  PoseObservations& obs) {
   // Per line: the sum of its three rows' squares times sigma^2 is the samples' sum of squared
   // distances; per edge point: its row times sigma.
   const std::size_t n_points = obs.points_D.size(), n_edges = obs.edge_px.size();
@@ -1039,7 +1057,7 @@ int drop_outliers(const CameraModel& camera, const Pose& T, const Vec3& dilation
   double line_ss = 0;
   bool any = false;
   Dil dil;
-  dil << dilation_px, square_bias_px, square_blur_ratio;
+  dil << fit.dilation_px, fit.square_bias_px, fit.square_blur_ratio;
   // vspeed9: the fit's constants as in refine_pose (the staged edge rows: the same residuals). The
   // edges are marked only once every row's stages have succeeded (a point behind the camera fails
   // the pass before any is marked).

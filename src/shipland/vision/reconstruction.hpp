@@ -101,8 +101,8 @@ struct PoseObservations {
   /// its path and not along it; the marks measure its direction and length, kappa scales it to the
   /// square's levels. One scalar s turned the difference into tilt (the printed pad under 3 px blur:
   /// 0.35 deg angle RMS, mean NEES 458; 0.05 deg without the sides). false = kappa 0 (vbias).
-  bool square_bias_anisotropic = true;
-  double square_blur_ratio_prior = 1.0;  ///< lead: kappa's prior sigma (dimensionless, > 0)
+  bool square_bias_anisotropic = false;
+  double square_blur_ratio_prior = 1.0;  ///< lead: kappa's prior sigma (dimensionless, > 0; DetectorParams::square_blur_ratio_prior)
   bool estimate_dilation = false;
   double dilation_prior_px = 0.2;
   /// vrobust2: robust loss (Huber) of the fit, in units of each measurement's sigma; 0 = least
@@ -176,15 +176,21 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
 /// Drops the measurements the fitted pose T explains badly (a shadow's or a deck line's edge taken
 /// for the pad's, dirt on a mark): a line whose samples' RMS distance to its image exceeds
 /// max(k_sigma x its sigma, min_px), an edge point farther than max(k_sigma x edge_sigma_px, min_px).
-/// Points are kept. Returns how many measurements were dropped (no allocation). square_bias_px and
-/// square_blur_ratio: the fit's PoseFit::square_bias_px (vbias) and square_blur_ratio (lead).
-int drop_outliers(const CameraModel& camera, const Pose& T_C_D, const Vec3& dilation_px, double k_sigma, double min_px,
-                  PoseObservations& obs, double square_bias_px = 0.0, double square_blur_ratio = 0.0);
+/// Points are kept. Returns how many measurements were dropped (no allocation). fit: refine_pose's
+/// result at T_C_D, whose fitted shifts (the marks' dilation, the square's edge bias and blur share)
+/// the residuals take (review13 S5: the whole fit, so that no shift can be left out).
+int drop_outliers(const CameraModel& camera, const Pose& T_C_D, const PoseFit& fit, double k_sigma, double min_px,
+                  PoseObservations& obs);
 
 /// Stacked residuals (each divided by its sigma) and their Jacobian (rows = residual_count()) at T_C_D, the perturbation as in
 /// PoseFit::covariance. Returns false if a point is behind the camera. Exposed for the tests.
 bool pose_residuals(const CameraModel& camera, const PoseObservations& obs, const Pose& T_C_D, Eigen::VectorXd& r,
                     Eigen::MatrixXd* J);
+/// The same at fitted shifts (a, b, c, s, kappa): the marks' dilation tensor (PoseFit::dilation_px),
+/// the square's edge bias (square_bias_px) and its blur share (square_blur_ratio), with all 11 columns
+/// of the Jacobian (the pose's 6, then the shifts'). Exposed for the tests (review13 S1).
+bool pose_residuals_at_shifts(const CameraModel& camera, const PoseObservations& obs, const Pose& T_C_D,
+                              const Eigen::Matrix<double, 5, 1>& shifts, Eigen::VectorXd& r, Eigen::MatrixXd* J);
 
 /// Rotation matrix of the rotation vector w (Rodrigues).
 Mat3 rotation_from_vector(const Vec3& w);

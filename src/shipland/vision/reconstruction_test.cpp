@@ -261,6 +261,64 @@ TEST(Reconstruction, LineRowsJacobianMatchesNumericDifferences) {
   }
 }
 
+// lead (review13 S1): the Jacobian's columns of the fitted shifts, the marks' tensor (a, b, c), the
+// square's bias s and its blur share kappa, against central differences of the residuals, at shifts
+// away from zero (kappa couples the square's rows to (a, b, c)); H lines in dilation group 1, the
+// square's sides in group 2, the ring's edge points. With the blur share off, kappa's column is zero.
+TEST(Reconstruction, TheShiftsColumnsOfTheJacobianMatchNumericalDerivatives) {
+  const HelipadGeometry g;
+  Rng rng(41, 0);
+  const CameraModel cam = CameraModel::paper_default();
+  const auto corners = g.h_corners_D();
+  const double h = 0.5 * g.size_m;
+  const std::array<Vec3, 4> sq{Vec3(h, h, 0), Vec3(-h, h, 0), Vec3(-h, -h, 0), Vec3(h, -h, 0)};
+  for (int trial = 0; trial < 10; ++trial) {
+    const Pose T = random_pose(rng, g.size_m);
+    PoseObservations obs = observations(cam, T, g, rng, 0.05, 24);
+    obs.estimate_dilation = true;
+    obs.square_bias_anisotropic = trial % 5 != 4;
+    const auto add_line = [&](const Vec3& a, const Vec3& b, int group, const Vec2& outward) {
+      LineObservation L;
+      L.a_D = a;
+      L.b_D = b;
+      for (int s = 0; s < 5; ++s) {
+        Vec2 q;
+        cam.project(T * (a + (s + 0.5) / 5 * (b - a)), q);
+        L.centroid_px += (q + Vec2(rng.normal(0, 0.2), rng.normal(0, 0.2))) / 5;
+      }
+      L.scatter = Eigen::Matrix2d::Identity() * 0.01;
+      L.count = 5;
+      L.sigma_px = 0.3;
+      L.dilation_group = group;
+      L.outward = outward.normalized();
+      obs.lines.push_back(L);
+    };
+    for (int e = 0; e < 12; ++e)
+      add_line(corners[static_cast<std::size_t>(e)], corners[static_cast<std::size_t>((e + 1) % 12)], 1, Vec2(rng.normal(0, 1), rng.normal(0, 1)));
+    for (int e = 0; e < 4; ++e) add_line(sq[static_cast<std::size_t>(e)], sq[static_cast<std::size_t>((e + 1) % 4)], 2, Vec2(rng.normal(0, 1), rng.normal(0, 1)));
+    Eigen::Matrix<double, 5, 1> shifts;
+    shifts << rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-1.0, 1.0);
+    Eigen::VectorXd r, rp, rm;
+    Eigen::MatrixXd J;
+    ASSERT_TRUE(pose_residuals_at_shifts(cam, obs, T, shifts, r, &J));
+    ASSERT_EQ(J.cols(), 11);
+    for (int k = 0; k < 5; ++k) {
+      const double eps = 1e-6;
+      Eigen::Matrix<double, 5, 1> sp = shifts, sm = shifts;
+      sp(k) += eps;
+      sm(k) -= eps;
+      ASSERT_TRUE(pose_residuals_at_shifts(cam, obs, T, sp, rp, nullptr));
+      ASSERT_TRUE(pose_residuals_at_shifts(cam, obs, T, sm, rm, nullptr));
+      const Eigen::VectorXd num = (rp - rm) / (2 * eps);
+      EXPECT_LT((num - J.col(6 + k)).cwiseAbs().maxCoeff(), 1e-5 * (1 + J.col(6 + k).cwiseAbs().maxCoeff())) << trial << " column " << 6 + k;
+      EXPECT_GT(J.col(6 + k).cwiseAbs().maxCoeff(), k == 4 && !obs.square_bias_anisotropic ? -1.0 : 1e-3) << trial << " column " << 6 + k;
+    }
+    if (!obs.square_bias_anisotropic) {
+      EXPECT_EQ(J.col(10).cwiseAbs().maxCoeff(), 0.0) << trial;
+    }
+  }
+}
+
 // vspeed9: the LM's staged edge rows (their divisions and roots two points at a time) and its lines'
 // constants computed once per fit give the same residuals and Jacobian, bit for bit, as the single
 // pass that computes each row on its own: it runs for more than 128 edge points or 64 lines, so the

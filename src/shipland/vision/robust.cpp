@@ -517,7 +517,7 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   // vcont: a pose fixed by the square's 4 sides may rest on sparse H evidence (sparse_h_supports).
   const bool h_enough = e.h_ok >= min_all * e.h_n ||
                         (square_relaxed && params.sparse_h_evidence && sparse_h_supports(e, params.sparse_h_min_support, params.sparse_max_contradictions)) ||
-                        // vocc: a square-outline pose with part of the H under an occluder: none of the H's samples seen against it.
+                        // vocc: a pose with occluded_check (vocc5: square-outline start or 4 sides in the fit) with part of the H under an occluder: none of the H's samples seen against it.
                         (occluded_check && params.occluded_edges_covered && e.h_ok >= params.occluded_h_min_support && e.h_ok == h_seen) ||
                         // vocc: quarter mode (quarter_test.cpp decided the quarter): none of the H's samples seen against.
                         (quarter_decides && e.h_ok == h_seen) ||
@@ -570,7 +570,8 @@ bool Detector::Impl::edge_consistency_ok(const Pose& T, double corner_rms_px) {
       const double lmin = 0.5 * (sxx + syy - std::sqrt((sxx - syy) * (sxx - syy) + 4 * sxy * sxy));
       const double sd_own = std::sqrt(std::max(0.0, lmin) / std::max(1, L.count));
       dirty = sd_own >= params.partial_dirty_edge_scatter_frac * rms;
-      // vocc: on a square-outline pose, an edge with several pairs under something neither pad
+      // vocc: on a pose with occluded_check (a square-outline start or, vocc5, the square's 4 sides
+      // in the fit), an edge with several pairs under something neither pad
       // nor mark (an occluder) may be set aside whatever its scatter, but only if the test fails
       // with it counted (params.hpp occluded_edges_covered).
       const bool occluded = !dirty && occluded_check && params.occluded_edges_covered &&

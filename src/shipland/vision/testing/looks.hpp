@@ -28,6 +28,7 @@ inline DetectorParams params_for(const render::HelipadLook& look) {
     p.polarity = Polarity::kDarkMarks;
     p.verify_ring_contrast_ratio = 0.5;  // the file's ring_contrast_ratio
     p.square_pad_by_border = true;       // the file's pad_level_by_border: true
+    p.square_edge_bias_anisotropic = true;  // the file's square_blur_share: true
     p.square_border_max_minority = 0.2;  // the file's pad_level_border_max_minority
   } else if (file == "helideck_green.yaml") {
     p.zone_hsv = {90, 190, 0.25, 1.0, 0.06, 0.9};
