@@ -23,6 +23,7 @@
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/reconstruction.hpp"
+#include "shipland/vision/testing/truth_check.hpp"
 
 using namespace shipland;
 
@@ -35,17 +36,6 @@ struct Bin {
   double pos2 = 0, low2 = 0, high2 = 0, eq2 = 0, nees = 0, pred_pos2 = 0, dil_marks = 0, dil_square = 0;
   std::vector<double> pose_ms;
 };
-
-// Error (dt, dtheta) in the covariance's parametrisation, modulo the H's half turn.
-Eigen::Matrix<double, 6, 1> error_vector(const Pose& est, const Pose& truth) {
-  const Pose e180 = vision::rotated_180_about_deck_z(est);
-  const Pose& e = pose_difference(est, truth).rotation_rad <= pose_difference(e180, truth).rotation_rad ? est : e180;
-  Eigen::Matrix<double, 6, 1> v;
-  v.head<3>() = e.t - truth.t;
-  const Eigen::AngleAxisd aa(e.R * truth.R.transpose());
-  v.tail<3>() = aa.angle() * aa.axis();
-  return v;
-}
 
 double rms(double s2, int n) { return n > 0 ? std::sqrt(s2 / n) : std::nan(""); }
 
@@ -105,7 +95,7 @@ int main(int argc, char** argv) {
         const vision::Detection d = det.detect(img);
         progress.update(++done);
         if (!d.detected) continue;
-        const Eigen::Matrix<double, 6, 1> e = error_vector(d.T_C_D, T);
+        const Eigen::Matrix<double, 6, 1> e = vision::testing::pose_error_vector(d.T_C_D, T);  // modulo the H's half turn
         if (e.head<3>().norm() > 0.05 * T.t.norm()) continue;  // a wrong pose, not an accuracy figure
         ++b.detected;
         const double pos_rel = e.head<3>().norm() / T.t.norm();
