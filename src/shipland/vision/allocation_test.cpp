@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <numbers>
 #include <vector>
@@ -166,6 +167,40 @@ TEST(DetectorAllocation, DetectedFramesAllocateNothingAfterWarmUp) {
   for (const cv::Mat& img : images) found += det.detect(img).detected;
   EXPECT_EQ(allocations() - before, 0);
   EXPECT_EQ(found, static_cast<int>(images.size()));
+}
+
+// review13: far helipads (6-11.75 sizes) whose H strokes the marks' median erases at decimation 4,
+// where the quick try runs step 3 again without the median (DetectorParams::quick_unfiltered_marks,
+// vspeed11): the unfiltered marks have more and longer contours than the filtered ones, so the
+// contour, hole and blob buffers must be at their largest after the warm-up of these frames too.
+TEST(DetectorAllocation, TheQuickTrysUnfilteredRetryAllocatesNothingAfterWarmUp) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::HelipadRenderer renderer(camera);
+  HelipadGeometry pad;
+  std::vector<cv::Mat> images;
+  for (int k = 0; k < 24; ++k) {  // the poses of DetectorQuickTry.ThinMarksWithoutTheMedianAreFoundByTheQuickTry
+    const double dist = 6.0 + 0.25 * k, tilt = 0.6 * std::fmod(k * 0.382, 1.0);
+    cv::Mat img;
+    renderer.render(render::look_at_pad(dist * pad.size_m, tilt, 2 * std::numbers::pi * std::fmod(k * 0.271, 1.0), 0.7 * k), pad,
+                    render::HelipadLook::paper(), img);
+    images.push_back(img);
+  }
+  Detector det = make_detector(camera);
+  DetectorParams off;
+  off.bar_marks_fallback = false;
+  off.ring_fallback = false;
+  off.quick_unfiltered_marks = false;
+  Detector without(off, camera, MlpClassifier::load(MlpClassifier::default_path()));
+  int by_retry = 0;  // found by the quick try only with the retry: the retry ran and was kept
+  for (const cv::Mat& img : images) by_retry += det.detect(img).quick_try && !without.detect(img).quick_try;
+  for (const cv::Mat& img : images) det.detect(img);  // second warm-up pass
+  int found = 0;
+  const long before = allocations();
+  for (const cv::Mat& img : images) found += det.detect(img).detected;
+  EXPECT_EQ(allocations() - before, 0);
+  EXPECT_EQ(found, static_cast<int>(images.size()));
+  std::printf("found by the quick try's retry: %d of %zu frames\n", by_retry, images.size());
+  EXPECT_GE(by_retry, 3);
 }
 
 TEST(DetectorAllocation, TrackingAllocatesNothingAfterWarmUp) {

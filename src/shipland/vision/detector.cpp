@@ -152,14 +152,30 @@ bool Detector::Impl::attempt_once(const cv::Mat& bgr, cv::Rect region, int dec, 
       furthest < kLevelPose) {
     const Detection before = det;  // no heap members: a plain copy
     const int furthest_before = furthest;
+    // The debug images (set_keep_debug) show the quick try's filtered pass unless this one is
+    // kept: copied here (copyTo would write into the same buffers) and put back on undo. The
+    // copies allocate, in debug mode only.
+    DebugImages debug_before;
+    if (keep_debug) {
+      debug_before.marks = debug.marks.clone();
+      debug_before.h_blob = debug.h_blob.clone();
+      debug_before.ring_blob = debug.ring_blob.clone();
+    }
+    debug_before.signature_maxima_px = debug.signature_maxima_px;
+    debug_before.signature_minima_px = debug.signature_minima_px;
     // The primary thresholds, then (villum) the second ones where a zone has them, as above.
     for (int pass = 0; pass < (any_split ? 2 : 1); ++pass) {
       t0 = Clock::now();
+      // Both flags are false again on every way out of this block (review13).
+      struct ClearOnExit {
+        bool& a;
+        bool& b;
+        ~ClearOnExit() { a = b = false; }
+      } const clear_flags{unfiltered_pass, split_pass};
       unfiltered_pass = true;
       split_pass = pass == 1;
       const int n_unfiltered = extract_marks(n_zones);
-      split_pass = false;
-      unfiltered_pass = false;
+      unfiltered_pass = split_pass = false;
       det.times.marks_ms += ms_since(t0);
       if (n_unfiltered > 0 && find_in_blobs(bgr, det)) {
         if (quick_pose_kept(det)) return true;
@@ -171,6 +187,13 @@ bool Detector::Impl::attempt_once(const cv::Mat& bgr, cv::Rect region, int dec, 
     det.times = times;
     furthest = furthest_before;
     finer_may_help = true;
+    if (keep_debug) {
+      debug.marks = debug_before.marks;
+      debug.h_blob = debug_before.h_blob;
+      debug.ring_blob = debug_before.ring_blob;
+    }
+    debug.signature_maxima_px = debug_before.signature_maxima_px;
+    debug.signature_minima_px = debug_before.signature_minima_px;
   }
   if (box_pass) return false;  // vspeed3: the ladder's box attempt is the paper's path only
   return robust_attempt(bgr, n_zones, det);  // the paper's marks gave nothing: robust.cpp

@@ -711,6 +711,29 @@ TEST(DetectorQuickTry, MarksTooSmallForTheQuickTrySkipTheFullRunAtThatDecimation
   EXPECT_GE(skipped, 6);
 }
 
+// review13: with the defaults (quick_unfiltered_marks on), the skip still happens where the
+// quick try's unfiltered retry finds nothing either, and such frames are found as accurately.
+TEST(DetectorQuickTry, MarksTooSmallForTheQuickTryAndItsRetryStillSkipTheFullRun) {
+  Fixture& f = fixture();
+  Detector with(DetectorParams{}, f.camera, f.classifier);
+  cv::Mat img;
+  int skipped = 0;
+  for (int k = 0; k < 12; ++k) {  // the frames of the test above
+    const double dist = 9.0 + 0.5 * k, tilt = 0.6 * std::fmod(k * 0.382, 1.0);
+    const Pose T = render::look_at_pad(dist * f.pad.size_m, tilt, 2 * std::numbers::pi * std::fmod(k * 0.271, 1.0), 0.7 * k);
+    const auto truth = f.renderer.render(T, f.pad, render::HelipadLook::paper(), img);
+    const Detection a = with.detect(img);
+    ASSERT_TRUE(a.detected) << "frame " << k << ": " << a.reason;
+    EXPECT_LT(corner_error_px(a, truth), 0.5) << "frame " << k;
+    if (a.quick_skipped) {
+      ++skipped;
+      EXPECT_EQ(a.decimation, 2) << "frame " << k;
+    }
+  }
+  std::printf("full run skipped after the quick try and its retry: %d of 12 frames\n", skipped);
+  EXPECT_GE(skipped, 1);
+}
+
 // vspeed11: far helipads (6-11.75 sizes, H diagonals ~52-103 px at 640 x 480) where the marks'
 // 3 x 3 median erases parts of the H's strokes (2-3 working px at decimation 4): the quick try's
 // second step 3 without the median (DetectorParams::quick_unfiltered_marks) finds them at
