@@ -139,6 +139,8 @@ void read_detector_params(io::YamlMap& m, vision::DetectorParams& p) {
   m.read("pixel_sigma_floor_px", p.pixel_sigma_floor_px);
   m.read("square_edge_bias_anisotropic", p.square_edge_bias_anisotropic);
   m.read("square_blur_ratio_prior", p.square_blur_ratio_prior);
+  m.read("pose_line_systematic_px", p.pose_line_systematic_px);
+  m.read("pose_line_systematic_from_fit", p.pose_line_systematic_from_fit);
   m.read("prefer_deck_x_up", p.prefer_deck_x_up);
   m.read("tracking", p.tracking);
   m.read("track_margin_frac", p.track_margin_frac);

@@ -4,7 +4,7 @@
 // (the paper's threshold or the bar-test fallback), the rejections per level of the tree and the
 // reasons of the misses, and the time per frame of each path; then negatives with decoys.
 //   build/tools/vision/robust_eval [--per-case 200] [--negatives 1000] [--seed 7] [--baseline]
-//                                  [--cases shadows,contamination,...] [--dump DIR] [--dump-max N] [--out FILE]
+//                                  [--cases shadows,contamination,...] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]
 // --baseline runs the detector as before the robustness work (no bar-test pass, global model
 // check), so before/after come from the same frames in one binary.
 #include <algorithm>
@@ -129,6 +129,7 @@ int main(int argc, char** argv) {
   bool no_square_edges = false, no_dilation = false, square_bias_isotropic = false, square_blur_share = false;
   bool no_complete = false, no_band = false, no_occluded = false;  // vocc
   int dump_max = 20;                                                 // vocc: --dump-max N missed frames per case
+  bool dump_found = false;                                           // lead: --dump-found, found frames too
   bool no_open_quads = false;                                        // vocc: --no-open-quads (square_open_quads off)
   bool no_merge = false, no_quarter = false, no_border = false;      // lead: --no-merge, --no-quarter, --no-border-edges
   bool no_ring_local = false;                                        // lead: --no-ring-local-ground (verify_ring_local_ground off)
@@ -144,6 +145,8 @@ int main(int argc, char** argv) {
   std::string negative_effect;
   std::optional<vision::RingEllipseFit> ring_fit;
   double max_aniso = -1, max_bias = -1;  // lead
+  double line_systematic = -1;           // lead: --line-systematic PX (pose_line_systematic_px)
+  bool no_line_systematic_fit = false;   // lead: --no-line-systematic-fit (pose_line_systematic_from_fit false)
   double max_ring_ell = -1;               // vcont: verify_ring_max_ellipticity (--no-ring-shape: the check off)
   bool no_ring_shape = false;
   int notch_min_lines = -1;  // vcont: verify_notch_min_lines (0: the rule off)
@@ -304,7 +307,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -319,6 +322,7 @@ int main(int argc, char** argv) {
         for (const std::string& f : split(argv[++i])) only_negatives.push_back(std::stoi(f));
       else if (a == "--dump") dump = argv[++i];
       else if (a == "--dump-max") dump_max = std::stoi(argv[++i]);
+      else if (a == "--dump-found") dump_found = true;
       else if (a == "--max-rms") max_rms = std::stod(argv[++i]);
       else if (a == "--line-max") line_max = std::stod(argv[++i]);
       else if (a == "--bad-lines") bad_lines = std::stod(argv[++i]);
@@ -335,6 +339,8 @@ int main(int argc, char** argv) {
       else if (a == "--notch-paint-min") notch_paint_min = std::stoi(argv[++i]);  // vcont: verify_notch_paint_min_points
       else if (a == "--max-anisotropy") max_aniso = std::stod(argv[++i]);  // lead: max_mark_dilation_anisotropy_px
       else if (a == "--max-square-bias") max_bias = std::stod(argv[++i]);  // lead: max_square_edge_bias_px
+      else if (a == "--line-systematic") line_systematic = std::stod(argv[++i]);  // lead: pose_line_systematic_px
+      else if (a == "--no-line-systematic-fit") no_line_systematic_fit = true;
       else if (a == "--occluded-min-covered") occ_min_covered = std::stoi(argv[++i]);  // vocc: occluded_edge_min_covered
       else if (a == "--occluded-pairs-min") occ_pairs_min = std::stoi(argv[++i]);      // occluded_pairs_min_support
       else if (a == "--occluded-max-rms") occ_max_rms = std::stod(argv[++i]);          // occluded_max_corner_rms_px
@@ -407,6 +413,8 @@ int main(int argc, char** argv) {
   if (no_quick_unfiltered) params.quick_unfiltered_marks = false;  // vspeed11
   if (no_sides_at_pose) params.square_edges_at_pose = false;    // vcont
   if (max_bias > 0) params.max_square_edge_bias_px = max_bias;
+  if (line_systematic != -1) params.pose_line_systematic_px = line_systematic;  // a bad value goes to check()
+  if (no_line_systematic_fit) params.pose_line_systematic_from_fit = false;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;
   if (sq_rms > 0) params.square_max_corner_rms_px = sq_rms;
@@ -547,7 +555,7 @@ int main(int argc, char** argv) {
           cv::imwrite(fmt::format("{}/WRONG_{}_{:03d}.png", dump, name, n), img);
         }
       }
-      if (!dump.empty() && !ok && dumped < dump_max) {
+      if (!dump.empty() && (!ok || dump_found) && dumped < dump_max) {
         io::ensure_directory(dump);
         cv::imwrite(fmt::format("{}/{}_{:03d}.png", dump, name, n), img);
         if (!detector.debug().marks.empty())

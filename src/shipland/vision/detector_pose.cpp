@@ -615,6 +615,8 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     obs.square_bias_anisotropic = params.square_edge_bias_anisotropic;
     obs.square_blur_ratio_prior = params.square_blur_ratio_prior;
     obs.robust_k_sigma = params.pose_robust_k_sigma;  // vrobust2: Huber loss of the fit
+    obs.line_systematic_px = params.pose_line_systematic_px;
+    obs.line_systematic_from_fit = params.pose_line_systematic_from_fit;
     // 5c. LM on both, with all measurements; the lower cost wins (continuity when ambiguous).
     std::array<PoseFit, 2> fits;
     std::array<bool, 2> ok{};
@@ -710,6 +712,8 @@ int Detector::Impl::refined_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
         obs.square_bias_anisotropic = params.square_edge_bias_anisotropic;
         obs.square_blur_ratio_prior = params.square_blur_ratio_prior;
         obs.robust_k_sigma = params.pose_robust_k_sigma;
+        obs.line_systematic_px = params.pose_line_systematic_px;
+        obs.line_systematic_from_fit = params.pose_line_systematic_from_fit;
         const int other = 1 - best;
         bool refit = refine_pose(camera, obs, cand[static_cast<std::size_t>(best)], fits[static_cast<std::size_t>(best)], params.pixel_sigma_floor_px);
         if (refit && nc == 2 && ok[static_cast<std::size_t>(other)]) ok[static_cast<std::size_t>(other)] = refine_second(other, best);

@@ -222,6 +222,8 @@ void DetectorParams::check() const {
   require(std::isfinite(verify_max_rms_px) && verify_max_rms_px > 0, "verify_max_rms_px", verify_max_rms_px, "> 0 pixels");
   require(std::isfinite(pose_robust_k_sigma) && pose_robust_k_sigma >= 0, "pose_robust_k_sigma", pose_robust_k_sigma,
           ">= 0 sigmas (0 = least squares)");
+  require(std::isfinite(pose_line_systematic_px) && pose_line_systematic_px >= 0, "pose_line_systematic_px",
+          pose_line_systematic_px, ">= 0 pixels");
   require(std::isfinite(verify_line_max_px) && verify_line_max_px > 0, "verify_line_max_px", verify_line_max_px, "> 0 pixels");
   fraction(verify_max_bad_line_fraction, "verify_max_bad_line_fraction");
   require(std::isfinite(track_margin_frac) && track_margin_frac >= 0 && track_margin_frac <= 5, "track_margin_frac",

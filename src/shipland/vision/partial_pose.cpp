@@ -357,6 +357,8 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     // contamination frame 30, a square-outline pose with 2 H lines, was lost with it).
     obs.square_bias_anisotropic = false;
     obs.robust_k_sigma = params.pose_robust_k_sigma;
+    obs.line_systematic_px = params.pose_line_systematic_px;
+    obs.line_systematic_from_fit = params.pose_line_systematic_from_fit;
     // Candidates: the first round's from IPPE on the guess's image of the H's and the square's
     // corners, later rounds' the previous pose and its mirror.
     std::array<Pose, 2> cand;

@@ -402,6 +402,8 @@ void PoseObservations::clear() {
   edge_sigma_px = 2.0;
   sigmas_known = false;
   robust_k_sigma = 0.0;
+  line_systematic_px = 0.0;
+  line_systematic_from_fit = false;
 }
 
 int PoseObservations::line_sample_count() const {
@@ -810,12 +812,20 @@ struct Normal {
   Vec8 g = Vec8::Zero();
   double cost = 0;
   std::array<double, 3> ss{};  // per group, sigma-scaled
+  // lead: the lines' shared offsets (PoseObservations::line_systematic_px / _from_fit), only when
+  // asked for: sum over the lines of IRLS weight^2 x (count / sigma^2) x (offset row)^T (offset
+  // row), upper triangle (the covariance's extra per px^2 of systematic offset variance), of the
+  // squared offsets d^2 (px^2) and of their noise variances sigma^2 / count; the lines counted.
+  Mat8 sys_m = Mat8::Zero();
+  double sys_d2 = 0, sys_var = 0;
+  int sys_lines = 0;
 };
 
 bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& dil,
                       const FitConst& fc, Normal& ne) {
   ne = Normal{};
   const double kr = obs.robust_k_sigma;
+  const bool systematic = obs.line_systematic_px > 0 || obs.line_systematic_from_fit;
   // Adds rows with the IRLS weight of their measure u (Huber: 1 within k, k / u beyond) and the
   // measure's robust cost n rho(u), rho(u) = u^2 within k, 2 k u - k^2 beyond (n = samples).
   const auto add = [&](int group, const double* r, const Row8* J, int rows, double u, double n) {
@@ -865,9 +875,26 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
     lr[static_cast<std::size_t>(nl)] = r;
     lJ[static_cast<std::size_t>(nl)] = J;
     if (++nl < 3) return;
-    const double n = static_cast<double>(obs.lines[line++].count);
-    add(group, lr.data(), lJ.data(), 3, std::sqrt((lr[0] * lr[0] + lr[1] * lr[1] + lr[2] * lr[2]) / n), n);
+    const LineObservation& L = obs.lines[line++];
+    const double n = static_cast<double>(L.count);
+    const double u = std::sqrt((lr[0] * lr[0] + lr[1] * lr[1] + lr[2] * lr[2]) / n);
+    add(group, lr.data(), lJ.data(), 3, u, n);
     nl = 0;
+    if (systematic) {
+      // The offset row is sqrt(n) d / sigma: a shared offset of variance v adds n v / sigma^2 to
+      // its variance (per px^2: n / sigma^2), weighted by the row's IRLS weight squared.
+      const double wr = (kr > 0 && u > kr) ? kr / u : 1.0;
+      const double c = wr * wr * n / (L.sigma_px * L.sigma_px);
+      const Row8& j = lJ[0];
+      for (int b = 0; b < kStates; ++b) {
+        if (j(b) == 0.0) continue;
+        for (int a = 0; a <= b; ++a) ne.sys_m(a, b) += c * j(a) * j(b);
+      }
+      const double d = lr[0] * L.sigma_px / std::sqrt(n);
+      ne.sys_d2 += d * d;
+      ne.sys_var += L.sigma_px * L.sigma_px / n;
+      ++ne.sys_lines;
+    }
   });
   // The dilations' and the square bias' prior (zero, dilation_prior_px) and kappa's (zero,
   // square_blur_ratio_prior), which also keep an unused one determined.
@@ -931,7 +958,7 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   }
   for (const Vec3& p : obs.points_D) extent_m = std::max(extent_m, p.norm());
   for (double r : obs.edge_radius_m) extent_m = std::max(extent_m, r);
-  if (!(obs.dilation_prior_px > 0) || !(obs.square_blur_ratio_prior > 0)) return false;
+  if (!(obs.dilation_prior_px > 0) || !(obs.square_blur_ratio_prior > 0) || !(obs.line_systematic_px >= 0)) return false;
   const double f_px = std::max(camera.fx_px, camera.fy_px);
   Dil dil = Dil::Zero();
   const FitConst fc(camera, obs);
@@ -1044,6 +1071,28 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   if (ldlt.info() != Eigen::Success) return false;
   const Mat8 Hinv = ldlt.solve(Mat8::Identity());
   fit.covariance = s2 * Hinv.topLeftCorner<6, 6>();
+  // lead: the lines' shared offsets (PoseObservations::line_systematic_px). Each line's offset row
+  // (whitened: sqrt(count) d / sigma) has the variance 1 + count (sys / sigma)^2 instead of 1; the
+  // estimate's covariance is then H^-1 (H + E) H^-1 with E the sum of the extra variances times
+  // the rows' outer products, each weighted by its IRLS weight squared (a sandwich estimate: the
+  // fit's weights, the model's noise). The noise part keeps its inflation s2.
+  if (ne.sys_lines > 0) {
+    // Method of moments (DerSimonian & Laird 1986, a random effect between studies): the lines'
+    // offsets at the fit have E[sum d^2] = (sum sigma^2 / n + L tau^2) (L - p) / L, p the states that
+    // move line offsets (the pose's 6, the marks' 3 dilations, the square's 1-2 shifts).
+    const double L = ne.sys_lines;
+    const int p = 6 + (obs.estimate_dilation ? (obs.square_bias_anisotropic ? 5 : 4) : 0);
+    double tau2 = 0;
+    if (obs.line_systematic_from_fit && L > p)
+      tau2 = std::max(0.0, (ne.sys_d2 * L / (L - p) - ne.sys_var) / L);
+    const double sys2 = std::max(obs.line_systematic_px * obs.line_systematic_px, tau2);
+    fit.line_systematic_px = std::sqrt(sys2);
+    if (sys2 > 0) {
+      const Mat8 M = full(ne.sys_m);
+      fit.covariance += sys2 * (Hinv * M * Hinv).topLeftCorner<6, 6>();
+      fit.covariance = 0.5 * (fit.covariance + fit.covariance.transpose()).eval();
+    }
+  }
   fit.covariance = 0.5 * (fit.covariance + fit.covariance.transpose()).eval();
   return T.R.allFinite() && T.t.allFinite() && fit.covariance.allFinite();
 }

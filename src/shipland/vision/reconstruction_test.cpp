@@ -491,6 +491,85 @@ TEST(Reconstruction, CovarianceMatchesTheScatterOfNoisyEstimates) {
   }
 }
 
+// lead: lines whose samples share an offset (a shadow over part of the pad, the deck's texture),
+// Monte Carlo: 12 H edges and the square's 4 sides, 24 samples each of 0.1 px noise, every line
+// moved by its own offset of sigma 0.15 px, the marks' dilation and the square's bias fitted. The
+// covariance from the samples alone is far too small (NEES ~ 6 x (0.15 / (0.1 / sqrt 24))^2 / 10);
+// with the offsets' estimate from the fit (PoseObservations::line_systematic_from_fit) the mean
+// NEES comes near 6, its degrees of freedom. Without the shared offsets, the estimate leaves the
+// covariance nearly as it was.
+TEST(Reconstruction, TheLinesSharedOffsetsEstimatedFromTheFitWidenTheCovariance) {
+  const HelipadGeometry g;
+  const CameraModel cam = CameraModel::paper_default();
+  const auto corners = g.h_corners_D();
+  const double h = 0.5 * g.size_m;
+  const std::array<Vec3, 4> sq{Vec3(h, h, 0), Vec3(-h, h, 0), Vec3(-h, -h, 0), Vec3(h, -h, 0)};
+  const Pose T = Pose::from_xyz_rpy(Vec3(0.02, -0.03, 5 * g.size_m), Vec3(0.3, -0.2, 0.7));
+  const auto run = [&](double shared_px, bool from_fit, double& mean_nees, double& mean_sys_px) {
+    Rng rng(43, 0);
+    const int trials = 300;
+    mean_nees = mean_sys_px = 0;
+    for (int i = 0; i < trials; ++i) {
+      PoseObservations obs;
+      obs.sigmas_known = true;
+      obs.estimate_dilation = true;
+      obs.line_systematic_from_fit = from_fit;
+      const auto add_line = [&](const Vec3& a, const Vec3& b, int group) {
+        LineObservation L;
+        L.a_D = a;
+        L.b_D = b;
+        Vec2 qa, qb;
+        cam.project(T * a, qa);
+        cam.project(T * b, qb);
+        const Vec2 t = (qb - qa).normalized(), n(-t.y(), t.x());
+        const double offset = rng.normal(0, shared_px);
+        constexpr int kSamples = 24;
+        std::array<Vec2, kSamples> q;
+        for (int s = 0; s < kSamples; ++s) {
+          Vec2 p;
+          cam.project(T * (a + (s + 0.5) / kSamples * (b - a)), p);
+          q[static_cast<std::size_t>(s)] = p + n * (offset + rng.normal(0, 0.1));
+          L.centroid_px += q[static_cast<std::size_t>(s)] / kSamples;
+        }
+        for (const Vec2& p : q) L.scatter += (p - L.centroid_px) * (p - L.centroid_px).transpose();
+        L.count = kSamples;
+        L.sigma_px = 0.1;
+        L.dilation_group = group;
+        L.outward = n;
+        obs.lines.push_back(L);
+      };
+      for (int e = 0; e < 12; ++e) add_line(corners[static_cast<std::size_t>(e)], corners[static_cast<std::size_t>((e + 1) % 12)], 1);
+      for (int e = 0; e < 4; ++e) add_line(sq[static_cast<std::size_t>(e)], sq[static_cast<std::size_t>((e + 1) % 4)], 2);
+      Pose est = T;
+      PoseFit fit;
+      ASSERT_TRUE(refine_pose(cam, obs, est, fit, 0.01)) << i;
+      Eigen::Matrix<double, 6, 1> e;
+      e.head<3>() = est.t - T.t;
+      const Eigen::AngleAxisd aa(est.R * T.R.transpose());
+      e.tail<3>() = aa.angle() * aa.axis();
+      mean_nees += e.dot(fit.covariance.ldlt().solve(e)) / trials;
+      mean_sys_px += fit.line_systematic_px / trials;
+    }
+  };
+  double nees_off = 0, nees_on = 0, nees_none = 0, nees_none_on = 0, sys_off = 0, sys_on = 0, sys_none = 0, sys_none_on = 0;
+  run(0.15, false, nees_off, sys_off);
+  run(0.15, true, nees_on, sys_on);
+  run(0.0, false, nees_none, sys_none);
+  run(0.0, true, nees_none_on, sys_none_on);
+  std::printf("mean NEES: shared offsets 0.15 px %.1f without the estimate, %.2f with it (estimate %.3f px); none %.2f / %.2f (%.3f px)\n",
+              nees_off, nees_on, sys_on, nees_none, nees_none_on, sys_none_on);
+  EXPECT_GT(nees_off, 30.0);
+  EXPECT_GT(nees_on, 3.0);
+  EXPECT_LT(nees_on, 12.0);
+  EXPECT_GT(sys_on, 0.08);
+  EXPECT_LT(sys_on, 0.2);
+  EXPECT_EQ(sys_off, 0.0);
+  EXPECT_GT(nees_none, 4.0);  // the samples' own noise: near 6 either way
+  EXPECT_LT(nees_none, 8.0);
+  EXPECT_GT(nees_none_on, 0.7 * nees_none);
+  EXPECT_LE(nees_none_on, nees_none);
+}
+
 TEST(Reconstruction, Rotating180AboutDeckZKeepsTheCentreAndIsAnInvolution) {
   const Pose T = Pose::from_xyz_rpy(Vec3(0.1, 0.2, 1.0), Vec3(0.1, 0.2, 0.3));
   const Pose U = rotated_180_about_deck_z(T);

@@ -277,6 +277,13 @@ TEST(Robust, BadRobustnessParametersAreInputErrorsNamingTheField) {
   p.pose_robust_k_sigma = -1.0;
   EXPECT_THROW(p.check(), InputError);
   p = DetectorParams{};
+  p.pose_line_systematic_px = -0.1;  // lead: the lines' shared offset floor, px >= 0
+  EXPECT_THROW(p.check(), InputError);
+  p.pose_line_systematic_px = std::nan("");
+  EXPECT_THROW(p.check(), InputError);
+  p.pose_line_systematic_px = 0.05;
+  EXPECT_NO_THROW(p.check());
+  p = DetectorParams{};
   p.verify_max_bad_line_fraction = 1.5;
   EXPECT_THROW(p.check(), InputError);
 }
