@@ -207,13 +207,13 @@ struct DetectorParams {
   /// samples' RMS distance to the projected line); 0 = least squares. Lines bent by dirt, an
   /// occluder's or a shadow's edge taken for a mark's then pull the pose with a bounded force.
   double pose_robust_k_sigma = 3.0;
-  /// lead: the reported covariance includes a systematic offset of each straight edge (H edges, the
-  /// square's sides): the share of a line's error that its samples have in common (a shadow over
+  /// lead: the reported covariance includes a systematic offset and tilt of each straight edge (H
+  /// edges, the square's sides): the share of a line's error that its samples have in common (a shadow over
   /// part of the pad, the deck's texture), which more samples do not average away. Its sigma is
   /// max(pose_line_systematic_px, the fit's own estimate from the lines' offsets when
   /// pose_line_systematic_from_fit) px (PoseObservations::line_systematic_px). The covariance
   /// only; no pose changes. The printed pad under shadows (robust_eval --look dark_on_light, seed
-  /// 7): mean NEES 60 without, 20 with the estimate; the clean cases' NEES stay at 1.2.
+  /// 7): mean NEES 60 without, 16 with the estimate; the clean cases' NEES stay at 1.2.
   double pose_line_systematic_px = 0.0;  ///< px, >= 0 (0 = no floor)
   bool pose_line_systematic_from_fit = true;
   /// vrobust2, 5d: an H edge whose samples' RMS distance to the pose's projected edge is above

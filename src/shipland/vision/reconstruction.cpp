@@ -812,13 +812,18 @@ struct Normal {
   Vec8 g = Vec8::Zero();
   double cost = 0;
   std::array<double, 3> ss{};  // per group, sigma-scaled
-  // lead: the lines' shared offsets (PoseObservations::line_systematic_px / _from_fit), only when
-  // asked for: sum over the lines of IRLS weight^2 x (count / sigma^2) x (offset row)^T (offset
-  // row), upper triangle (the covariance's extra per px^2 of systematic offset variance), of the
-  // squared offsets d^2 (px^2) and of their noise variances sigma^2 / count; the lines counted.
-  Mat8 sys_m = Mat8::Zero();
-  double sys_d2 = 0, sys_var = 0;
-  int sys_lines = 0;
+  // lead: the lines' shared errors (PoseObservations::line_systematic_px / _from_fit), only when
+  // asked for; [0] their offsets, [1] their tilts. Over each line's offset row (sqrt(n) d / sigma)
+  // and turn row (its tilt times w sqrt(sum t^2)), with the row's IRLS weight w and its extra
+  // variance per px^2 of shared error v (n / sigma^2 for the offset; n / (3 sigma^2) for the tilt,
+  // an error growing linearly to the line's ends): sum w j^T j (upper triangle), sum w^2 v j^T j,
+  // sum w r^2, sum w v.
+  struct Shared {
+    Mat8 g = Mat8::Zero();
+    Mat8 m = Mat8::Zero();
+    double r2 = 0, v = 0, w = 0;
+  };
+  std::array<Shared, 2> shared{};
 };
 
 bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& dil,
@@ -881,19 +886,40 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
     add(group, lr.data(), lJ.data(), 3, u, n);
     nl = 0;
     if (systematic) {
-      // The offset row is sqrt(n) d / sigma: a shared offset of variance v adds n v / sigma^2 to
-      // its variance (per px^2: n / sigma^2), weighted by the row's IRLS weight squared.
       const double wr = (kr > 0 && u > kr) ? kr / u : 1.0;
-      const double c = wr * wr * n / (L.sigma_px * L.sigma_px);
-      const Row8& j = lJ[0];
-      for (int b = 0; b < kStates; ++b) {
-        if (j(b) == 0.0) continue;
-        for (int a = 0; a <= b; ++a) ne.sys_m(a, b) += c * j(a) * j(b);
+      const auto add_shared = [&](Normal::Shared& sh, const Row8& j, double res, double v) {
+        for (int b = 0; b < kStates; ++b) {
+          if (j(b) == 0.0) continue;
+          for (int a = 0; a <= b; ++a) {
+            sh.g(a, b) += wr * j(a) * j(b);
+            sh.m(a, b) += wr * wr * v * j(a) * j(b);
+          }
+        }
+        sh.r2 += wr * res * res;
+        sh.v += wr * v;
+        sh.w += wr;
+      };
+      const double s2 = L.sigma_px * L.sigma_px;
+      add_shared(ne.shared[0], lJ[0], lr[0], n / s2);
+      // The turn: the scatter's two rows w Lc^T n turned onto the samples' own direction (the
+      // scatter's major axis u, eigenvalue l1 = sum of t^2 along it): w sqrt(l1) u^T n, the line's
+      // tilt in radians times w sqrt(l1). The combination c = sqrt(l1) Lc^-1 u is a unit vector.
+      // A shared error e t / h along the line (h = sqrt(3 l1 / n), the half-length of evenly
+      // spread samples) adds n e^2 / (3 sigma^2) to that row's variance.
+      const Eigen::Matrix2d& S = L.scatter;
+      const double ha = 0.5 * (S(0, 0) - S(1, 1)), hb = S(0, 1);
+      const double l1 = 0.5 * (S(0, 0) + S(1, 1)) + std::sqrt(ha * ha + hb * hb);
+      const Eigen::Matrix2d Lc = cholesky2(S);
+      const Vec2 u_a(hb, l1 - S(0, 0)), u_b(l1 - S(1, 1), hb);  // both solve (S - l1 I) u = 0
+      Vec2 dir = u_a.squaredNorm() >= u_b.squaredNorm() ? u_a : u_b;
+      const double dn = dir.norm();
+      if (dn > 0 && l1 > 0 && Lc(0, 0) > 1e-12 * std::sqrt(l1) && Lc(1, 1) > 1e-12 * std::sqrt(l1)) {
+        dir /= dn;
+        // c = sqrt(l1) Lc^-1 u by forward substitution (Lc lower triangular).
+        const double c0 = std::sqrt(l1) * dir.x() / Lc(0, 0);
+        const double c1 = (std::sqrt(l1) * dir.y() - Lc(1, 0) * c0) / Lc(1, 1);
+        add_shared(ne.shared[1], c0 * lJ[1] + c1 * lJ[2], c0 * lr[1] + c1 * lr[2], n / (3.0 * s2));
       }
-      const double d = lr[0] * L.sigma_px / std::sqrt(n);
-      ne.sys_d2 += d * d;
-      ne.sys_var += L.sigma_px * L.sigma_px / n;
-      ++ne.sys_lines;
     }
   });
   // The dilations' and the square bias' prior (zero, dilation_prior_px) and kappa's (zero,
@@ -1071,27 +1097,28 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   if (ldlt.info() != Eigen::Success) return false;
   const Mat8 Hinv = ldlt.solve(Mat8::Identity());
   fit.covariance = s2 * Hinv.topLeftCorner<6, 6>();
-  // lead: the lines' shared offsets (PoseObservations::line_systematic_px). Each line's offset row
-  // (whitened: sqrt(count) d / sigma) has the variance 1 + count (sys / sigma)^2 instead of 1; the
-  // estimate's covariance is then H^-1 (H + E) H^-1 with E the sum of the extra variances times
-  // the rows' outer products, each weighted by its IRLS weight squared (a sandwich estimate: the
-  // fit's weights, the model's noise). The noise part keeps its inflation s2.
-  if (ne.sys_lines > 0) {
-    // Method of moments (DerSimonian & Laird 1986, a random effect between studies): the lines'
-    // offsets at the fit have E[sum d^2] = (sum sigma^2 / n + L tau^2) (L - p) / L, p the states that
-    // move line offsets (the pose's 6, the marks' 3 dilations, the square's 1-2 shifts).
-    const double L = ne.sys_lines;
-    const int p = 6 + (obs.estimate_dilation ? (obs.square_bias_anisotropic ? 5 : 4) : 0);
+  // lead: the lines' shared offsets and tilts (PoseObservations::line_systematic_px). A line's
+  // offset row (whitened: sqrt(n) d / sigma) has the variance 1 + v sys^2 instead of 1 (v = n /
+  // sigma^2), its turn row 1 + n sys^2 / (3 sigma^2); the estimate's covariance is then
+  // H^-1 (H + sys^2 M) H^-1 (Normal::Shared::m: the rows' outer products times v and their IRLS
+  // weight squared; a sandwich: the fit's weights, the model's noise). The noise part keeps s2.
+  for (int k = 0; k < 2; ++k) {
+    const Normal::Shared& sh = ne.shared[static_cast<std::size_t>(k)];
+    if (sh.w <= 0) continue;
+    // The method of moments (DerSimonian & Laird 1986, the spread between studies) with the rows'
+    // leverages h = w j H^-1 j^T: E[w r^2] = (1 - h)(1 + v tau^2), so tau^2 = (sum w r^2 - sum w
+    // (1 - h)) / sum w v (1 - h), the sums of w h and w v h being traces of H^-1 G and H^-1 M.
+    const Mat8 G = full(sh.g), M = full(sh.m);
     double tau2 = 0;
-    if (obs.line_systematic_from_fit && L > p)
-      tau2 = std::max(0.0, (ne.sys_d2 * L / (L - p) - ne.sys_var) / L);
-    const double sys2 = std::max(obs.line_systematic_px * obs.line_systematic_px, tau2);
-    fit.line_systematic_px = std::sqrt(sys2);
-    if (sys2 > 0) {
-      const Mat8 M = full(ne.sys_m);
-      fit.covariance += sys2 * (Hinv * M * Hinv).topLeftCorner<6, 6>();
-      fit.covariance = 0.5 * (fit.covariance + fit.covariance.transpose()).eval();
+    if (obs.line_systematic_from_fit) {
+      const double free = sh.w - (Hinv * G).trace();
+      const double spread = sh.v - (Hinv * M).trace();
+      if (free > 0 && spread > 0) tau2 = std::max(0.0, (sh.r2 - free) / spread);
     }
+    const double sys2 = std::max(obs.line_systematic_px * obs.line_systematic_px, tau2);
+    (k == 0 ? fit.line_systematic_px : fit.line_systematic_tilt_px) = std::sqrt(sys2);
+    // The fit's estimate under that noise (a sandwich of H): H^-1 (H + sys2 M) H^-1.
+    if (sys2 > 0) fit.covariance += sys2 * (Hinv * M * Hinv).topLeftCorner<6, 6>();
   }
   fit.covariance = 0.5 * (fit.covariance + fit.covariance.transpose()).eval();
   return T.R.allFinite() && T.t.allFinite() && fit.covariance.allFinite();

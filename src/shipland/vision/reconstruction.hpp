@@ -111,13 +111,15 @@ struct PoseObservations {
   /// linearly (2 k u - k^2 instead of u^2), so a line bent by dirt or an occluder's edge taken for a
   /// mark's pulls the pose with a bounded force (Huber 1964; IRLS weights k / u inside the LM).
   double robust_k_sigma = 0.0;
-  /// lead: a systematic offset of each straight edge: the part of a line's error that its samples
+  /// lead: a systematic error of each straight edge: the part of a line's error that its samples
   /// share (a shadow over part of the pad, the deck's texture, the camera's response at that line's
   /// contrast), which more samples do not average away. It enters the covariance only, as a random
-  /// offset of each line at its centroid, of sigma max(line_systematic_px, the fit's estimate when
-  /// line_systematic_from_fit) px: PoseFit::covariance gains H^-1 E H^-1 (the sandwich of the fit's
-  /// normal matrix H with the lines' extra variance E). The estimate is the method of moments on the
-  /// lines' offsets at the fit (PoseFit::line_systematic_px). The fit itself is unchanged.
+  /// offset of each line at its centroid and a random tilt (an error growing linearly to its ends),
+  /// each of sigma max(line_systematic_px, the fit's estimate when line_systematic_from_fit) px:
+  /// PoseFit::covariance gains H^-1 E H^-1 (the sandwich of the fit's normal matrix H with the
+  /// lines' extra variance E). The estimates are the method of moments on the lines' offsets and
+  /// tilts at the fit, with their leverages (PoseFit::line_systematic_px, line_systematic_tilt_px).
+  /// The fit itself is unchanged.
   double line_systematic_px = 0.0;  ///< px, >= 0 (0 = no floor)
   bool line_systematic_from_fit = false;
 
@@ -155,6 +157,8 @@ struct PoseFit {
   /// lead: the lines' systematic offset that the covariance includes (PoseObservations::
   /// line_systematic_px, line_systematic_from_fit), px; 0 when neither is asked for.
   double line_systematic_px = 0.0;
+  /// lead: the same for the lines' shared tilts, as a shared error at each line's ends, px.
+  double line_systematic_tilt_px = 0.0;
   /// vspeed3: why the iterations ended early against a rival (LmRival); kNone = the LM's own stop.
   enum class RivalStop { kNone, kAbandoned, kMerged };
   RivalStop rival_stop = RivalStop::kNone;

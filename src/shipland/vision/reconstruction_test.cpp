@@ -491,13 +491,13 @@ TEST(Reconstruction, CovarianceMatchesTheScatterOfNoisyEstimates) {
   }
 }
 
-// lead: lines whose samples share an offset (a shadow over part of the pad, the deck's texture),
+// lead: lines whose samples share an error (a shadow over part of the pad, the deck's texture),
 // Monte Carlo: 12 H edges and the square's 4 sides, 24 samples each of 0.1 px noise, every line
-// moved by its own offset of sigma 0.15 px, the marks' dilation and the square's bias fitted. The
-// covariance from the samples alone is far too small (NEES ~ 6 x (0.15 / (0.1 / sqrt 24))^2 / 10);
-// with the offsets' estimate from the fit (PoseObservations::line_systematic_from_fit) the mean
-// NEES comes near 6, its degrees of freedom. Without the shared offsets, the estimate leaves the
-// covariance nearly as it was.
+// moved by its own offset of sigma 0.15 px, or turned by its own tilt (an error growing linearly
+// to sigma 0.15 px at its ends), the marks' dilation and the square's bias fitted. The covariance
+// from the samples alone is far too small; with the shared errors' estimates from the fit
+// (PoseObservations::line_systematic_from_fit) the mean NEES comes near 6, its degrees of freedom.
+// Without shared errors, the estimates leave the covariance nearly as it was.
 TEST(Reconstruction, TheLinesSharedOffsetsEstimatedFromTheFitWidenTheCovariance) {
   const HelipadGeometry g;
   const CameraModel cam = CameraModel::paper_default();
@@ -505,7 +505,7 @@ TEST(Reconstruction, TheLinesSharedOffsetsEstimatedFromTheFitWidenTheCovariance)
   const double h = 0.5 * g.size_m;
   const std::array<Vec3, 4> sq{Vec3(h, h, 0), Vec3(-h, h, 0), Vec3(-h, -h, 0), Vec3(h, -h, 0)};
   const Pose T = Pose::from_xyz_rpy(Vec3(0.02, -0.03, 5 * g.size_m), Vec3(0.3, -0.2, 0.7));
-  const auto run = [&](double shared_px, bool from_fit, double& mean_nees, double& mean_sys_px) {
+  const auto run = [&](double shared_px, double tilt_px, bool from_fit, double& mean_nees, double& mean_sys_px) {
     Rng rng(43, 0);
     const int trials = 300;
     mean_nees = mean_sys_px = 0;
@@ -522,13 +522,13 @@ TEST(Reconstruction, TheLinesSharedOffsetsEstimatedFromTheFitWidenTheCovariance)
         cam.project(T * a, qa);
         cam.project(T * b, qb);
         const Vec2 t = (qb - qa).normalized(), n(-t.y(), t.x());
-        const double offset = rng.normal(0, shared_px);
+        const double offset = rng.normal(0, shared_px), end = rng.normal(0, tilt_px);
         constexpr int kSamples = 24;
         std::array<Vec2, kSamples> q;
         for (int s = 0; s < kSamples; ++s) {
           Vec2 p;
           cam.project(T * (a + (s + 0.5) / kSamples * (b - a)), p);
-          q[static_cast<std::size_t>(s)] = p + n * (offset + rng.normal(0, 0.1));
+          q[static_cast<std::size_t>(s)] = p + n * (offset + end * (2.0 * (s + 0.5) / kSamples - 1.0) + rng.normal(0, 0.1));
           L.centroid_px += q[static_cast<std::size_t>(s)] / kSamples;
         }
         for (const Vec2& p : q) L.scatter += (p - L.centroid_px) * (p - L.centroid_px).transpose();
@@ -548,16 +548,26 @@ TEST(Reconstruction, TheLinesSharedOffsetsEstimatedFromTheFitWidenTheCovariance)
       const Eigen::AngleAxisd aa(est.R * T.R.transpose());
       e.tail<3>() = aa.angle() * aa.axis();
       mean_nees += e.dot(fit.covariance.ldlt().solve(e)) / trials;
-      mean_sys_px += fit.line_systematic_px / trials;
+      mean_sys_px += (shared_px > 0 ? fit.line_systematic_px : fit.line_systematic_tilt_px) / trials;
     }
   };
   double nees_off = 0, nees_on = 0, nees_none = 0, nees_none_on = 0, sys_off = 0, sys_on = 0, sys_none = 0, sys_none_on = 0;
-  run(0.15, false, nees_off, sys_off);
-  run(0.15, true, nees_on, sys_on);
-  run(0.0, false, nees_none, sys_none);
-  run(0.0, true, nees_none_on, sys_none_on);
-  std::printf("mean NEES: shared offsets 0.15 px %.1f without the estimate, %.2f with it (estimate %.3f px); none %.2f / %.2f (%.3f px)\n",
-              nees_off, nees_on, sys_on, nees_none, nees_none_on, sys_none_on);
+  double nees_tilt_off = 0, nees_tilt_on = 0, sys_tilt_off = 0, sys_tilt_on = 0;
+  run(0.15, 0.0, false, nees_off, sys_off);
+  run(0.15, 0.0, true, nees_on, sys_on);
+  run(0.0, 0.15, false, nees_tilt_off, sys_tilt_off);
+  run(0.0, 0.15, true, nees_tilt_on, sys_tilt_on);
+  run(0.0, 0.0, false, nees_none, sys_none);
+  run(0.0, 0.0, true, nees_none_on, sys_none_on);
+  std::printf("mean NEES: shared offsets 0.15 px %.1f without the estimate, %.2f with it (estimate %.3f px); shared tilts 0.15 px "
+              "at the ends %.1f / %.2f (%.3f px); none %.2f / %.2f\n",
+              nees_off, nees_on, sys_on, nees_tilt_off, nees_tilt_on, sys_tilt_on, nees_none, nees_none_on);
+  EXPECT_GT(nees_tilt_off, 15.0);
+  EXPECT_GT(nees_tilt_on, 3.0);
+  EXPECT_LT(nees_tilt_on, 12.0);
+  EXPECT_GT(sys_tilt_on, 0.08);
+  EXPECT_LT(sys_tilt_on, 0.2);
+  EXPECT_EQ(sys_tilt_off, 0.0);
   EXPECT_GT(nees_off, 30.0);
   EXPECT_GT(nees_on, 3.0);
   EXPECT_LT(nees_on, 12.0);
