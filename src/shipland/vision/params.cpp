@@ -58,6 +58,10 @@ void QuarterLimits::check(const std::string& name) const {
   in_range(min_paint_in_area, "min_paint_in_area", 8.0);
   in_range(min_other_area, "min_other_area", 8.0);
   require(max_contradictions >= 0, name + ".max_contradictions", max_contradictions, ">= 0");
+  require(std::isfinite(occluder_margin_frac) && occluder_margin_frac > 0 && occluder_margin_frac <= colour_frac, name + ".occluder_margin_frac",
+          occluder_margin_frac, "in (0, colour_frac] of the ring's contrast");
+  require(std::isfinite(occluder_min_area) && occluder_min_area > 0 && occluder_min_area <= 8.0, name + ".occluder_min_area", occluder_min_area,
+          "in (0, 8] strokes squared");
 }
 
 void DetectorParams::check() const {

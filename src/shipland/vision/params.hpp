@@ -43,6 +43,18 @@ struct QuarterLimits {
   double min_paint_in_area = 0.4;     ///< paint inside the pose's H, strokes squared (26 points)
   double min_other_area = 0.2;        ///< what contradicts the other quarter, strokes squared (13 points)
   int max_contradictions = 0;         ///< points contradicting the pose's quarter; >= 0
+  /// vocc7: a light occluder's own colour (quarter_test.cpp). Between the H's circumscribed circle
+  /// (radius 0.25 S at either quarter) plus the outer band and the grid's edge (the ring's inner
+  /// edge less the band) the helipad has only bare pad, so what reads as paint there is something
+  /// over the pad; at least occluder_min_area of it gives the occluder's colour (per-channel
+  /// medians). If that colour differs from the ring's paint by more than occluder_margin_frac of
+  /// the ring's contrast (any channel), a grid point read as paint counts as paint only when its
+  /// colour is nearer the ring's paint than the occluder's by that margin (max channel
+  /// difference); else it has no verdict. An occluder as white as the paint changes nothing (its
+  /// points still contradict both quarters). Off: every point read as paint counts as paint.
+  bool occluder_colour = true;
+  double occluder_margin_frac = 0.1;  ///< of the ring's contrast, (0, colour_frac]
+  double occluder_min_area = 0.2;     ///< strokes squared (13 points at step_frac 0.125), (0, 8]
   int points(double area) const;      ///< grid points of an area in strokes squared (rounded up)
   void check(const std::string& name) const;
 };
@@ -481,6 +493,13 @@ struct DetectorParams {
   /// at the quarter turn a dense test of the H's area picks, for an H mostly hidden; the partial
   /// pose then needs no fraction of H evidence, only nothing seen against it. Off: no such pose.
   bool square_quarter_test = true;
+  /// vocc7: the quarter test also tries each completion of a quad (add_completions: one side taken
+  /// for an occluder's edge, the square rebuilt from the other three measured sides and its known
+  /// size, square_complete_sides), not only the quads with their 4 sides measured: a bar across
+  /// the pad that hides one side and most of the H leaves the square fixed by its other three
+  /// sides and the ring, up to the quarter turn (robust_eval --seed 7 occlusion_25 frame 145, a
+  /// light bar over one side and the H's centre). Off: only quads with 4 sides measured.
+  bool square_quarter_completions = true;
   /// vcont4: the square hypothesis's pad level (robust.cpp square_hypothesis). Below the marks'
   /// threshold a zone holding the deck has two levels, the deck's and the pad's; the deck
   /// surrounds the pad, so the zone's own border (its pixels next to one outside it or on the

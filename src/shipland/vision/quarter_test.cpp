@@ -105,6 +105,65 @@ bool Detector::Impl::quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coars
   const double step = lim.step_frac * st;
   const double r_lim = g.ring_inner_frac * S - band_out;
   const int n = static_cast<int>(r_lim / step);
+  // One grid point's reading: 0 no verdict, 1 paint, 2 bare pad, at uv and at its 4 neighbours
+  // flat_px away (col: the point's own colour).
+  const auto read = [&](const Vec2& u, Vec3& col) {
+    const double v = sample_intensity(bgr, u, dark);
+    if (v < 0) return 0;
+    const double t = (v - level_ground) / contrast;
+    const bool maybe_paint = t >= lim.paint_min_frac, maybe_bare = std::abs(t) <= lim.bare_max_frac;
+    if (!maybe_paint && !maybe_bare) return 0;
+    if (!sample_bgr(bgr, u, col)) return 0;
+    if (maybe_paint) return (col - paint_bgr).cwiseAbs().maxCoeff() <= colour_tol ? 1 : 0;
+    return (col - ground_bgr).cwiseAbs().maxCoeff() <= colour_tol ? 2 : 0;
+  };
+  const auto read_flat = [&](const Vec2& uv, Vec3& col) {
+    const int r0 = read(uv, col);
+    if (r0 == 0) return 0;
+    const double f = lim.flat_px;
+    Vec3 c_n;
+    if (read(uv + Vec2(f, 0), c_n) != r0 || read(uv - Vec2(f, 0), c_n) != r0 || read(uv + Vec2(0, f), c_n) != r0 ||
+        read(uv - Vec2(0, f), c_n) != r0)
+      return 0;
+    return r0;
+  };
+  // vocc7: a light occluder's own colour. Between the H's circumscribed circle (at either quarter)
+  // and the ring's inner edge the helipad has bare pad only, so what reads as paint there (farther
+  // than the band from both H_q) is something over the pad: its colour, the per-channel median of
+  // those points, is the occluder's model. Where that model is farther than occluder_margin_frac of
+  // the contrast from the ring's paint colour, a point read as paint counts as paint only when its
+  // colour is nearer the ring's paint than the occluder's by that margin, else it has no verdict
+  // (an occluder over the H or over the bare pad, or a mixed pixel between). A model within the
+  // margin of the paint (a white occluder, paint-coloured dirt, a decoy's paint) changes nothing:
+  // those points contradict both quarters as before.
+  bool occ_model = false;
+  Vec3 occ_bgr = Vec3::Zero();
+  const double occ_margin = lim.occluder_margin_frac * contrast;
+  if (lim.occluder_colour) {
+    const double r_out = std::hypot(h.xo, h.yo) + band_out;
+    std::array<std::array<int, 256>, 3> hist{};
+    int n_occ = 0;
+    for (int i = -n; i <= n; ++i)
+      for (int k = -n; k <= n; ++k) {
+        const double x = i * step, y = k * step, r2 = x * x + y * y;
+        if (r2 > r_lim * r_lim || r2 <= r_out * r_out) continue;
+        Vec3 col;
+        if (read_flat(to_px(x, y), col) != 1) continue;
+        for (int c = 0; c < 3; ++c) ++hist[static_cast<std::size_t>(c)][static_cast<std::size_t>(std::clamp(static_cast<int>(std::lround(col(c))), 0, 255))];
+        ++n_occ;
+      }
+    if (n_occ >= lim.points(lim.occluder_min_area)) {
+      for (int c = 0; c < 3; ++c) {
+        int acc = 0, v = 0;
+        for (; v < 255; ++v)
+          if ((acc += hist[static_cast<std::size_t>(c)][static_cast<std::size_t>(v)]) * 2 >= n_occ) break;
+        occ_bgr(c) = v;
+      }
+      occ_model = (occ_bgr - paint_bgr).cwiseAbs().maxCoeff() > occ_margin;
+    }
+    qc.occluder_points = n_occ;
+    qc.occluder_model = occ_model;
+  }
   for (int i = -n; i <= n; ++i)
     for (int k = -n; k <= n; ++k) {
       const double x = i * step, y = k * step;
@@ -112,22 +171,14 @@ bool Detector::Impl::quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coars
       const Vec2 uv = to_px(x, y);
       if (sample_intensity(bgr, uv, dark) < 0) continue;
       ++qc.points;
-      // 0 no verdict, 1 paint, 2 bare pad, at uv and at its 4 neighbours flat_px away.
-      const auto read = [&](const Vec2& u) {
-        const double v = sample_intensity(bgr, u, dark);
-        if (v < 0) return 0;
-        const double t = (v - level_ground) / contrast;
-        const bool maybe_paint = t >= lim.paint_min_frac, maybe_bare = std::abs(t) <= lim.bare_max_frac;
-        if (!maybe_paint && !maybe_bare) return 0;
-        Vec3 col;
-        if (!sample_bgr(bgr, u, col)) return 0;
-        if (maybe_paint) return (col - paint_bgr).cwiseAbs().maxCoeff() <= colour_tol ? 1 : 0;
-        return (col - ground_bgr).cwiseAbs().maxCoeff() <= colour_tol ? 2 : 0;
-      };
-      const int r0 = read(uv);
+      Vec3 col;
+      int r0 = read_flat(uv, col);
+      if (r0 == 1 && occ_model &&
+          (col - paint_bgr).cwiseAbs().maxCoeff() + occ_margin > (col - occ_bgr).cwiseAbs().maxCoeff()) {
+        ++qc.occluded;
+        r0 = 0;
+      }
       if (r0 == 0) continue;
-      const double f = lim.flat_px;
-      if (read(uv + Vec2(f, 0)) != r0 || read(uv - Vec2(f, 0)) != r0 || read(uv + Vec2(0, f)) != r0 || read(uv - Vec2(0, f)) != r0) continue;
       const bool paint = r0 == 1, bare = r0 == 2;
       qc.paint += paint;
       qc.bare += bare;
@@ -145,6 +196,8 @@ bool Detector::Impl::quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coars
         }
       }
     }
+  VQ_LOG("  QT: %s occluder %d points, model %d (%.0f %.0f %.0f), %d given no verdict\n", coarse ? "coarse" : "final", qc.occluder_points,
+         static_cast<int>(qc.occluder_model), occ_bgr(0), occ_bgr(1), occ_bgr(2), qc.occluded);
   VQ_LOG("  QT: %s points %d paint %d bare %d | q0 paint_in %d bare_out %d against %d+%d | q1 paint_in %d bare_out %d against %d+%d\n",
          coarse ? "coarse" : "final", qc.points, qc.paint, qc.bare, qc.paint_in[0], qc.bare_out[0], qc.paint_out[0], qc.bare_in[0],
          qc.paint_in[1], qc.bare_out[1], qc.paint_out[1], qc.bare_in[1]);

@@ -28,6 +28,9 @@ struct QuarterCounts {
   int paint_out[2] = {0, 0}; ///< paint farther than the band outside H_q (contradicts q)
   int bare_in[2] = {0, 0};   ///< bare pad deeper than the band inside H_q (contradicts q)
   bool levels = false;       ///< the ring gave the paint's and the ground's levels and colour
+  int occluder_points = 0;   ///< vocc7: paint-read points between the H's circumscribed circle and the ring (an occluder's)
+  bool occluder_model = false;  ///< vocc7: their colour is a model distinct from the ring's paint (QuarterLimits::occluder_colour)
+  int occluded = 0;          ///< vocc7: points read as paint but nearer the occluder's colour, given no verdict
   int contradictions(int q) const { return paint_out[q] + bare_in[q]; }
 };
 

@@ -1323,6 +1323,10 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // square_complete_min_frac of the side (else the quad is the square already) and less than
   // square_complete_max_frac.
   const Mat3 K = camera.K(), K_inv = K.inverse();
+  // vocc7: the completions kept for the quarter test (square_quarter_completions); fixed storage.
+  constexpr int kMaxCompleted = 64;
+  std::array<std::array<Vec2, 4>, kMaxCompleted> completed;
+  int n_completed = 0;
   const auto add_completions = [&](const std::array<Vec2, 4>& cr, int o, int qi, unsigned measured, int only_side) {
     double side_px = 0;
     for (int k = 0; k < 4; ++k) side_px += 0.25 * (cr[static_cast<std::size_t>((k + 1) % 4)] - cr[static_cast<std::size_t>(k)]).norm();
@@ -1342,6 +1346,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       if (hi < std::max(2.0, params.square_complete_min_frac * side_px) || lo < -std::max(2.0, params.square_complete_min_frac * side_px) ||
           hi > params.square_complete_max_frac * side_px)
         continue;
+      if (params.square_quarter_completions && n_completed < kMaxCompleted) completed[static_cast<std::size_t>(n_completed++)] = v;
       add_yaws(v, o, qi, j, measured);
     }
   };
@@ -1468,8 +1473,16 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // are read from one grid at the first).
   if (!params.square_quarter_test) return false;
   n_hyp = 0;
-  for (int i = 0; i < n_done && n_hyp < kMaxHyp; ++i) {
-    const RefinedQuad& rq = done[static_cast<std::size_t>(i)];
+  // vocc7: then the completions (square_quarter_completions), each fixed by three measured sides
+  // and the square's size as a 4-side quad is by its 4.
+  for (int i = 0; i < n_done + n_completed && n_hyp < kMaxHyp; ++i) {
+    RefinedQuad rqc;
+    if (i >= n_done) {
+      rqc.cr = completed[static_cast<std::size_t>(i - n_done)];
+      rqc.measured = 0xFu;
+      rqc.o = 2000 + i - n_done;  // for the trace
+    }
+    const RefinedQuad& rq = i < n_done ? done[static_cast<std::size_t>(i)] : rqc;
     if (rq.open_side >= 0 || (rq.measured & 0xFu) != 0xFu) continue;
     std::array<Vec2, 4> xy, uv;
     Mat3 H0;
