@@ -472,6 +472,16 @@ TEST(SquareOutline, BadSquareParametersAreInputErrors) {
   p = DetectorParams{};
   p.square_open_min_depth_frac = 0;
   EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};  // vocc7: the occluder's colour in the quarter test
+  p.square_quarter.occluder_margin_frac = 0;
+  EXPECT_THROW(p.check(), InputError);
+  p.square_quarter.occluder_margin_frac = 0.3;  // above colour_frac (0.25)
+  EXPECT_THROW(p.check(), InputError);
+  p = DetectorParams{};
+  p.square_quarter.occluder_min_area = std::nan("");
+  EXPECT_THROW(p.check(), InputError);
+  p.square_quarter.occluder_min_area = 0;
+  EXPECT_THROW(p.check(), InputError);
   p = DetectorParams{};
   p.foreign_chroma_margin_dn = std::nan("");
   EXPECT_THROW(p.check(), InputError);
@@ -543,6 +553,100 @@ TEST(SquareOutline, TheQuarterTestFindsAHiddenHsPoseAndRefusesPaintOutsideTheH) 
     paint_blot(blotted, camera, truth, 0.44 * S, 0.44 * S, 0.025);
     EXPECT_TRUE(detector.detect(blotted).detected) << "case " << case_index << " frame " << index << ", paint on the pad's corner";
   }
+}
+
+// vocc7: a disc of radius r_S x S at deck (x, y) metres under the true pose, in colour `bgr`.
+void colour_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTruth& truth, double x, double y, double r_S, const cv::Vec3b& bgr) {
+  const double S = HelipadGeometry{}.size_m;
+  std::vector<cv::Point> poly;
+  for (int j = 0; j < 32; ++j) {
+    const double phi = 2.0 * std::numbers::pi * j / 32;
+    Vec2 uv;
+    ASSERT_TRUE(camera.project(truth.T_C_D * Vec3(x + r_S * S * std::cos(phi), y + r_S * S * std::sin(phi), 0), uv));
+    poly.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+  }
+  cv::fillConvexPoly(img, poly, cv::Scalar(bgr[0], bgr[1], bgr[2]), cv::LINE_AA);
+}
+
+// vocc7: the occluder's colour in the quarter test (QuarterLimits::occluder_colour) and the
+// quarter test on completed squares (square_quarter_completions). robust_eval --seed 7
+// occlusion_25 (case 6) frame 145: a light bar (not the paint's colour, but within the paint
+// test's colour tolerance) across the pad hides one side and the H's centre; only the completion
+// of the other three sides gives the square, and the bar's pixels read as paint outside the H at
+// both quarters. Found within 5 % and 0.5 deg with both rules, refused with either off. Frame 24
+// (the bar over the H, the square whole) and seed 11 frame 48: the dense H test (verify_dense_h)
+// confirms them only with the occluder's colour. Decoy checks on 145: a disc in the ring's paint
+// colour beyond a bar's outer side (inside the ring, outside the H at either quarter, off the
+// bar) is still refused: paint of the paint's colour is paint whatever the occluder; the same
+// disc in the bar's own colour is read as the occluder and the frame is found.
+TEST(SquareOutline, TheQuarterTestReadsALightOccludersOwnColourAsNoVerdict) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  Detector detector(DetectorParams{}, camera, mlp);
+  DetectorParams p_no_colour, p_no_completions;
+  p_no_colour.square_quarter.occluder_colour = false;
+  p_no_completions.square_quarter_completions = false;
+  Detector no_colour(p_no_colour, camera, mlp), no_completions(p_no_completions, camera, mlp);
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  cv::Mat img;
+  for (const auto& [seed, index] : std::vector<std::pair<int, int>>{{7, 145}, {7, 24}, {11, 48}}) {
+    const auto truth = robust_eval_frame(renderer, static_cast<std::uint64_t>(seed), 6, index, occluder, img);
+    const Detection d = detector.detect(img);
+    ASSERT_TRUE(d.detected) << "seed " << seed << " frame " << index;
+    EXPECT_TRUE(d.square_outline && d.partial_pose) << "seed " << seed << " frame " << index;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "seed " << seed << " frame " << index;
+    EXPECT_LE(angle_error_deg(d, truth), 0.5) << "seed " << seed << " frame " << index;
+    EXPECT_FALSE(no_colour.detect(img).detected) << "seed " << seed << " frame " << index << ", occluder_colour off";
+    if (index == 145) {
+      EXPECT_FALSE(no_completions.detect(img).detected) << "frame 145, square_quarter_completions off";
+    }
+  }
+  // The decoy checks on 145: the bar's colour from its own pixels (the occluder mask's median
+  // within the ring's radius of the pad's centre), the disc where the mask shows none of the bar.
+  const auto truth = robust_eval_frame(renderer, 7, 6, 145, occluder, img);
+  const cv::Mat& mask = renderer.occluder_mask();
+  ASSERT_EQ(mask.size(), img.size());
+  const HelipadGeometry g;
+  const double S = g.size_m;
+  Vec2 c_uv, e_uv;
+  ASSERT_TRUE(camera.project(truth.T_C_D * Vec3(0, 0, 0), c_uv));
+  ASSERT_TRUE(camera.project(truth.T_C_D * Vec3(g.ring_inner_frac * S, 0, 0), e_uv));
+  const double r_px = (e_uv - c_uv).norm();
+  std::vector<int> ch[3];
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u)
+      if (mask.at<std::uint8_t>(v, u) != 0 && std::hypot(u - c_uv.x(), v - c_uv.y()) < r_px)
+        for (int k = 0; k < 3; ++k) ch[k].push_back(img.at<cv::Vec3b>(v, u)[k]);
+  ASSERT_GE(ch[0].size(), 100u);
+  cv::Vec3b bar;
+  for (int k = 0; k < 3; ++k) {
+    std::nth_element(ch[k].begin(), ch[k].begin() + static_cast<std::ptrdiff_t>(ch[k].size() / 2), ch[k].end());
+    bar[k] = static_cast<std::uint8_t>(ch[k][ch[k].size() / 2]);
+  }
+  // Beyond a bar's outer side or end, 0.255 S from the centre, the disc 0.08 S across: the first
+  // of the four such places the bar does not touch (no mask pixel within the disc's radius + 2 px).
+  int tried = 0;
+  for (const Vec2& at : {Vec2(0, 0.255 * S), Vec2(0, -0.255 * S), Vec2(0.255 * S, 0), Vec2(-0.255 * S, 0)}) {
+    Vec2 a_uv, b_uv;
+    ASSERT_TRUE(camera.project(truth.T_C_D * Vec3(at.x(), at.y(), 0), a_uv));
+    ASSERT_TRUE(camera.project(truth.T_C_D * Vec3(at.x() + 0.04 * S, at.y(), 0), b_uv));
+    const double rad = (b_uv - a_uv).norm() * 1.5 + 2.0;
+    bool touched = false;
+    for (int v = std::max(0, static_cast<int>(a_uv.y() - rad)); v <= std::min(img.rows - 1, static_cast<int>(a_uv.y() + rad)); ++v)
+      for (int u = std::max(0, static_cast<int>(a_uv.x() - rad)); u <= std::min(img.cols - 1, static_cast<int>(a_uv.x() + rad)); ++u)
+        touched = touched || (mask.at<std::uint8_t>(v, u) != 0 && std::hypot(u - a_uv.x(), v - a_uv.y()) <= rad);
+    if (touched) continue;
+    ++tried;
+    cv::Mat blotted = img.clone();
+    paint_blot(blotted, camera, truth, at.x(), at.y(), 0.04);
+    EXPECT_FALSE(detector.detect(blotted).detected) << "paint-coloured disc at " << at.transpose() / S << " S";
+    blotted = img.clone();
+    colour_blot(blotted, camera, truth, at.x(), at.y(), 0.04, bar);
+    EXPECT_TRUE(detector.detect(blotted).detected) << "bar-coloured disc at " << at.transpose() / S << " S";
+    break;
+  }
+  EXPECT_EQ(tried, 1) << "no place beside the H clear of the bar";
 }
 
 // vocc: the hull of a square's two pieces, cut by a diagonal strip through the middle, is the
