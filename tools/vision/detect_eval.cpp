@@ -134,6 +134,7 @@ int main(int argc, char** argv) {
       else if (a == "--remeasure") params.verify_remeasure_off_edges = std::stoi(argv[++i]) != 0;  // vcont: 0 = off edges not measured again
       else if (a == "--occluder-corners") params.occluder_corners_set_aside = std::stoi(argv[++i]) != 0;  // vcont3: 0 = corner limit on all corners
       else if (a == "--dense-h") params.verify_dense_h = std::stoi(argv[++i]) != 0;  // vocc4: 0 = the H's minimum counts without the quarter test
+      else if (a == "--ramp-cut") params.square_ramp_cut_px = std::stoi(argv[++i]);  // vocc6: 0 = off
       else if (a == "--measured-square") params.occluded_rules_on_measured_square = std::stoi(argv[++i]) != 0;  // vocc5: 0 = the occluded-H rules only from the square's outline
       else if (a == "--pad-colour") params.pad_colour_covered = std::stoi(argv[++i]) != 0;  // vcont4: 0 = the pad's colour model off
       else if (a == "--pad-by-border") params.square_pad_by_border = std::stoi(argv[++i]) != 0;  // vcont4: 0 = the square's pad always the upper level

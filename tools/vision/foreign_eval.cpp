@@ -11,7 +11,7 @@
 // rate, wrong poses (a corner off by > 5% of the square's side), position RMS (% of distance),
 // angle RMS, mean NEES of the reported covariance, and the reasons of the misses.
 //   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--conditions a,b] [--hard-on real|ideal] [--dump DIR] [--no-square-bias]
-//     [--no-measured-square] [--verbose] [--frames n,m]
+//     [--no-measured-square] [--no-ramp-cut] [--verbose] [--frames n,m]
 // (also the mean signed range error and the fitted square edge bias, Detection::square_edge_bias_px)
 #include <algorithm>
 #include <cmath>
@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-square-bias", no_square_bias, "square's sides fitted undilated (DetectorParams::estimate_square_edge_bias false)");
   bool no_measured_square = false;
   app.add_flag("--no-measured-square", no_measured_square, "the occluded-H rules and the dense H test only from the square's outline (DetectorParams::occluded_rules_on_measured_square false)");
+  bool no_ramp_cut = false;
+  app.add_flag("--no-ramp-cut", no_ramp_cut, "the band readings not traced again without a light occluder's border ramps (DetectorParams::square_ramp_cut_px 0)");
   app.add_option("--dump", dump, "write the missed and wrong frames (PNG) into this folder");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "one line per frame on stderr: band, frame, found/missed/WRONG, reason, the H's hidden fraction, rod or blob, angle error");
@@ -66,6 +68,7 @@ int main(int argc, char** argv) {
   vision::DetectorParams params;
   params.estimate_square_edge_bias = !no_square_bias;
   params.occluded_rules_on_measured_square = !no_measured_square;
+  if (no_ramp_cut) params.square_ramp_cut_px = 0;
   vision::Detector det(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const std::vector<std::pair<double, double>> bands{{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};
   const double deg = std::numbers::pi / 180.0;

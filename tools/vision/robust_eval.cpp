@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
   bool no_occluder_corners = false;                      // vcont3
   bool no_dense_h = false;                               // vocc4
   bool no_measured_square = false;                       // vocc5
+  bool no_ramp_cut = false;                              // vocc6: --no-ramp-cut (square_ramp_cut_px 0)
   bool no_quick_unfiltered = false;                      // vspeed11
   int occ_min_covered = -1, occ_pairs_min = -1, occ_h_min = -1;  // vocc
   double occ_max_rms = -1;
@@ -225,6 +226,10 @@ int main(int argc, char** argv) {
     }
     if (a == "--no-dense-h") {  // vocc4: the quarter test does not stand for the H's minimum counts (verify_dense_h)
       no_dense_h = true;
+      continue;
+    }
+    if (a == "--no-ramp-cut") {  // vocc6: the band readings are not traced again without a light occluder's border ramps (square_ramp_cut_px 0)
+      no_ramp_cut = true;
       continue;
     }
     if (a == "--no-measured-square") {  // vocc5: the occluded-H rules and the dense H test only from the square's outline (occluded_rules_on_measured_square)
@@ -304,7 +309,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -404,6 +409,7 @@ int main(int argc, char** argv) {
   if (no_occluder_corners) params.occluder_corners_set_aside = false;  // vcont3
   if (no_dense_h) params.verify_dense_h = false;  // vocc4
   if (no_measured_square) params.occluded_rules_on_measured_square = false;  // vocc5
+  if (no_ramp_cut) params.square_ramp_cut_px = 0;                             // vocc6
   if (no_quick_unfiltered) params.quick_unfiltered_marks = false;  // vspeed11
   if (no_sides_at_pose) params.square_edges_at_pose = false;    // vcont
   if (max_bias > 0) params.max_square_edge_bias_px = max_bias;

@@ -192,6 +192,7 @@ void DetectorParams::check() const {
           "2..4 (at most 6 pairs per reading)");
   require(std::isfinite(square_merge_max_growth) && square_merge_max_growth >= 1.0 && square_merge_max_growth <= 10.0,
           "square_merge_max_growth", square_merge_max_growth, "[1, 10] (hull area / the pieces' area)");
+  require(square_ramp_cut_px >= 0 && square_ramp_cut_px <= 4, "square_ramp_cut_px", square_ramp_cut_px, "0..4 working px (0: off)");  // vocc6
   square_quarter.check("square_quarter");
   require(std::isfinite(square_blur_ratio_prior) && square_blur_ratio_prior > 0 && square_blur_ratio_prior <= 100,
           "square_blur_ratio_prior", square_blur_ratio_prior, "(0, 100] (dimensionless prior sigma)");

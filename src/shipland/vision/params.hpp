@@ -477,6 +477,14 @@ struct DetectorParams {
   bool square_merge_pieces = true;
   int square_merge_outlines = 4;
   double square_merge_max_growth = 2.0;
+  /// vocc6: a light occluder's blurred border on the deck is a ramp whose middle pixels fall in
+  /// the pad's band and join the pad's pieces to the occluder's far ends (robust.cpp cut_ramps).
+  /// When every hypothesis above (the quarter test too) failed, the two band readings are traced
+  /// again without their pixels that have a level at or above the band on one side and below it
+  /// on the other, at the same distance of 1..square_ramp_cut_px working px along one of 4
+  /// directions; their quads, completions, pieces' hulls and quarter test are tried. Working px,
+  /// 0..4 (an edge's blur at the working resolution); 0: off.
+  int square_ramp_cut_px = 2;
   /// The quarter test (quarter_test.hpp): last, each square quad with its 4 sides measured is tried
   /// at the quarter turn a dense test of the H's area picks, for an H mostly hidden; the partial
   /// pose then needs no fraction of H evidence, only nothing seen against it. Off: no such pose.

@@ -1143,7 +1143,42 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   // The pad's mask (zone pixels at or above t_pad; with `band` >= 0, that reading of the pad's
   // band instead), cleaned by a 3 x 3 median and traced; its largest outer borders in outl.
   // Returns how many.
-  const auto trace_outlines = [&](int band, int cap) {
+  // vocc6 (square_ramp_cut_px): the mixed pixels of a light occluder's border. A light bar (above
+  // the pad's band) on the deck (below it) is blurred into a ramp whose middle pixels fall in the
+  // pad's band: in the band readings they draw thin lines along the bar's borders (and along the
+  // zone's white edge line) that join the pad's pieces to each other and to the hangar, so no
+  // piece and no hull of two has the square's outline. A band pixel with a level at or above the
+  // band on one side and one below it (the deck) on the other, at the same distance of at most
+  // square_ramp_cut_px working px along one of 4 directions (0, 45, 90, 135 deg), lies on such a
+  // ramp and is not the pad. The pad's own pixels keep the pad's level on one side: beside the
+  // deck (its sides), beside the marks or the occluder (their borders); only where the occluder,
+  // the pad and the deck meet within that distance is a pixel of the pad cut.
+  const auto cut_ramps = [&](int band, int reach) {
+    const auto& lo = band_lo[static_cast<std::size_t>(band)];
+    const auto& up = band_hi[static_cast<std::size_t>(band)];
+    constexpr std::array<std::array<int, 2>, 4> kDirs{{{1, 0}, {0, 1}, {1, 1}, {1, -1}}};
+    for (int y = 0; y < rows; ++y) {
+      const uchar* l = zone_labels.ptr<uchar>(y);
+      uchar* m = sq_mask.ptr<uchar>(y);
+      for (int x = 0; x < cols; ++x) {
+        if (m[x] == 0) continue;
+        const int lo_z = lo[l[x]], up_z = up[l[x]];
+        bool ramp = false;
+        for (int w = 1; w <= reach && !ramp; ++w)
+          for (const auto& d : kDirs) {
+            const int xa = x + d[0] * w, ya = y + d[1] * w, xb = x - d[0] * w, yb = y - d[1] * w;
+            if (xa < 0 || xa >= cols || xb < 0 || xb >= cols || ya < 0 || ya >= rows || yb < 0 || yb >= rows) continue;
+            const int ga = gray_open.ptr<uchar>(ya)[xa], gb = gray_open.ptr<uchar>(yb)[xb];
+            if ((ga >= up_z && gb < lo_z) || (gb >= up_z && ga < lo_z)) {
+              ramp = true;
+              break;
+            }
+          }
+        if (ramp) m[x] = 0;
+      }
+    }
+  };
+  const auto trace_outlines = [&](int band, int cap, int ramp_reach = 0) {
     // lead: views of grown-only stores: the working size changes with the decimation, and a
     // create() at each change allocated (BM_NoHelipad640x480: 0.5 allocations per frame).
     sq_mask = view_of(sq_mask_store, rows, cols, CV_8UC1);
@@ -1161,6 +1196,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
           m[x] = l[x] && (pad_below[l[x]] ? (gr[x] < t_pad[l[x]] || gr[x] >= t_hi[l[x]]) : gr[x] >= t_pad[l[x]]) ? 255 : 0;
       }
     }
+    if (band >= 0 && ramp_reach > 0) cut_ramps(band, ramp_reach);
     median3x3_binary(sq_mask, sq_mask_clean);
 #ifdef SHIPLAND_VQ_DEBUG  // the development trace also writes the masks to $VQ_MASK_DIR if set
     if (const char* dir = std::getenv("VQ_MASK_DIR")) {
@@ -1435,66 +1471,102 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
   n_hyp = 0;
   detail::OutlineLimits lim_hull = lim;
   lim_hull.open_quads = false;
-  for (int reading = 0; reading < detail::kMergeReadings; ++reading) {
-    const int n_p = sq_scratch.n_pieces[static_cast<std::size_t>(reading)];
-    for (int i = 0; i < n_p; ++i)
-      for (int j = i + 1; j < n_p; ++j) {
-        const std::size_t ki = static_cast<std::size_t>(reading * detail::kMergePieces + i);
-        const std::size_t kj = static_cast<std::size_t>(reading * detail::kMergePieces + j);
-        const double limit = params.square_merge_max_growth * (sq_scratch.piece_area[ki] + sq_scratch.piece_area[kj]);
-        if (std::max(sq_scratch.piece_hull_area[ki], sq_scratch.piece_hull_area[kj]) > limit) continue;
-        const std::vector<cv::Point>& hull = detail::convex_hull_of_two(sq_scratch.piece_hull[ki], sq_scratch.piece_hull[kj], sq_scratch);
-        if (hull.size() < 4) continue;
-        const double a_hull = cv::contourArea(hull);
-        VQ_LOG("  SQ: reading %d pieces %d+%d: areas %.0f + %.0f, hull %.0f\n", reading - 1, i, j, sq_scratch.piece_area[ki], sq_scratch.piece_area[kj],
-               a_hull);
-        if (a_hull > limit) continue;
-        const int h = reading * 100 + i * 10 + j;  // for the trace
-        const int nq = detail::quads_from_outline(hull, cv::Size(cols, rows), lim_hull, sq_scratch, quads);
-        for (int qi = 0; qi < nq; ++qi) {
-          RefinedQuad rq;
-          rq.open_side = quads[static_cast<std::size_t>(qi)].open_side;
-          if (rq.open_side >= 0 || !refine_quad(quads[static_cast<std::size_t>(qi)].corners, rq.cr, rq.measured, rq.open_side)) continue;
-          rq.o = 1000 + h;  // for the trace
-          rq.qi = qi;
-          add_yaws(rq.cr, rq.o, qi, -1, rq.measured);
-          if ((rq.measured & 0xFu) == 0xFu && n_done < kMaxQuads) done[static_cast<std::size_t>(n_done++)] = rq;  // for the quarter test
+  const auto add_hulls = [&](int first_reading) {
+    for (int reading = first_reading; reading < detail::kMergeReadings; ++reading) {
+      const int n_p = sq_scratch.n_pieces[static_cast<std::size_t>(reading)];
+      for (int i = 0; i < n_p; ++i)
+        for (int j = i + 1; j < n_p; ++j) {
+          const std::size_t ki = static_cast<std::size_t>(reading * detail::kMergePieces + i);
+          const std::size_t kj = static_cast<std::size_t>(reading * detail::kMergePieces + j);
+          const double limit = params.square_merge_max_growth * (sq_scratch.piece_area[ki] + sq_scratch.piece_area[kj]);
+          if (std::max(sq_scratch.piece_hull_area[ki], sq_scratch.piece_hull_area[kj]) > limit) continue;
+          const std::vector<cv::Point>& hull = detail::convex_hull_of_two(sq_scratch.piece_hull[ki], sq_scratch.piece_hull[kj], sq_scratch);
+          if (hull.size() < 4) continue;
+          const double a_hull = cv::contourArea(hull);
+          VQ_LOG("  SQ: reading %d pieces %d+%d: areas %.0f + %.0f, hull %.0f\n", reading - 1, i, j, sq_scratch.piece_area[ki], sq_scratch.piece_area[kj],
+                 a_hull);
+          if (a_hull > limit) continue;
+          const int h = reading * 100 + i * 10 + j;  // for the trace
+          const int nq = detail::quads_from_outline(hull, cv::Size(cols, rows), lim_hull, sq_scratch, quads);
+          for (int qi = 0; qi < nq; ++qi) {
+            RefinedQuad rq;
+            rq.open_side = quads[static_cast<std::size_t>(qi)].open_side;
+            if (rq.open_side >= 0 || !refine_quad(quads[static_cast<std::size_t>(qi)].corners, rq.cr, rq.measured, rq.open_side)) continue;
+            rq.o = 1000 + h;  // for the trace
+            rq.qi = qi;
+            add_yaws(rq.cr, rq.o, qi, -1, rq.measured);
+            if ((rq.measured & 0xFu) == 0xFu && n_done < kMaxQuads) done[static_cast<std::size_t>(n_done++)] = rq;  // for the quarter test
+          }
         }
-      }
-  }
+    }
+  };
+  add_hulls(0);
   if (n_hyp > 0 && try_poses()) return true;
   // vocc: last, the H mostly hidden (quarter_test.hpp): each quad of the pad's outline with its 4
   // sides measured, at the quarter the dense quarter test picks (tried once per quad: both yaws
   // are read from one grid at the first).
-  if (!params.square_quarter_test) return false;
-  n_hyp = 0;
-  for (int i = 0; i < n_done && n_hyp < kMaxHyp; ++i) {
-    const RefinedQuad& rq = done[static_cast<std::size_t>(i)];
-    if (rq.open_side >= 0 || (rq.measured & 0xFu) != 0xFu) continue;
-    std::array<Vec2, 4> xy, uv;
-    Mat3 H0;
-    for (int k = 0; k < 4; ++k) {
-      xy[static_cast<std::size_t>(k)] = sq[static_cast<std::size_t>(k)].head<2>();
-      uv[static_cast<std::size_t>(k)] = rq.cr[static_cast<std::size_t>(k)];
+  const auto quarter_stage = [&](int first_done) {
+    if (!params.square_quarter_test) return false;
+    n_hyp = 0;
+    for (int i = first_done; i < n_done && n_hyp < kMaxHyp; ++i) {
+      const RefinedQuad& rq = done[static_cast<std::size_t>(i)];
+      if (rq.open_side >= 0 || (rq.measured & 0xFu) != 0xFu) continue;
+      std::array<Vec2, 4> xy, uv;
+      Mat3 H0;
+      for (int k = 0; k < 4; ++k) {
+        xy[static_cast<std::size_t>(k)] = sq[static_cast<std::size_t>(k)].head<2>();
+        uv[static_cast<std::size_t>(k)] = rq.cr[static_cast<std::size_t>(k)];
+      }
+      if (!homography_dlt(xy.data(), uv.data(), 4, H0)) continue;
+      detail::QuarterCounts qc;
+      if (!quarter_test(bgr, H0, true, qc)) continue;
+      for (int q = 0; q < 2 && n_hyp < kMaxHyp; ++q) {
+        if (!detail::quarter_accepts(qc, params.square_quarter, q)) continue;
+        for (int k = 0; k < 4; ++k) uv[static_cast<std::size_t>(k)] = rq.cr[static_cast<std::size_t>((k + q) % 4)];
+        Hypothesis& h = hyp[static_cast<std::size_t>(n_hyp)];
+        if (!homography_dlt(xy.data(), uv.data(), 4, h.Hu)) continue;
+        h.h_ok = qc.paint_in[q];
+        VQ_LOG("  SQ: outline %d quad %d: quarter %d accepted (paint in %d, other against %d)\n", rq.o, rq.qi, q, qc.paint_in[q],
+               qc.contradictions(1 - q));
+        ++n_hyp;
+      }
     }
-    if (!homography_dlt(xy.data(), uv.data(), 4, H0)) continue;
-    detail::QuarterCounts qc;
-    if (!quarter_test(bgr, H0, true, qc)) continue;
-    for (int q = 0; q < 2 && n_hyp < kMaxHyp; ++q) {
-      if (!detail::quarter_accepts(qc, params.square_quarter, q)) continue;
-      for (int k = 0; k < 4; ++k) uv[static_cast<std::size_t>(k)] = rq.cr[static_cast<std::size_t>((k + q) % 4)];
-      Hypothesis& h = hyp[static_cast<std::size_t>(n_hyp)];
-      if (!homography_dlt(xy.data(), uv.data(), 4, h.Hu)) continue;
-      h.h_ok = qc.paint_in[q];
-      VQ_LOG("  SQ: outline %d quad %d: quarter %d accepted (paint in %d, other against %d)\n", rq.o, rq.qi, q, qc.paint_in[q],
-             qc.contradictions(1 - q));
-      ++n_hyp;
+    quarter_check = true;
+    const bool found = n_hyp > 0 && try_poses();
+    quarter_check = false;
+    return found;
+  };
+  if (quarter_stage(0)) return true;
+  // vocc6: last, when every hypothesis above failed (so a pose found before is found the same
+  // way), the pad's two band readings again without the ramps of a light occluder's border
+  // (cut_ramps above): their quads with their completions, then their pieces' hulls, then the
+  // quarter test on the new quads with 4 measured sides.
+  if (params.square_ramp_cut_px <= 0 || !params.square_pad_band || !any_band) return false;
+  n_hyp = 0;
+  const int first_new = n_done;
+  for (int band = 0; band < 2; ++band) {
+    n_out = trace_outlines(band, trace_cap, params.square_ramp_cut_px);
+    collect_pieces(band + 1, n_out);
+    n_out = std::min(n_out, max_out);
+    for (int o = 0; o < n_out; ++o) {
+      const int nq = detail::quads_from_outline(sq_contours[static_cast<std::size_t>(outl[static_cast<std::size_t>(o)].second)], cv::Size(cols, rows),
+                                                lim, sq_scratch, quads);
+      if (nq == 0) VQ_LOG("  SQ: cut band outline %d area %.0f: no quad\n", o, outl[static_cast<std::size_t>(o)].first);
+      for (int qi = 0; qi < nq; ++qi) {
+        RefinedQuad rq;
+        rq.open_side = quads[static_cast<std::size_t>(qi)].open_side;
+        if (!refine_quad(quads[static_cast<std::size_t>(qi)].corners, rq.cr, rq.measured, rq.open_side)) continue;
+        rq.o = 300 + 100 * band + o;  // for the trace
+        rq.qi = qi;
+        if (rq.open_side < 0) add_yaws(rq.cr, rq.o, qi, -1, rq.measured);
+        if (params.square_complete_sides) add_completions(rq.cr, rq.o, qi, rq.measured, rq.open_side);
+        if (rq.open_side < 0 && (rq.measured & 0xFu) == 0xFu && n_done < kMaxQuads) done[static_cast<std::size_t>(n_done++)] = rq;
+      }
     }
   }
-  quarter_check = true;
-  const bool found = n_hyp > 0 && try_poses();
-  quarter_check = false;
-  return found;
+  if (params.square_merge_pieces) add_hulls(1);
+  if (n_hyp > 0 && try_poses()) return true;
+  return quarter_stage(first_new);
 }
 
 }  // namespace shipland::vision

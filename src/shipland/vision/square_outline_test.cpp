@@ -674,5 +674,76 @@ TEST(SquareOutline, APadCutInTwoByABarIsFoundFromItsPiecesHull) {
   }
 }
 
+// vocc6: seed 7 occlusion frame 100 (robust_eval --seed 7, occlusion_25, case 6), a light bar
+// across the pad and the ring on the deck: in the pad's band readings the bar's blurred borders
+// (a ramp from the bar's level to the deck's) draw lines of band pixels that join the pad's pieces
+// to the hangar, and main 0fb4415 missed it. Traced again without the ramps' pixels
+// (square_ramp_cut_px) the pad's piece gives the square: found within 5 % and 0.5 deg, refused with
+// the cut off. The same frame with the ring's inside painted in the pad's colour (the H gone) is
+// refused with the cut on. Bad values of the setting are input errors.
+TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  DetectorParams on;
+  ASSERT_GT(on.square_ramp_cut_px, 0);  // on by default
+  Detector detector(on, camera, mlp);
+  DetectorParams off;
+  off.square_ramp_cut_px = 0;
+  Detector no_cut(off, camera, mlp);
+  const HelipadGeometry g;
+  const double S = g.size_m;
+  cv::Mat img;
+  const int index = 100;
+  const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
+  EXPECT_FALSE(no_cut.detect(img).detected) << "square_ramp_cut_px 0";
+  const Detection d = detector.detect(img);
+  ASSERT_TRUE(d.detected);
+  EXPECT_TRUE(d.square_outline);
+  EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth));
+  EXPECT_LE(angle_error_deg(d, truth), 0.5);
+  // The H gone: the ring's inside (where the occluder does not cover it) in the pad's colour, the
+  // median (by sum) of the unoccluded pixels on a square path 0.46 S out.
+  const cv::Mat& hidden = renderer.occluder_mask();
+  std::vector<cv::Vec3b> pad;
+  for (int j = 0; j < 64; ++j) {
+    const double t = -0.46 + 0.92 * j / 64;
+    for (const Vec2& xy : {Vec2(t, -0.46), Vec2(0.46, t), Vec2(-t, 0.46), Vec2(-0.46, -t)}) {
+      Vec2 uv;
+      if (!camera.project(truth.T_C_D * Vec3(xy.x() * S, xy.y() * S, 0), uv)) continue;
+      const cv::Point p(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+      if (p.x >= 0 && p.y >= 0 && p.x < img.cols && p.y < img.rows && !hidden.at<uchar>(p)) pad.push_back(img.at<cv::Vec3b>(p));
+    }
+  }
+  ASSERT_GE(pad.size(), 32u);
+  std::nth_element(pad.begin(), pad.begin() + static_cast<std::ptrdiff_t>(pad.size() / 2), pad.end(),
+                   [](const cv::Vec3b& a, const cv::Vec3b& b) { return a[0] + a[1] + a[2] < b[0] + b[1] + b[2]; });
+  const cv::Vec3b pad_bgr = pad[pad.size() / 2];
+  cv::Mat no_h = img.clone();
+  const double r_in = 0.98 * g.ring_inner_frac * S;
+  int painted = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      if (hidden.at<uchar>(y, x)) continue;
+      const Vec3 ray = camera.ray_from_pixel(Vec2(x, y));
+      const Vec3 ray_D = truth.T_C_D.R.transpose() * ray, o_D = -(truth.T_C_D.R.transpose() * truth.T_C_D.t);
+      if (std::abs(ray_D.z()) < 1e-12) continue;
+      const double s = -o_D.z() / ray_D.z();
+      const Vec3 P = o_D + s * ray_D;
+      if (s > 0 && P.head<2>().norm() < r_in) {
+        no_h.at<cv::Vec3b>(y, x) = pad_bgr;
+        ++painted;
+      }
+    }
+  ASSERT_GT(painted, 100);
+  EXPECT_FALSE(detector.detect(no_h).detected) << "with the H painted over";
+  for (const int bad : {-1, 5}) {
+    DetectorParams p;
+    p.square_ramp_cut_px = bad;
+    EXPECT_THROW(p.check(), InputError) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace shipland::vision
