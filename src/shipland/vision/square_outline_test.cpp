@@ -624,6 +624,7 @@ TEST(SquareOutline, APadCutInTwoByABarIsFoundFromItsPiecesHull) {
   Detector detector(DetectorParams{}, camera, mlp);
   DetectorParams off;
   off.square_merge_pieces = false;
+  off.square_ramp_cut_px = 0;  // vocc6: the hull rule alone (the ramp cut's band readings also find 169)
   Detector no_hull(off, camera, mlp);
   const HelipadGeometry g;
   const double S = g.size_m;
@@ -680,7 +681,8 @@ TEST(SquareOutline, APadCutInTwoByABarIsFoundFromItsPiecesHull) {
 // to the hangar, and main 0fb4415 missed it. Traced again without the ramps' pixels
 // (square_ramp_cut_px) the pad's piece gives the square: found within 5 % and 0.5 deg, refused with
 // the cut off. The same frame with the ring's inside painted in the pad's colour (the H gone) is
-// refused with the cut on. Bad values of the setting are input errors.
+// refused with the cut on. Frame 169 with the hulls of two pieces off is found by the cut alone.
+// Bad values of the setting are input errors.
 TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
@@ -738,6 +740,20 @@ TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
     }
   ASSERT_GT(painted, 100);
   EXPECT_FALSE(detector.detect(no_h).detected) << "with the H painted over";
+  // Frame 169 (a light disc over the pad's side and the ring), found by the hull of two pieces, is
+  // also found by the cut band readings alone (the hulls off), and not with both off.
+  {
+    DetectorParams no_merge;
+    no_merge.square_merge_pieces = false;
+    const auto truth169 = robust_eval_frame(renderer, 7, 6, 169, occluder, img);
+    const Detection d169 = Detector(no_merge, camera, mlp).detect(img);
+    ASSERT_TRUE(d169.detected) << "frame 169, the hulls off";
+    EXPECT_TRUE(d169.square_outline);
+    EXPECT_LE(corner_error_px(d169, truth169), 0.05 * side_px(truth169));
+    EXPECT_LE(angle_error_deg(d169, truth169), 0.5);
+    no_merge.square_ramp_cut_px = 0;
+    EXPECT_FALSE(Detector(no_merge, camera, mlp).detect(img).detected) << "frame 169, the hulls and the cut off";
+  }
   for (const int bad : {-1, 5}) {
     DetectorParams p;
     p.square_ramp_cut_px = bad;
