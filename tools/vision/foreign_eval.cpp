@@ -11,7 +11,8 @@
 // rate, wrong poses (a corner off by > 5% of the square's side), position RMS (% of distance),
 // angle RMS, mean NEES of the reported covariance, and the reasons of the misses.
 //   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--conditions a,b] [--hard-on real|ideal] [--dump DIR] [--no-square-bias]
-//     [--no-measured-square] [--square-blur-share] [--no-quarter-occluder] [--no-quarter-completions] [--verbose] [--frames n,m]
+//     [--no-measured-square] [--square-blur-share] [--no-quarter-occluder] [--no-quarter-completions] [--no-ramp-cut]
+//     [--verbose] [--frames n,m]
 // (also the mean signed range error and the fitted square edge bias, Detection::square_edge_bias_px)
 #include <algorithm>
 #include <cmath>
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
   bool no_quarter_occluder = false, no_quarter_completions = false;  // vocc7
   app.add_flag("--no-quarter-occluder", no_quarter_occluder, "the quarter test without the occluder's colour (DetectorParams::square_quarter.occluder_colour false)");
   app.add_flag("--no-quarter-completions", no_quarter_completions, "the quarter test on 4-side quads only (DetectorParams::square_quarter_completions false)");
+  bool no_ramp_cut = false;
+  app.add_flag("--no-ramp-cut", no_ramp_cut, "the band readings not traced again without a light occluder's border ramps (DetectorParams::square_ramp_cut_px 0)");
   app.add_option("--dump", dump, "write the missed and wrong frames (PNG) into this folder");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "one line per frame on stderr: band, frame, found/missed/WRONG, reason, the H's hidden fraction, rod or blob, angle error");
@@ -74,6 +77,7 @@ int main(int argc, char** argv) {
   params.square_edge_bias_anisotropic = square_blur_share;
   params.square_quarter.occluder_colour = !no_quarter_occluder;
   params.square_quarter_completions = !no_quarter_completions;
+  if (no_ramp_cut) params.square_ramp_cut_px = 0;
   vision::Detector det(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const std::vector<std::pair<double, double>> bands{{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};
   const double deg = std::numbers::pi / 180.0;
