@@ -886,7 +886,11 @@ BlurAccuracy printed_pad_under_blur(const DetectorParams& params, int frames) {
 }
 
 TEST(RangeBias, TheSquaresSidesTakeTheMarksBlurOnThePrintedPad) {
-  const DetectorParams p = testing::params_for(render::HelipadLook::dark_on_light());
+  // The pose's bias against the samples' own noise: without the lines' shared errors in the
+  // covariance (pose_line_systematic_from_fit), which widen it where the sides disagree (the
+  // control's NEES 280 -> 40 with them).
+  DetectorParams p = testing::params_for(render::HelipadLook::dark_on_light());
+  p.pose_line_systematic_from_fit = false;
   const BlurAccuracy with = printed_pad_under_blur(p, 30);
   EXPECT_EQ(with.found, 30);
   EXPECT_LT(with.angle_rms_deg, 0.05);
