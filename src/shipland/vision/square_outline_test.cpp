@@ -488,11 +488,24 @@ TEST(SquareOutline, BadSquareParametersAreInputErrors) {
 }
 
 
+// vocc7: a disc of radius r_S x S at deck (x, y) metres under the true pose, in colour `bgr`.
+void colour_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTruth& truth, double x, double y, double r_S, const cv::Vec3b& bgr) {
+  const double S = HelipadGeometry{}.size_m;
+  std::vector<cv::Point> poly;
+  for (int j = 0; j < 32; ++j) {
+    const double phi = 2.0 * std::numbers::pi * j / 32;
+    Vec2 uv;
+    ASSERT_TRUE(camera.project(truth.T_C_D * Vec3(x + r_S * S * std::cos(phi), y + r_S * S * std::sin(phi), 0), uv));
+    poly.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+  }
+  cv::fillConvexPoly(img, poly, cv::Scalar(bgr[0], bgr[1], bgr[2]), cv::LINE_AA);
+}
+
 // vocc: a paint-coloured blot of radius r_S x S drawn over a frame at deck (x, y) metres under the
 // true pose, in the ring's paint colour (the BGR at the 3/4 quantile of the ring's centre line).
 void paint_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTruth& truth, double x, double y, double r_S) {
   const HelipadGeometry g;
-  const double S = g.size_m, r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * S;
+  const double r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * g.size_m;
   std::vector<cv::Vec3b> ring;
   for (int j = 0; j < 64; ++j) {
     const double phi = 2.0 * std::numbers::pi * j / 64;
@@ -503,15 +516,7 @@ void paint_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTru
   }
   ASSERT_GE(ring.size(), 8u);
   std::sort(ring.begin(), ring.end(), [](const cv::Vec3b& a, const cv::Vec3b& b) { return a[0] + a[1] + a[2] < b[0] + b[1] + b[2]; });
-  const cv::Vec3b paint = ring[3 * ring.size() / 4];
-  std::vector<cv::Point> poly;
-  for (int j = 0; j < 32; ++j) {
-    const double phi = 2.0 * std::numbers::pi * j / 32;
-    Vec2 uv;
-    ASSERT_TRUE(camera.project(truth.T_C_D * Vec3(x + r_S * S * std::cos(phi), y + r_S * S * std::sin(phi), 0), uv));
-    poly.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
-  }
-  cv::fillConvexPoly(img, poly, cv::Scalar(paint[0], paint[1], paint[2]), cv::LINE_AA);
+  colour_blot(img, camera, truth, x, y, r_S, ring[3 * ring.size() / 4]);
 }
 
 // vocc: frames of robust_eval --seed 7 whose H is almost wholly hidden, with the square and the
@@ -553,19 +558,6 @@ TEST(SquareOutline, TheQuarterTestFindsAHiddenHsPoseAndRefusesPaintOutsideTheH) 
     paint_blot(blotted, camera, truth, 0.44 * S, 0.44 * S, 0.025);
     EXPECT_TRUE(detector.detect(blotted).detected) << "case " << case_index << " frame " << index << ", paint on the pad's corner";
   }
-}
-
-// vocc7: a disc of radius r_S x S at deck (x, y) metres under the true pose, in colour `bgr`.
-void colour_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTruth& truth, double x, double y, double r_S, const cv::Vec3b& bgr) {
-  const double S = HelipadGeometry{}.size_m;
-  std::vector<cv::Point> poly;
-  for (int j = 0; j < 32; ++j) {
-    const double phi = 2.0 * std::numbers::pi * j / 32;
-    Vec2 uv;
-    ASSERT_TRUE(camera.project(truth.T_C_D * Vec3(x + r_S * S * std::cos(phi), y + r_S * S * std::sin(phi), 0), uv));
-    poly.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
-  }
-  cv::fillConvexPoly(img, poly, cv::Scalar(bgr[0], bgr[1], bgr[2]), cv::LINE_AA);
 }
 
 // vocc7: the occluder's colour in the quarter test (QuarterLimits::occluder_colour) and the
