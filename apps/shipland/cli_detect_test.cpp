@@ -179,6 +179,7 @@ TEST(CliDetect, TheLooksSettingsAreThoseOfTheirHelipadFiles) {
     EXPECT_EQ(from_file.square_pad_by_border, p.square_pad_by_border) << file;
     EXPECT_EQ(from_file.square_border_max_minority, p.square_border_max_minority) << file;
     EXPECT_EQ(from_file.square_edge_bias_anisotropic, p.square_edge_bias_anisotropic) << file;
+    EXPECT_EQ(from_file.verify_notch_paint_robust, p.verify_notch_paint_robust) << file;
     const vision::HsvRange &a = from_file.zone_hsv, &b = p.zone_hsv;
     EXPECT_TRUE(a.hue_min_deg == b.hue_min_deg && a.hue_max_deg == b.hue_max_deg && a.sat_min == b.sat_min && a.sat_max == b.sat_max &&
                 a.val_min == b.val_min && a.val_max == b.val_max)

@@ -93,6 +93,9 @@ void load_helipad_file(const std::filesystem::path& path, vision::DetectorParams
   // lead: the square's sides take the marks' blur (DetectorParams::square_edge_bias_anisotropic): for
   // a pad whose sheet stands out from its floor (a printed sheet), off by default.
   m.read("square_blur_share", p.square_edge_bias_anisotropic);
+  // vshad6: the notch's paint test on every robust pose (DetectorParams::verify_notch_paint_robust),
+  // on by default; off for a pad whose dark occluders and dirt look like its dark ink (printed).
+  m.read("notch_paint_every_robust_pose", p.verify_notch_paint_robust);
   m.finish();
   with_source(path.string(), [&] {
     p.helipad.check();

@@ -135,6 +135,9 @@ int main(int argc, char** argv) {
   int pad_colour = -1;                                               // vcont4: --no-pad-colour 0, lead: --pad-colour 1, else the look's file
   int pad_by_border = -1;                                            // vcont4: --no-pad-by-border 0, lead: --pad-by-border 1, else the look's file
   bool no_colour_any_light = false;                                  // vshad5: --no-colour-any-light
+  bool no_marks_any_light = false;                                   // vshad6: --no-marks-any-light
+  bool no_pad_ray = false;                                           // vshad6: --no-pad-ray
+  bool no_notch_robust = false;                                      // vshad6: --no-notch-robust
   double border_max_minority = std::nan("");                         // vshad5: --border-max-minority F (else the default; check() refuses a bad one)
   bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
@@ -251,6 +254,18 @@ int main(int argc, char** argv) {
       pad_by_border = a == "--pad-by-border" ? 1 : 0;
       continue;
     }
+    if (a == "--no-marks-any-light") {  // vshad6: the marks' median level only (marks_level_any_light)
+      no_marks_any_light = true;
+      continue;
+    }
+    if (a == "--no-notch-robust") {  // vshad6: the notch's paint test on partial poses only (verify_notch_paint_robust)
+      no_notch_robust = true;
+      continue;
+    }
+    if (a == "--no-pad-ray") {  // vshad6: the colour limit also on the pad's ray (pad_ray_not_foreign)
+      no_pad_ray = true;
+      continue;
+    }
     if (a == "--no-colour-any-light") {  // vshad5: the pad's colour model in the supporting samples' light only (pad_colour_any_light)
       no_colour_any_light = true;
       continue;
@@ -304,7 +319,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -429,6 +444,9 @@ int main(int argc, char** argv) {
   if (pad_colour >= 0) params.pad_colour_covered = pad_colour == 1;
   if (pad_by_border >= 0) params.square_pad_by_border = pad_by_border == 1;
   if (no_colour_any_light) params.pad_colour_any_light = false;
+  if (no_marks_any_light) params.marks_level_any_light = false;
+  if (no_pad_ray) params.pad_ray_not_foreign = false;
+  if (no_notch_robust) params.verify_notch_paint_robust = false;
   if (!std::isnan(border_max_minority)) params.square_border_max_minority = border_max_minority;
   // lead: after the helipad file too (printed_dark.yaml: square_blur_share on).
   if (square_bias_isotropic) params.square_edge_bias_anisotropic = false;

@@ -34,3 +34,8 @@ pad_level_border_max_minority: 0.2
 # (DetectorParams::square_edge_bias_anisotropic; docs/vision.md "Pose accuracy"). Without it, 3 px
 # of blur gave an angle RMS of 0.35 deg against 0.017 deg.
 square_blur_share: true
+# The notch's paint test on every robust pose (DetectorParams::verify_notch_paint_robust, on by
+# default: a fat odd H's paint in the notch): off here. Read inverted, a dark occluder or dirt is
+# the ink's colour and level, i.e. paint in the notch (robust_eval --look dark_on_light --seed 7:
+# occlusion 163 -> 154, contamination 190 -> 180 with it on).
+notch_paint_every_robust_pose: false

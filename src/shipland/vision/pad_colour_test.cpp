@@ -207,6 +207,10 @@ TEST(PadColour, InAnyLightTheHelidecksDecoysUnderShadowsAreRefused) {
   DetectorParams off = testing::params_for(look);
   ASSERT_TRUE(off.pad_colour_covered && off.pad_colour_any_light);
   off.pad_colour_any_light = false;
+  // vshad6: its rules refuse seed 3 negative 778 as well (the control failed with them on).
+  off.marks_level_any_light = false;
+  off.verify_notch_paint_robust = false;
+  off.pad_ray_not_foreign = false;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   Detector with(testing::params_for(look), camera, mlp), without(off, camera, mlp);
   cv::Mat img;

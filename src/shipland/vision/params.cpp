@@ -195,6 +195,8 @@ void DetectorParams::check() const {
   square_quarter.check("square_quarter");
   require(std::isfinite(square_blur_ratio_prior) && square_blur_ratio_prior > 0 && square_blur_ratio_prior <= 100,
           "square_blur_ratio_prior", square_blur_ratio_prior, "(0, 100] (dimensionless prior sigma)");
+  require(marks_level_min_samples >= 2 && marks_level_min_samples <= 64, "marks_level_min_samples", marks_level_min_samples,
+          "[2, 64] (supporting samples)");
   require(std::isfinite(square_border_max_minority) && square_border_max_minority > 0 && square_border_max_minority <= 1.0 / 3.0,
           "square_border_max_minority", square_border_max_minority, "(0, 1/3] (fraction of the border's votes)");
   require(std::isfinite(foreign_chroma_margin_dn) && foreign_chroma_margin_dn > 0 && foreign_chroma_margin_dn <= 255.0,

@@ -407,6 +407,13 @@ struct DetectorParams {
   double verify_notch_paint_colour_frac = 0.15;
   int verify_notch_paint_min_points = 2;
   double verify_notch_paint_max_frac = 0.1;
+  /// vshad6: the same notch test for every pose of the robust pass checked by the local 5d, not
+  /// only the partial poses: the fat-stroked, fat-crossbar odd H (render's 0.40 x 0.30, stroke
+  /// 0.11, crossbar 0.16) has the canonical H's outer box, so its outer corners refine and give a
+  /// bar-marks pose whose local 5d samples are mostly on paint (robust_eval --seed 11
+  /// --negative-effect shadows, negative 4546: H 18/21, corner RMS 0.70 px); its paint fills the
+  /// canonical notch.
+  bool verify_notch_paint_robust = true;
   /// vcont (18 Dec): the heliport square's sides measured again where the fitted pose puts them,
   /// when the H corners' homography (its extrapolation to the square, poor when the corners are
   /// those of one half of the H, the other under an occluder) found fewer than 4 of them; the pose
@@ -539,6 +546,28 @@ struct DetectorParams {
   /// --seed 11 --negative-effect shadows --look helideck_green, negative 1378: the lit pad beside
   /// the model's shadowed one read as foreign, a contradiction counted as covered).
   bool pad_colour_any_light = true;
+  /// vshad6: the marks' level in another light (partial_pose.cpp's H-edge pairs). A cast shadow
+  /// scales the light of paint and pad alike, so another light shows as supporting pairs whose
+  /// outside (the pad) is off the ground's median by the tolerance and whose inside (the paint) is
+  /// off the marks' median. A flat pair within min_verify_contrast of the inside of at least
+  /// marks_level_min_samples such pairs shows paint on both sides of an H edge, where the pose puts
+  /// ground: it counts against the pose, not as covered. The marks' one median lies between the lit
+  /// and the shaded paint (robust_eval --seed 7 --negative-effect shadows --look helideck_green,
+  /// negative 0: an odd H's paint on both sides of 10 pairs at the shaded paint's 94 DN, median
+  /// 182 DN). The pad's level moving too is what makes a light: paint alone at another level (blur,
+  /// a light occluder, dirt on the paint) does not (measured: without that condition, and in the
+  /// local 5d, 4 canonical occluded frames and 9 printed contaminated ones were lost, seeds 3-13).
+  /// marks_level_min_samples: >= 2 (one pair is no light), <= 64.
+  bool marks_level_any_light = true;
+  int marks_level_min_samples = 3;
+  /// vshad6: the colour limit (foreign_colour_covered's, an absolute colour) does not make a place
+  /// foreign that lies on the pad's ray (pad_colour_any_light's pad_in_other_light): a shadow
+  /// scales colour with luma, the lit pad is more coloured than the shaded pad the medians may be
+  /// of. Such a place where a mark should be is bare pad, evidence against the pose (robust_eval
+  /// --seed 13 --negative-effect shadows --look helideck_green, negative 775: 5 bar samples on the
+  /// lit green, colour 44 DN against the limit 32 from the shaded green, read as covered). Acts
+  /// only where the pad's colour model is on (pad_colour_covered).
+  bool pad_ray_not_foreign = true;
   /// The square-outline poses' H under an occluder (partial_pose.cpp, robust.cpp's H-edge test;
   /// only on a partial pose whose occluded_check is set: a square-outline start, or, vocc5, the
   /// square's 4 sides in the fit, occluded_rules_on_measured_square): (1) an H edge whose line lies off

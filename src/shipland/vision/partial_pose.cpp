@@ -76,6 +76,24 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
   std::nth_element(ml.begin(), ml.begin() + n_ok / 2, ml.begin() + n_ok);
   const double ground = gl[static_cast<std::size_t>(n_ok / 2)], mark = ml[static_cast<std::size_t>(n_ok / 2)];
   const double tol = std::max(c_min, ratio * ground);
+  // vshad6 (marks_level_any_light): the marks' level in another light. A shadow scales paint and
+  // pad alike, so a light other than the one of the medians shows as supporting pairs whose
+  // outside (the pad) is off the ground's level by the tolerance and whose inside (the paint) is
+  // off the marks' level: an inside within c_min of the inside of at least
+  // marks_level_min_samples such pairs is paint in that light. (The paint's spread in one light,
+  // blur or dirt on the paint, moves the inside alone and makes no light.) The one median of the
+  // supporting insides lies between the lit and the shaded paint (robust_eval --seed 7
+  // --negative-effect shadows --look helideck_green, negative 0: an odd H's paint on both sides of
+  // 10 pairs at the shaded paint's 94 DN, pad 14 DN, against the medians 182 and 65, read as covered).
+  const auto paint_in_other_light = [&](double v) {
+    if (!params.marks_level_any_light || !(std::abs(v - mark) >= c_min)) return false;
+    int n = 0;
+    for (int i = 0; i < ep.n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      n += ep.verdict[k] > 0 && std::abs(ep.in[k] - v) < c_min && std::abs(ep.out[k] - ground) >= tol;
+    }
+    return n >= params.marks_level_min_samples;
+  };
   // vocc: the marks' and the pad's colour (medians over the supporting pairs); a sample more
   // coloured than both by foreign_chroma_margin_dn is foreign (an occluder).
   double chroma_limit = std::numeric_limits<double>::infinity();
@@ -117,13 +135,16 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
     const double vi = ep.in[static_cast<std::size_t>(i)], vo = ep.out[static_cast<std::size_t>(i)];
     const bool dark_inside = vi <= ground - tol;
     const bool flat = std::abs(vi - vo) < std::max(c_min, ratio * std::max(vi, vo));
-    const bool at_level = std::abs(vi - ground) < tol || std::abs(vi - mark) < c_min;
-    const bool foreign = ep.chroma_in[static_cast<std::size_t>(i)] > chroma_limit || ep.chroma_out[static_cast<std::size_t>(i)] > chroma_limit ||
-                         pad_colour.foreign(raw(vi), ep.chroma_in[static_cast<std::size_t>(i)]) ||
-                         pad_colour.foreign(raw(vo), ep.chroma_out[static_cast<std::size_t>(i)]);
+    const bool at_level = std::abs(vi - ground) < tol || std::abs(vi - mark) < c_min || (flat && paint_in_other_light(vi));
     // vshad5 (pad_colour_any_light): an inside of the pad's own colour ratio is bare pad in a
     // shadow (or more light), not dirt darker than the pad nor something flat over the mark.
     const bool shaded_pad = pad_colour.pad_in_other_light(raw(vi), ep.chroma_in[static_cast<std::size_t>(i)]);
+    // vshad6 (pad_ray_not_foreign): the colour limit is absolute, the lit pad beside a shaded one
+    // exceeds it; an inside on the pad's ray is bare pad, not foreign by that limit.
+    const bool over_chroma = (ep.chroma_in[static_cast<std::size_t>(i)] > chroma_limit || ep.chroma_out[static_cast<std::size_t>(i)] > chroma_limit) &&
+                             !(params.pad_ray_not_foreign && shaded_pad);
+    const bool foreign = over_chroma || pad_colour.foreign(raw(vi), ep.chroma_in[static_cast<std::size_t>(i)]) ||
+                         pad_colour.foreign(raw(vo), ep.chroma_out[static_cast<std::size_t>(i)]);
     v = (((dark_inside || (flat && !at_level)) && !shaded_pad) || foreign) ? 0 : -1;
   }
   return true;

@@ -204,6 +204,18 @@ struct EvidenceScratch {
   std::array<int, 64> flat_np{}, contra_np{};  // places recorded per flat / contradicting sample (0: none)
 };
 
+// vshad6: the local 5d's rules for a helipad under a cast shadow (model_check_local only; the yaw
+// searches leave them off). A shadow scales the light of every place it covers, paint and pad
+// alike, and keeps their ratios; it does not make paint of pad nor pad of paint.
+// - pad_ray (DetectorParams::pad_ray_not_foreign; acts where the pad's colour model is on): the
+//   colour limit (foreign_chroma_limit, an absolute colour) is not light-invariant: the lit pad is
+//   more coloured than the shaded pad the medians may be of. A flat or contradicting sample whose
+//   own place lies on the pad's ray (pad_in_other_light) is bare pad in another light where a
+//   mark should be, not something foreign over it.
+struct ShadowRules {
+  bool pad_ray = false;
+};
+
 // vshad5: the pad's colour model's use for local_evidence: 0 off, 1 on (pad_colour_covered), 2 on
 // in any light (and pad_colour_any_light: foreign_colour.hpp).
 int pad_colour_mode(const DetectorParams& p) { return p.pad_colour_covered ? (p.pad_colour_any_light ? 2 : 1) : 0; }
@@ -234,7 +246,7 @@ bool off_pad_colour(const detail::PadColourModel& m, const std::array<double, 3>
 // their partners) by chroma_margin has something foreign over it (an occluder as light as the
 // marks reads as paint on both sides): it counts as covered.
 void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min, double ratio, bool bare_contradicts,
-                             bool dark_covered, bool marklike_contradicts, double chroma_margin, int pad_colour) {
+                             bool dark_covered, bool marklike_contradicts, double chroma_margin, int pad_colour, const ShadowRules& shadow) {
   if (sc.n_ground == 0) return;
   const double chroma_limit =
       chroma_margin > 0
@@ -265,8 +277,14 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
   const auto mark = [&](int slot, char c) {
     if (slot >= 0) e.h_verdicts[static_cast<std::size_t>(slot)] = c;
   };
+  // vshad6 (shadow.pad_ray): the sample's own place on the pad's ray.
+  const auto on_pad_ray = [&](bool is_h, int np, const std::array<double, 3>& py, const std::array<double, 3>& pc) {
+    return shadow.pad_ray && np > 0 && (is_h ? model_h : model_r).pad_in_other_light(py[0], pc[0]);
+  };
   for (int i = 0; i < sc.n_flat; ++i) {
-    if (sc.flat_chroma[i] > chroma_limit) continue;  // vocc: foreign: stays covered
+    const auto fi = static_cast<std::size_t>(i);
+    const bool pad_ray = on_pad_ray(sc.flat_is_h[fi], sc.flat_np[fi], sc.flat_py[fi], sc.flat_pc[fi]);
+    if (sc.flat_chroma[i] > chroma_limit && !pad_ray) continue;  // vocc: foreign: stays covered
     if (off_pad_colour(sc.flat_is_h[i] ? model_h : model_r, sc.flat_py[static_cast<std::size_t>(i)], sc.flat_pc[static_cast<std::size_t>(i)],
                        sc.flat_np[static_cast<std::size_t>(i)]))
       continue;  // vcont4: neither the pad's nor the mark's colour: stays covered
@@ -285,7 +303,9 @@ void reclassify_bare_samples(EvidenceScratch& sc, LocalEvidence& e, double c_min
     if ((dark_covered && sc.contra_value[i] <= level - tol &&
          !(sc.contra_np[static_cast<std::size_t>(i)] > 0 &&
            (sc.contra_is_h[i] ? model_h : model_r)
-               .pad_in_other_light(sc.contra_py[static_cast<std::size_t>(i)][0], sc.contra_pc[static_cast<std::size_t>(i)][0]))) || sc.contra_chroma[i] > chroma_limit ||
+               .pad_in_other_light(sc.contra_py[static_cast<std::size_t>(i)][0], sc.contra_pc[static_cast<std::size_t>(i)][0]))) ||
+        (sc.contra_chroma[i] > chroma_limit &&
+         !on_pad_ray(sc.contra_is_h[i], sc.contra_np[static_cast<std::size_t>(i)], sc.contra_py[static_cast<std::size_t>(i)], sc.contra_pc[static_cast<std::size_t>(i)])) ||
         off_pad_colour(sc.contra_is_h[i] ? model_h : model_r, sc.contra_py[static_cast<std::size_t>(i)], sc.contra_pc[static_cast<std::size_t>(i)],
                        sc.contra_np[static_cast<std::size_t>(i)])) {
         (sc.contra_is_h[i] ? e.h_covered : e.r_covered) += 1;
@@ -313,7 +333,7 @@ int judge(double m, const double* g, int n, double c_min, double ratio, Beats&& 
 template <class Sample, class Chroma>
 LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double ratio, bool with_ring, bool bare_contradicts,
                              bool dark_covered, bool marklike_contradicts, double chroma_margin, int pad_colour, bool dark,
-                             Sample&& sample, Chroma&& chroma) {
+                             const ShadowRules& shadow, Sample&& sample, Chroma&& chroma) {
   LocalEvidence e;
   EvidenceScratch sc;
   const auto raw = [dark](double v) { return dark ? 255.0 - v : v; };  // vcont4: the image's luma
@@ -428,7 +448,7 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     count_h(v);
   }
   if (!with_ring) {
-    reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin, pad_colour);
+    reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin, pad_colour, shadow);
     return e;
   }
   // The ring: 32 samples on its centre circle, partners inside and outside it.
@@ -450,7 +470,7 @@ LocalEvidence local_evidence(const HelipadGeometry& g, double c_min, double rati
     e.r_ok += v > 0;
     e.r_covered += v == 0;
   }
-  reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin, pad_colour);
+  reclassify_bare_samples(sc, e, c_min, ratio, bare_contradicts, dark_covered, marklike_contradicts, chroma_margin, pad_colour, shadow);
   return e;
 }
 
@@ -493,6 +513,7 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
                                          params.verify_covered_not_bare, params.verify_dark_is_covered,
                                          partial_check && params.partial_marklike_contradicts,
                                          params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0, pad_colour_mode(params), dark,
+                                         ShadowRules{params.pad_ray_not_foreign},
                                          [&](double x, double y) {
                                            Vec2 uv;
                                            if (!camera.project(T * Vec3(x, y, 0), uv)) return -1.0;
@@ -506,6 +527,12 @@ bool Detector::Impl::model_check_local(const cv::Mat& bgr, const Pose& T, bool r
   VQ_LOG("  LC: h %d/%d cov %d  r %d/%d cov %d  [%.9s|%.9s|%.3s]\n", e.h_ok, e.h_n, e.h_covered, e.r_ok, e.r_n, e.r_covered,
          e.h_verdicts.data(), e.h_verdicts.data() + 9, e.h_verdicts.data() + 18);
   if (e.h_n < 10 || e.r_n < (ring_found ? 8 : 12)) return false;
+  // vshad6 (verify_notch_paint_robust): the notch's paint test (partial_pose.cpp, every partial
+  // pose) for the robust pass's other poses too.
+  if (params.verify_notch_paint_robust && !partial_check) {
+    int seen = 0, paint = 0;
+    if (!notch_paint_ok(bgr, T, seen, paint)) return false;
+  }
   const double need_ring = ring_found ? params.verify_local_ring_fraction : params.verify_local_ring_fraction_h_only;
   if (e.h_ok >= params.verify_local_h_fraction * e.h_n && e.r_ok >= need_ring * e.r_n) return true;
   // Partly covered (dirt, an occluder): the covered samples are set aside, but what is left must
@@ -933,7 +960,7 @@ bool Detector::Impl::ring_fallback(const cv::Mat& bgr, Detection& det) {
     Rphi << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
     const Eigen::Matrix2d A = Rth * D * Rphi;
     const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
-                                            params.verify_covered_not_bare, params.verify_dark_is_covered, false, 0.0, false, false,
+                                            params.verify_covered_not_bare, params.verify_dark_is_covered, false, 0.0, false, false, ShadowRules{},
                                             [&](double x, double y) {
                                               const Vec2 q = c + A * Vec2(x, y);
                                               return sample_gray(gray_open, q.x(), q.y());
@@ -1305,7 +1332,7 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
       const LocalEvidence ev = local_evidence(g, params.min_verify_contrast * 255.0, params.verify_local_ratio, false,
                                               params.verify_covered_not_bare, params.verify_dark_is_covered, false,
                                               params.foreign_colour_covered ? params.foreign_chroma_margin_dn : 0.0, pad_colour_mode(params), dark,  // vocc
-                                              [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); },
+                                              ShadowRules{}, [&](double x, double y) { return sample_intensity(bgr, image_px(apply_homography(Hu, Vec2(x, y))), dark); },
                                               [&](double x, double y) { return sample_chroma(bgr, image_px(apply_homography(Hu, Vec2(x, y)))); });
       VQ_LOG("  SQ: outline %d quad %d/%d sides %x yaw %d: h %d/%d cov %d\n", o, qi, variant, measured, r, ev.h_ok, ev.h_n, ev.h_covered);
       // vcont: with the 4 sides measured, sparse H evidence may decide the yaw (sparse_h_supports).

@@ -237,6 +237,10 @@ TEST(Robust, BarePadWhereTheHShouldBeIsNotCountedAsCovered) {
   render::FrameRenderer renderer(camera);
   DetectorParams old_rule;
   old_rule.verify_covered_not_bare = false;
+  // vshad6: its rules refuse this decoy as well (the control failed with them on).
+  old_rule.marks_level_any_light = false;
+  old_rule.verify_notch_paint_robust = false;
+  old_rule.pad_ray_not_foreign = false;
   Detector det(DetectorParams{}, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Detector det_old(old_rule, camera, MlpClassifier::load(MlpClassifier::default_path()));
   Rng rng(1, 0);  // detect_eval --seed 1

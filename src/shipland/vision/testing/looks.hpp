@@ -30,6 +30,7 @@ inline DetectorParams params_for(const render::HelipadLook& look) {
     p.square_pad_by_border = true;       // the file's pad_level_by_border: true
     p.square_edge_bias_anisotropic = true;  // the file's square_blur_share: true
     p.square_border_max_minority = 0.2;  // the file's pad_level_border_max_minority
+    p.verify_notch_paint_robust = false;  // the file's notch_paint_every_robust_pose: false
   } else if (file == "helideck_green.yaml") {
     p.zone_hsv = {90, 190, 0.25, 1.0, 0.06, 0.9};
     p.zone_fill_convex = true;  // the file's zone_fill: convex_hull
