@@ -2,8 +2,8 @@
 # The vision stage's release campaigns (docs/vision.md "Measured figures"), one command each part:
 #   tools/vision/closing_campaigns.sh BUILD_DIR OUT_DIR [detect] [robust] [fp] [shadows] [peers] [looks] [foreign]
 # detect: detect_eval --paper-frames 300 (~1-2 min idle); robust: robust_eval 200/case at seeds 7, 3,
-# 11 (~2-6 min); fp: 22 decoy streams of 5000 (~20 min); shadows: 11 decoy streams of 5000 under
-# cast shadows, the canonical pad's, the helideck's and the printed pad's (~8 min); peers: the peers hard table (~1 min);
+# 11 (~2-6 min); fp: 22 decoy streams of 5000 (~20 min); shadows: 15 decoy streams of 5000 under
+# cast shadows, the canonical pad's (7), the helideck's (6) and the printed pad's (2) (~11 min); peers: the peers hard table (~1 min);
 # looks: the helideck and printed pad, 200/case and 3 decoy streams each (~6 min); foreign: the foreign
 # generator's frames, its looks and camera and its hard effects on both bases (~8 min). Outputs in
 # OUT_DIR; progress.txt gets a line per part. Not part of CI (too long).
@@ -33,8 +33,8 @@ for part in "$@"; do
       for s in 3 7 11 13; do negatives "plain $s" --seed "$s" >> "$O/fp.txt"; done ;;
     shadows)
       : > "$O/fp_shadows.txt"
-      for s in 3 7 11 13 17; do negatives "shadows $s" --seed "$s" --negative-effect shadows >> "$O/fp_shadows.txt"; done
-      for s in 3 7 11 13; do negatives "helideck_green shadows $s" --seed "$s" --look helideck_green --negative-effect shadows >> "$O/fp_shadows.txt"; done
+      for s in 3 7 11 13 17 19 23; do negatives "shadows $s" --seed "$s" --negative-effect shadows >> "$O/fp_shadows.txt"; done
+      for s in 3 7 11 13 19 23; do negatives "helideck_green shadows $s" --seed "$s" --look helideck_green --negative-effect shadows >> "$O/fp_shadows.txt"; done
       for s in 3 7; do negatives "dark_on_light shadows $s" --seed "$s" --look dark_on_light --negative-effect shadows >> "$O/fp_shadows.txt"; done ;;
     peers)
       (cd "$O" && "$B/tools/peers/shipland_peers" --paper-count 150 --no-long \
