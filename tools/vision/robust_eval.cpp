@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
   std::string negative_effect;
   std::optional<vision::RingEllipseFit> ring_fit;
   double max_aniso = -1, max_bias = -1;  // lead
-  double line_systematic = -1;           // lead: --line-systematic PX (pose_line_systematic_px)
+  std::optional<double> line_systematic;  // lead: --line-systematic PX (pose_line_systematic_px)
   bool no_line_systematic_fit = false;   // lead: --no-line-systematic-fit (pose_line_systematic_from_fit false)
   double max_ring_ell = -1;               // vcont: verify_ring_max_ellipticity (--no-ring-shape: the check off)
   bool no_ring_shape = false;
@@ -161,6 +161,7 @@ int main(int argc, char** argv) {
   bool no_dense_h = false;                               // vocc4
   bool no_measured_square = false;                       // vocc5
   bool no_ramp_cut = false;                              // vocc6: --no-ramp-cut (square_ramp_cut_px 0)
+  std::optional<int> ramp_cut_px;                        // lead: --ramp-cut PX (square_ramp_cut_px; off by default)
   bool no_quick_unfiltered = false;                      // vspeed11
   int occ_min_covered = -1, occ_pairs_min = -1, occ_h_min = -1;  // vocc
   double occ_max_rms = -1;
@@ -336,7 +337,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut|--ramp-cut PX] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -369,6 +370,7 @@ int main(int argc, char** argv) {
       else if (a == "--max-anisotropy") max_aniso = std::stod(argv[++i]);  // lead: max_mark_dilation_anisotropy_px
       else if (a == "--max-square-bias") max_bias = std::stod(argv[++i]);  // lead: max_square_edge_bias_px
       else if (a == "--line-systematic") line_systematic = std::stod(argv[++i]);  // lead: pose_line_systematic_px
+      else if (a == "--ramp-cut") ramp_cut_px = std::stoi(argv[++i]);  // lead: square_ramp_cut_px (bad values go to check())
       else if (a == "--no-line-systematic-fit") no_line_systematic_fit = true;
       else if (a == "--occluded-min-covered") occ_min_covered = std::stoi(argv[++i]);  // vocc: occluded_edge_min_covered
       else if (a == "--occluded-pairs-min") occ_pairs_min = std::stoi(argv[++i]);      // occluded_pairs_min_support
@@ -445,7 +447,8 @@ int main(int argc, char** argv) {
   if (no_quick_unfiltered) params.quick_unfiltered_marks = false;  // vspeed11
   if (no_sides_at_pose) params.square_edges_at_pose = false;    // vcont
   if (max_bias > 0) params.max_square_edge_bias_px = max_bias;
-  if (line_systematic != -1) params.pose_line_systematic_px = line_systematic;  // a bad value goes to check()
+  if (line_systematic) params.pose_line_systematic_px = *line_systematic;  // a bad value goes to check()
+  if (ramp_cut_px) params.square_ramp_cut_px = *ramp_cut_px;
   if (no_line_systematic_fit) params.pose_line_systematic_from_fit = false;
   if (sq_bad >= 0) params.square_max_bad_line_fraction = sq_bad;
   if (sq_cov >= 0) params.square_covered_min_fraction = sq_cov;

@@ -511,8 +511,11 @@ struct DetectorParams {
   /// again without their pixels that have a level at or above the band on one side and below it
   /// on the other, at the same distance of 1..square_ramp_cut_px working px along one of 4
   /// directions; their quads, completions, pieces' hulls and quarter test are tried. Working px,
-  /// 0..4 (an edge's blur at the working resolution); 0: off.
-  int square_ramp_cut_px = 2;
+  /// 0..4 (an edge's blur at the working resolution); 0: off. Off by default (review14 S3): at 2 it
+  /// found 1 frame more in robust_eval's 4 x 200 occluded frames (seed 7 frame 100) and cost 35 %
+  /// more CPU per negative frame, and its stage also gives the band readings' quads to the quarter
+  /// test, which the first band pass does not; 2 turns it on (robust_eval --ramp-cut 2).
+  int square_ramp_cut_px = 0;
   /// The quarter test (quarter_test.hpp): last, each square quad with its 4 sides measured is tried
   /// at the quarter turn a dense test of the H's area picks, for an H mostly hidden; the partial
   /// pose then needs no fraction of H evidence, only nothing seen against it. Off: no such pose.

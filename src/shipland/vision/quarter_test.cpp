@@ -138,7 +138,7 @@ bool Detector::Impl::quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coars
   // those points contradict both quarters as before.
   bool occ_model = false;
   Vec3 occ_bgr = Vec3::Zero();
-  const double occ_margin = lim.occluder_margin_frac * contrast;
+  const double occ_margin = std::max(c_min, lim.occluder_margin_frac * contrast);
   if (lim.occluder_colour) {
     const double r_out = std::hypot(h.xo, h.yo) + band_out;
     std::array<std::array<int, 256>, 3> hist{};
@@ -174,7 +174,7 @@ bool Detector::Impl::quarter_test(const cv::Mat& bgr, const Mat3& Hu, bool coars
       Vec3 col;
       int r0 = read_flat(uv, col);
       if (r0 == 1 && occ_model &&
-          (col - paint_bgr).cwiseAbs().maxCoeff() + occ_margin > (col - occ_bgr).cwiseAbs().maxCoeff()) {
+          (col - occ_bgr).cwiseAbs().maxCoeff() + occ_margin <= (col - paint_bgr).cwiseAbs().maxCoeff()) {
         ++qc.occluded;
         r0 = 0;
       }

@@ -557,13 +557,14 @@ inline void sqrt_all(const double* in, double* out, std::size_t n) {
 // square's edge bias (PoseFit::square_bias_px, square_blur_ratio) in dil = (a, b, c, s, kappa).
 // line_const: the lines' LineConst (FitConst), or null.
 template <typename Visit>
+// lines_only: only the lines' rows (the covariance's shared line errors, after the fit).
 bool for_each_residual(const CameraModel& camera_model, const PoseObservations& obs, const Pose& T, const Dil& dil,
-                       const Vec2* edge_xn, const LineConst* line_const, Visit&& visit) {
+                       const Vec2* edge_xn, const LineConst* line_const, Visit&& visit, bool lines_only = false) {
   const ResidualCamera camera(camera_model);
   Eigen::Matrix<double, 2, 3> Jp;
   Vec2 uv;
   const double wp = 1.0 / obs.point_sigma_px;
-  for (std::size_t i = 0; i < obs.points_D.size(); ++i) {
+  for (std::size_t i = 0; i < (lines_only ? 0 : obs.points_D.size()); ++i) {
     const Vec3 Rp = T.R * obs.points_D[i];
     if (!camera.project(Rp + T.t, uv, &Jp)) return false;
     Eigen::Matrix<double, 2, kStates> J = Eigen::Matrix<double, 2, kStates>::Zero();
@@ -634,7 +635,7 @@ bool for_each_residual(const CameraModel& camera_model, const PoseObservations& 
     Vec3 Rq;
     Eigen::Matrix<double, 2, 3> Jp;
   };
-  const std::size_t n_edges = obs.edge_px.size();
+  const std::size_t n_edges = lines_only ? 0 : obs.edge_px.size();
   if (edge_xn && n_edges <= kMaxStagedEdges && camera.pinhole()) {
     // vspeed9: stages 1 and 2 with their divisions and square roots two points at a time
     // (divide_all, sqrt_all), each between the operations before and after it as in azimuth() and
@@ -812,25 +813,12 @@ struct Normal {
   Vec8 g = Vec8::Zero();
   double cost = 0;
   std::array<double, 3> ss{};  // per group, sigma-scaled
-  // lead: the lines' shared errors (PoseObservations::line_systematic_px / _from_fit), only when
-  // asked for; [0] their offsets, [1] their tilts. Over each line's offset row (sqrt(n) d / sigma)
-  // and turn row (its tilt times w sqrt(sum t^2)), with the row's IRLS weight w and its extra
-  // variance per px^2 of shared error v (n / sigma^2 for the offset; n / (3 sigma^2) for the tilt,
-  // an error growing linearly to the line's ends): sum w j^T j (upper triangle), sum w^2 v j^T j,
-  // sum w r^2, sum w v.
-  struct Shared {
-    Mat8 g = Mat8::Zero();
-    Mat8 m = Mat8::Zero();
-    double r2 = 0, v = 0, w = 0;
-  };
-  std::array<Shared, 2> shared{};
 };
 
 bool normal_equations(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& dil,
                       const FitConst& fc, Normal& ne) {
   ne = Normal{};
   const double kr = obs.robust_k_sigma;
-  const bool systematic = obs.line_systematic_px > 0 || obs.line_systematic_from_fit;
   // Adds rows with the IRLS weight of their measure u (Huber: 1 within k, k / u beyond) and the
   // measure's robust cost n rho(u), rho(u) = u^2 within k, 2 k u - k^2 beyond (n = samples).
   const auto add = [&](int group, const double* r, const Row8* J, int rows, double u, double n) {
@@ -880,47 +868,10 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
     lr[static_cast<std::size_t>(nl)] = r;
     lJ[static_cast<std::size_t>(nl)] = J;
     if (++nl < 3) return;
-    const LineObservation& L = obs.lines[line++];
-    const double n = static_cast<double>(L.count);
-    const double u = std::sqrt((lr[0] * lr[0] + lr[1] * lr[1] + lr[2] * lr[2]) / n);
-    add(group, lr.data(), lJ.data(), 3, u, n);
+    const double n = static_cast<double>(obs.lines[line++].count);
+    add(group, lr.data(), lJ.data(), 3, std::sqrt((lr[0] * lr[0] + lr[1] * lr[1] + lr[2] * lr[2]) / n), n);
     nl = 0;
-    if (systematic) {
-      const double wr = (kr > 0 && u > kr) ? kr / u : 1.0;
-      const auto add_shared = [&](Normal::Shared& sh, const Row8& j, double res, double v) {
-        for (int b = 0; b < kStates; ++b) {
-          if (j(b) == 0.0) continue;
-          for (int a = 0; a <= b; ++a) {
-            sh.g(a, b) += wr * j(a) * j(b);
-            sh.m(a, b) += wr * wr * v * j(a) * j(b);
-          }
-        }
-        sh.r2 += wr * res * res;
-        sh.v += wr * v;
-        sh.w += wr;
-      };
-      const double s2 = L.sigma_px * L.sigma_px;
-      add_shared(ne.shared[0], lJ[0], lr[0], n / s2);
-      // The turn: the scatter's two rows w Lc^T n turned onto the samples' own direction (the
-      // scatter's major axis u, eigenvalue l1 = sum of t^2 along it): w sqrt(l1) u^T n, the line's
-      // tilt in radians times w sqrt(l1). The combination c = sqrt(l1) Lc^-1 u is a unit vector.
-      // A shared error e t / h along the line (h = sqrt(3 l1 / n), the half-length of evenly
-      // spread samples) adds n e^2 / (3 sigma^2) to that row's variance.
-      const Eigen::Matrix2d& S = L.scatter;
-      const double ha = 0.5 * (S(0, 0) - S(1, 1)), hb = S(0, 1);
-      const double l1 = 0.5 * (S(0, 0) + S(1, 1)) + std::sqrt(ha * ha + hb * hb);
-      const Eigen::Matrix2d Lc = cholesky2(S);
-      const Vec2 u_a(hb, l1 - S(0, 0)), u_b(l1 - S(1, 1), hb);  // both solve (S - l1 I) u = 0
-      Vec2 dir = u_a.squaredNorm() >= u_b.squaredNorm() ? u_a : u_b;
-      const double dn = dir.norm();
-      if (dn > 0 && l1 > 0 && Lc(0, 0) > 1e-12 * std::sqrt(l1) && Lc(1, 1) > 1e-12 * std::sqrt(l1)) {
-        dir /= dn;
-        // c = sqrt(l1) Lc^-1 u by forward substitution (Lc lower triangular).
-        const double c0 = std::sqrt(l1) * dir.x() / Lc(0, 0);
-        const double c1 = (std::sqrt(l1) * dir.y() - Lc(1, 0) * c0) / Lc(1, 1);
-        add_shared(ne.shared[1], c0 * lJ[1] + c1 * lJ[2], c0 * lr[1] + c1 * lr[2], n / (3.0 * s2));
-      }
-    }
+
   });
   // The dilations' and the square bias' prior (zero, dilation_prior_px) and kappa's (zero,
   // square_blur_ratio_prior), which also keep an unused one determined.
@@ -931,6 +882,79 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
     ne.cost += wd * wd * dil(k) * dil(k);
   }
   return ok;
+}
+
+// lead: the lines' shared errors (PoseObservations::line_systematic_px / _from_fit), summed once
+// at the fitted pose (review14 S4: not in every step); [0] their offsets, [1] their tilts. Over
+// each line's offset row (sqrt(n) d / sigma) and turn row (its tilt times w sqrt(sum t^2)), with
+// the row's IRLS weight w and its extra variance per px^2 of shared error v (n / sigma^2 for the
+// offset; n / (3 sigma^2) for the tilt, an error growing linearly to the line's ends): sum
+// w j^T j, sum w^2 v j^T j (upper triangles), sum w r^2, sum w v, and the lines counted.
+constexpr int kMinSharedLines = 6;
+struct SharedSums {
+  Mat8 g = Mat8::Zero();
+  Mat8 m = Mat8::Zero();
+  double r2 = 0, v = 0, w = 0;
+  int lines = 0;
+};
+
+bool shared_line_sums(const CameraModel& camera, const PoseObservations& obs, const Pose& T, const Dil& dil, const FitConst& fc,
+                      std::array<SharedSums, 2>& shared) {
+  shared = {};
+  const double kr = obs.robust_k_sigma;
+  std::array<double, 3> lr{};
+  std::array<Row8, 3> lJ;
+  int nl = 0;
+  std::size_t line = 0;
+  return for_each_residual(
+      camera, obs, T, dil, fc.edge_xn, fc.line,
+      [&](int group, double r, const Row8& J) {
+        if (group != kLineRow) return;
+        lr[static_cast<std::size_t>(nl)] = r;
+        lJ[static_cast<std::size_t>(nl)] = J;
+        if (++nl < 3) return;
+        nl = 0;
+        const std::size_t l = line++;
+        const LineObservation& L = obs.lines[l];
+        const double n = static_cast<double>(L.count);
+        const double u = std::sqrt((lr[0] * lr[0] + lr[1] * lr[1] + lr[2] * lr[2]) / n);
+        const double wr = (kr > 0 && u > kr) ? kr / u : 1.0;
+        const auto add_shared = [&](SharedSums& sh, const Row8& j, double res, double v) {
+          for (int b = 0; b < kStates; ++b) {
+            if (j(b) == 0.0) continue;
+            for (int a = 0; a <= b; ++a) {
+              sh.g(a, b) += wr * j(a) * j(b);
+              sh.m(a, b) += wr * wr * v * j(a) * j(b);
+            }
+          }
+          sh.r2 += wr * res * res;
+          sh.v += wr * v;
+          sh.w += wr;
+          ++sh.lines;
+        };
+        const double s2 = L.sigma_px * L.sigma_px;
+        add_shared(shared[0], lJ[0], lr[0], n / s2);
+        // The turn: the scatter's two rows w Lc^T n turned onto the samples' own direction (the
+        // scatter's major axis u, eigenvalue l1 = sum of t^2 along it): w sqrt(l1) u^T n, the
+        // line's tilt in radians times w sqrt(l1). The combination c = sqrt(l1) Lc^-1 u is a unit
+        // vector. A shared error e t / h along the line (h = sqrt(3 l1 / n), the half-length of
+        // evenly spread samples) adds n e^2 / (3 sigma^2) to that row's variance.
+        const Eigen::Matrix2d& S = L.scatter;
+        const double ha = 0.5 * (S(0, 0) - S(1, 1)), hb = S(0, 1);
+        const double l1 = 0.5 * (S(0, 0) + S(1, 1)) + std::sqrt(ha * ha + hb * hb);
+        const Eigen::Matrix2d& Lc = fc.line ? fc.line[l].lc : cholesky2(S);
+        const Vec2 u_a(hb, l1 - S(0, 0)), u_b(l1 - S(1, 1), hb);  // both solve (S - l1 I) u = 0
+        Vec2 dir = u_a.squaredNorm() >= u_b.squaredNorm() ? u_a : u_b;
+        const double dn = dir.norm();
+        if (dn > 0 && l1 > 0 && Lc(0, 0) > 1e-12 * std::sqrt(l1) && Lc(1, 1) > 1e-12 * std::sqrt(l1)) {
+          dir /= dn;
+          // c = sqrt(l1) Lc^-1 u by forward substitution (Lc lower triangular).
+          const double c0 = std::sqrt(l1) * dir.x() / Lc(0, 0);
+          const double c1 = (std::sqrt(l1) * dir.y() - Lc(1, 0) * c0) / Lc(1, 1);
+          add_shared(shared[1], c0 * lJ[1] + c1 * lJ[2], c0 * lr[1] + c1 * lr[2], n / (3.0 * s2));
+        }
+      },
+      true);
 }
 
 Pose perturbed(const Pose& T, const Eigen::Matrix<double, 6, 1>& d) {
@@ -1100,25 +1124,40 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   // lead: the lines' shared offsets and tilts (PoseObservations::line_systematic_px). A line's
   // offset row (whitened: sqrt(n) d / sigma) has the variance 1 + v sys^2 instead of 1 (v = n /
   // sigma^2), its turn row 1 + n sys^2 / (3 sigma^2); the estimate's covariance is then
-  // H^-1 (H + sys^2 M) H^-1 (Normal::Shared::m: the rows' outer products times v and their IRLS
-  // weight squared; a sandwich: the fit's weights, the model's noise). The noise part keeps s2.
-  for (int k = 0; k < 2; ++k) {
-    const Normal::Shared& sh = ne.shared[static_cast<std::size_t>(k)];
-    if (sh.w <= 0) continue;
-    // The method of moments (DerSimonian & Laird 1986, the spread between studies) with the rows'
-    // leverages h = w j H^-1 j^T: E[w r^2] = (1 - h)(1 + v tau^2), so tau^2 = (sum w r^2 - sum w
-    // (1 - h)) / sum w v (1 - h), the sums of w h and w v h being traces of H^-1 G and H^-1 M.
-    const Mat8 G = full(sh.g), M = full(sh.m);
-    double tau2 = 0;
-    if (obs.line_systematic_from_fit) {
-      const double free = sh.w - (Hinv * G).trace();
-      const double spread = sh.v - (Hinv * M).trace();
-      if (free > 0 && spread > 0) tau2 = std::max(0.0, (sh.r2 - free) / spread);
+  // H^-1 (H + sys^2 M) H^-1 (SharedSums::m: the rows' outer products times v and their IRLS
+  // weight squared; a sandwich: the fit's weights, the model's noise).
+  // Not for a rival's refinement (LmRival: the mirror solution, which rarely wins; review14 S4:
+  // the lines' pass cost 3-4 % of a frame's time when run for both solutions).
+  if ((obs.line_systematic_px > 0 || obs.line_systematic_from_fit) && rival == nullptr) {
+    std::array<SharedSums, 2> shared;
+    if (!shared_line_sums(camera, obs, T, dil, fc, shared)) return false;
+    std::array<double, 2> sys2{};
+    double excess = 0;  // the cost the shared errors explain, above the rows' noise
+    for (int k = 0; k < 2; ++k) {
+      const SharedSums& sh = shared[static_cast<std::size_t>(k)];
+      const Mat8 G = full(sh.g), M = full(sh.m);
+      double tau2 = 0;
+      // The method of moments (DerSimonian & Laird 1986, the spread between studies) with the
+      // rows' leverages h = w j H^-1 j^T, to first order: E[w r^2] ~ (1 - h)(1 + v tau^2), so
+      // tau^2 = (sum w r^2 - sum w (1 - h)) / sum w v (1 - h), the sums of w h and w v h being the
+      // traces of H^-1 G and H^-1 M. Only from kMinSharedLines lines (review14 S2: a few lines'
+      // estimate is at the mercy of one).
+      if (obs.line_systematic_from_fit && sh.lines >= kMinSharedLines) {
+        const double free = sh.w - (Hinv * G).trace();
+        const double spread = sh.v - (Hinv * M).trace();
+        if (free > 0 && spread > 0) tau2 = std::max(0.0, (sh.r2 - free) / spread);
+        excess += tau2 * spread;
+      }
+      sys2[static_cast<std::size_t>(k)] = std::max(obs.line_systematic_px * obs.line_systematic_px, tau2);
+      (k == 0 ? fit.line_systematic_px : fit.line_systematic_tilt_px) = std::sqrt(sys2[static_cast<std::size_t>(k)]);
+      if (sys2[static_cast<std::size_t>(k)] > 0) fit.covariance += sys2[static_cast<std::size_t>(k)] * (Hinv * M * Hinv).topLeftCorner<6, 6>();
     }
-    const double sys2 = std::max(obs.line_systematic_px * obs.line_systematic_px, tau2);
-    (k == 0 ? fit.line_systematic_px : fit.line_systematic_tilt_px) = std::sqrt(sys2);
-    // The fit's estimate under that noise (a sandwich of H): H^-1 (H + sys2 M) H^-1.
-    if (sys2 > 0) fit.covariance += sys2 * (Hinv * M * Hinv).topLeftCorner<6, 6>();
+    // review14 S1: the noise scale's inflation without the shared errors' part of the cost (it is
+    // in the term above; counted in s2 too, it was counted twice).
+    if (excess > 0 && obs.sigmas_known) {
+      const double s2_noise = std::max(1.0, (ne.cost - excess) / dof);
+      fit.covariance += (s2_noise - s2) * Hinv.topLeftCorner<6, 6>();
+    }
   }
   fit.covariance = 0.5 * (fit.covariance + fit.covariance.transpose()).eval();
   return T.R.allFinite() && T.t.allFinite() && fit.covariance.allFinite();

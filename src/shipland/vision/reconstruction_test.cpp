@@ -563,14 +563,14 @@ TEST(Reconstruction, TheLinesSharedOffsetsEstimatedFromTheFitWidenTheCovariance)
               "at the ends %.1f / %.2f (%.3f px); none %.2f / %.2f\n",
               nees_off, nees_on, sys_on, nees_tilt_off, nees_tilt_on, sys_tilt_on, nees_none, nees_none_on);
   EXPECT_GT(nees_tilt_off, 15.0);
-  EXPECT_GT(nees_tilt_on, 3.0);
-  EXPECT_LT(nees_tilt_on, 12.0);
+  EXPECT_GT(nees_tilt_on, 4.0);
+  EXPECT_LT(nees_tilt_on, 10.0);
   EXPECT_GT(sys_tilt_on, 0.08);
   EXPECT_LT(sys_tilt_on, 0.2);
   EXPECT_EQ(sys_tilt_off, 0.0);
   EXPECT_GT(nees_off, 30.0);
-  EXPECT_GT(nees_on, 3.0);
-  EXPECT_LT(nees_on, 12.0);
+  EXPECT_GT(nees_on, 4.0);
+  EXPECT_LT(nees_on, 10.0);
   EXPECT_GT(sys_on, 0.08);
   EXPECT_LT(sys_on, 0.2);
   EXPECT_EQ(sys_off, 0.0);

@@ -785,7 +785,7 @@ TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   DetectorParams on;
-  ASSERT_GT(on.square_ramp_cut_px, 0);  // on by default
+  on.square_ramp_cut_px = 2;  // off by default (review14 S3)
   Detector detector(on, camera, mlp);
   DetectorParams off;
   off.square_ramp_cut_px = 0;
@@ -841,6 +841,7 @@ TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
   {
     DetectorParams no_merge;
     no_merge.square_merge_pieces = false;
+    no_merge.square_ramp_cut_px = 2;
     const auto truth169 = robust_eval_frame(renderer, 7, 6, 169, occluder, img);
     const Detection d169 = Detector(no_merge, camera, mlp).detect(img);
     ASSERT_TRUE(d169.detected) << "frame 169, the hulls off";
