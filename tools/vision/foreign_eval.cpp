@@ -12,7 +12,7 @@
 // angle RMS, mean NEES of the reported covariance, and the reasons of the misses.
 //   build/tools/vision/foreign_eval [--per-band 60] [--seed 1] [--conditions a,b] [--hard-on real|ideal] [--dump DIR] [--no-square-bias]
 //     [--no-measured-square] [--square-blur-share] [--no-quarter-occluder] [--no-quarter-completions] [--no-ramp-cut]
-//     [--verbose] [--frames n,m]
+//     [--no-marks-any-light] [--no-notch-robust] [--no-pad-ray] [--verbose] [--frames n,m]
 // (also the mean signed range error and the fitted square edge bias, Detection::square_edge_bias_px)
 #include <algorithm>
 #include <cmath>
@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-quarter-completions", no_quarter_completions, "the quarter test on 4-side quads only (DetectorParams::square_quarter_completions false)");
   bool no_ramp_cut = false;
   app.add_flag("--no-ramp-cut", no_ramp_cut, "the band readings not traced again without a light occluder's border ramps (DetectorParams::square_ramp_cut_px 0)");
+  bool no_marks_any_light = false, no_notch_robust = false, no_pad_ray = false;  // vshad6's rules (lead: the switches here too)
+  app.add_flag("--no-marks-any-light", no_marks_any_light, "the H-edge pairs' marks level from the marks' median only (DetectorParams::marks_level_any_light false)");
+  app.add_flag("--no-notch-robust", no_notch_robust, "the notch's paint test on partial poses only (DetectorParams::verify_notch_paint_robust false)");
+  app.add_flag("--no-pad-ray", no_pad_ray, "the absolute colour limit also on the pad's ray (DetectorParams::pad_ray_not_foreign false)");
   app.add_option("--dump", dump, "write the missed and wrong frames (PNG) into this folder");
   bool verbose = false;
   app.add_flag("--verbose", verbose, "one line per frame on stderr: band, frame, found/missed/WRONG, reason, the H's hidden fraction, rod or blob, angle error");
@@ -78,6 +82,9 @@ int main(int argc, char** argv) {
   params.square_quarter.occluder_colour = !no_quarter_occluder;
   params.square_quarter_completions = !no_quarter_completions;
   if (no_ramp_cut) params.square_ramp_cut_px = 0;
+  if (no_marks_any_light) params.marks_level_any_light = false;
+  if (no_notch_robust) params.verify_notch_paint_robust = false;
+  if (no_pad_ray) params.pad_ray_not_foreign = false;
   vision::Detector det(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const std::vector<std::pair<double, double>> bands{{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};
   const double deg = std::numbers::pi / 180.0;
