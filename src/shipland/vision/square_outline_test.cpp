@@ -706,6 +706,46 @@ TEST(SquareOutline, TheHullOfTwoPiecesHullsIsTheHullOfTheirPoints) {
   EXPECT_GT(compared, 150);  // most trials have a hull of 4 or more vertices
 }
 
+// vocc (review14 duplicates): the H gone from a frame. The ring's inside, where the occluder
+// (hidden: the renderer's occluder mask) does not cover it, painted in the pad's colour: the
+// median (by sum) of the unoccluded pixels on a square path 0.46 S out. painted: pixels changed.
+void ring_inside_in_pad_colour(const cv::Mat& img, const cv::Mat& hidden, const CameraModel& camera, const render::GroundTruth& truth,
+                               cv::Mat& no_h, int& painted) {
+  const HelipadGeometry g;
+  const double S = g.size_m;
+  std::vector<cv::Vec3b> pad;
+  for (int j = 0; j < 64; ++j) {
+    const double t = -0.46 + 0.92 * j / 64;
+    for (const Vec2& xy : {Vec2(t, -0.46), Vec2(0.46, t), Vec2(-t, 0.46), Vec2(-0.46, -t)}) {
+      Vec2 uv;
+      if (!camera.project(truth.T_C_D * Vec3(xy.x() * S, xy.y() * S, 0), uv)) continue;
+      const cv::Point p(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+      if (p.x >= 0 && p.y >= 0 && p.x < img.cols && p.y < img.rows && !hidden.at<uchar>(p)) pad.push_back(img.at<cv::Vec3b>(p));
+    }
+  }
+  ASSERT_GE(pad.size(), 32u);
+  std::nth_element(pad.begin(), pad.begin() + static_cast<std::ptrdiff_t>(pad.size() / 2), pad.end(),
+                   [](const cv::Vec3b& a, const cv::Vec3b& b) { return a[0] + a[1] + a[2] < b[0] + b[1] + b[2]; });
+  const cv::Vec3b pad_bgr = pad[pad.size() / 2];
+  no_h = img.clone();
+  const double r_in = 0.98 * g.ring_inner_frac * S;
+  painted = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      if (hidden.at<uchar>(y, x)) continue;
+      // The deck point under pixel (x, y): the ray's intersection with the deck plane.
+      const Vec3 ray = camera.ray_from_pixel(Vec2(x, y));
+      const Vec3 ray_D = truth.T_C_D.R.transpose() * ray, o_D = -(truth.T_C_D.R.transpose() * truth.T_C_D.t);
+      if (std::abs(ray_D.z()) < 1e-12) continue;
+      const double s = -o_D.z() / ray_D.z();
+      const Vec3 P = o_D + s * ray_D;
+      if (s > 0 && P.head<2>().norm() < r_in) {
+        no_h.at<cv::Vec3b>(y, x) = pad_bgr;
+        ++painted;
+      }
+    }
+}
+
 // vocc: occluded frames of robust_eval --seed 7 (occlusion_25, case 6) whose pad a bar cuts in
 // two pieces, missed by main 19486fc and found from the convex hull of the two pieces (robust.cpp
 // square_hypothesis, its merge stage; 137, 149 and 180 a dark bar across the pad and the H, 169 a
@@ -722,8 +762,6 @@ TEST(SquareOutline, APadCutInTwoByABarIsFoundFromItsPiecesHull) {
   off.square_merge_pieces = false;
   off.square_ramp_cut_px = 0;  // vocc6: the hull rule alone (the ramp cut's band readings also find 169)
   Detector no_hull(off, camera, mlp);
-  const HelipadGeometry g;
-  const double S = g.size_m;
   cv::Mat img;
   for (const int index : {137, 149, 169, 180}) {
     const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
@@ -733,39 +771,10 @@ TEST(SquareOutline, APadCutInTwoByABarIsFoundFromItsPiecesHull) {
     EXPECT_TRUE(d.square_outline) << "frame " << index;
     EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
     EXPECT_LE(angle_error_deg(d, truth), 0.5) << "frame " << index;
-    // The pad's colour: the median (by sum) of the unoccluded pixels on a square path 0.46 S out.
-    const cv::Mat& hidden = renderer.occluder_mask();
-    std::vector<cv::Vec3b> pad;
-    for (int j = 0; j < 64; ++j) {
-      const double t = -0.46 + 0.92 * j / 64;
-      for (const Vec2& xy : {Vec2(t, -0.46), Vec2(0.46, t), Vec2(-t, 0.46), Vec2(-0.46, -t)}) {
-        Vec2 uv;
-        if (!camera.project(truth.T_C_D * Vec3(xy.x() * S, xy.y() * S, 0), uv)) continue;
-        const cv::Point p(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
-        if (p.x >= 0 && p.y >= 0 && p.x < img.cols && p.y < img.rows && !hidden.at<uchar>(p)) pad.push_back(img.at<cv::Vec3b>(p));
-      }
-    }
-    ASSERT_GE(pad.size(), 32u) << "frame " << index;
-    std::nth_element(pad.begin(), pad.begin() + static_cast<std::ptrdiff_t>(pad.size() / 2), pad.end(),
-                     [](const cv::Vec3b& a, const cv::Vec3b& b) { return a[0] + a[1] + a[2] < b[0] + b[1] + b[2]; });
-    const cv::Vec3b pad_bgr = pad[pad.size() / 2];
-    cv::Mat no_h = img.clone();
-    const double r_in = 0.98 * g.ring_inner_frac * S;
+    // The pad's colour over the ring's inside (ring_inside_in_pad_colour).
+    cv::Mat no_h;
     int painted = 0;
-    for (int y = 0; y < img.rows; ++y)
-      for (int x = 0; x < img.cols; ++x) {
-        if (hidden.at<uchar>(y, x)) continue;
-        // The deck point under pixel (x, y): the ray's intersection with the deck plane.
-        const Vec3 ray = camera.ray_from_pixel(Vec2(x, y));
-        const Vec3 ray_D = truth.T_C_D.R.transpose() * ray, o_D = -(truth.T_C_D.R.transpose() * truth.T_C_D.t);
-        if (std::abs(ray_D.z()) < 1e-12) continue;
-        const double s = -o_D.z() / ray_D.z();
-        const Vec3 P = o_D + s * ray_D;
-        if (s > 0 && P.head<2>().norm() < r_in) {
-          no_h.at<cv::Vec3b>(y, x) = pad_bgr;
-          ++painted;
-        }
-      }
+    ring_inside_in_pad_colour(img, renderer.occluder_mask(), camera, truth, no_h, painted);
     ASSERT_GT(painted, 100) << "frame " << index;
     EXPECT_FALSE(detector.detect(no_h).detected) << "frame " << index << " with the H painted over";
   }
@@ -790,8 +799,6 @@ TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
   DetectorParams off;
   off.square_ramp_cut_px = 0;
   Detector no_cut(off, camera, mlp);
-  const HelipadGeometry g;
-  const double S = g.size_m;
   cv::Mat img;
   const int index = 100;
   const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
@@ -801,39 +808,10 @@ TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
   EXPECT_TRUE(d.square_outline);
   EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth));
   EXPECT_LE(angle_error_deg(d, truth), 0.5);
-  // The H gone: the ring's inside (where the occluder does not cover it) in the pad's colour, the
-  // median (by sum) of the unoccluded pixels on a square path 0.46 S out.
-  const cv::Mat& hidden = renderer.occluder_mask();
-  std::vector<cv::Vec3b> pad;
-  for (int j = 0; j < 64; ++j) {
-    const double t = -0.46 + 0.92 * j / 64;
-    for (const Vec2& xy : {Vec2(t, -0.46), Vec2(0.46, t), Vec2(-t, 0.46), Vec2(-0.46, -t)}) {
-      Vec2 uv;
-      if (!camera.project(truth.T_C_D * Vec3(xy.x() * S, xy.y() * S, 0), uv)) continue;
-      const cv::Point p(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
-      if (p.x >= 0 && p.y >= 0 && p.x < img.cols && p.y < img.rows && !hidden.at<uchar>(p)) pad.push_back(img.at<cv::Vec3b>(p));
-    }
-  }
-  ASSERT_GE(pad.size(), 32u);
-  std::nth_element(pad.begin(), pad.begin() + static_cast<std::ptrdiff_t>(pad.size() / 2), pad.end(),
-                   [](const cv::Vec3b& a, const cv::Vec3b& b) { return a[0] + a[1] + a[2] < b[0] + b[1] + b[2]; });
-  const cv::Vec3b pad_bgr = pad[pad.size() / 2];
-  cv::Mat no_h = img.clone();
-  const double r_in = 0.98 * g.ring_inner_frac * S;
+  // The H gone: the ring's inside in the pad's colour (ring_inside_in_pad_colour).
+  cv::Mat no_h;
   int painted = 0;
-  for (int y = 0; y < img.rows; ++y)
-    for (int x = 0; x < img.cols; ++x) {
-      if (hidden.at<uchar>(y, x)) continue;
-      const Vec3 ray = camera.ray_from_pixel(Vec2(x, y));
-      const Vec3 ray_D = truth.T_C_D.R.transpose() * ray, o_D = -(truth.T_C_D.R.transpose() * truth.T_C_D.t);
-      if (std::abs(ray_D.z()) < 1e-12) continue;
-      const double s = -o_D.z() / ray_D.z();
-      const Vec3 P = o_D + s * ray_D;
-      if (s > 0 && P.head<2>().norm() < r_in) {
-        no_h.at<cv::Vec3b>(y, x) = pad_bgr;
-        ++painted;
-      }
-    }
+  ring_inside_in_pad_colour(img, renderer.occluder_mask(), camera, truth, no_h, painted);
   ASSERT_GT(painted, 100);
   EXPECT_FALSE(detector.detect(no_h).detected) << "with the H painted over";
   // Frame 169 (a light disc over the pad's side and the ring), found by the hull of two pieces, is
