@@ -556,8 +556,8 @@ inline void sqrt_all(const double* in, double* out, std::size_t n) {
 // The fit's state: the pose, the marks' dilation tensor (a, b, c) (PoseFit::dilation_px) and the
 // square's edge bias (PoseFit::square_bias_px, square_blur_ratio) in dil = (a, b, c, s, kappa).
 // line_const: the lines' LineConst (FitConst), or null.
-template <typename Visit>
 // lines_only: only the lines' rows (the covariance's shared line errors, after the fit).
+template <typename Visit>
 bool for_each_residual(const CameraModel& camera_model, const PoseObservations& obs, const Pose& T, const Dil& dil,
                        const Vec2* edge_xn, const LineConst* line_const, Visit&& visit, bool lines_only = false) {
   const ResidualCamera camera(camera_model);
@@ -871,7 +871,6 @@ bool normal_equations(const CameraModel& camera, const PoseObservations& obs, co
     const double n = static_cast<double>(obs.lines[line++].count);
     add(group, lr.data(), lJ.data(), 3, std::sqrt((lr[0] * lr[0] + lr[1] * lr[1] + lr[2] * lr[2]) / n), n);
     nl = 0;
-
   });
   // The dilations' and the square bias' prior (zero, dilation_prior_px) and kappa's (zero,
   // square_blur_ratio_prior), which also keep an unused one determined.
@@ -1131,7 +1130,6 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
   if ((obs.line_systematic_px > 0 || obs.line_systematic_from_fit) && rival == nullptr) {
     std::array<SharedSums, 2> shared;
     if (!shared_line_sums(camera, obs, T, dil, fc, shared)) return false;
-    std::array<double, 2> sys2{};
     double excess = 0;  // the cost the shared errors explain, above the rows' noise
     for (int k = 0; k < 2; ++k) {
       const SharedSums& sh = shared[static_cast<std::size_t>(k)];
@@ -1148,9 +1146,9 @@ bool refine_pose(const CameraModel& camera, const PoseObservations& obs, Pose& T
         if (free > 0 && spread > 0) tau2 = std::max(0.0, (sh.r2 - free) / spread);
         excess += tau2 * spread;
       }
-      sys2[static_cast<std::size_t>(k)] = std::max(obs.line_systematic_px * obs.line_systematic_px, tau2);
-      (k == 0 ? fit.line_systematic_px : fit.line_systematic_tilt_px) = std::sqrt(sys2[static_cast<std::size_t>(k)]);
-      if (sys2[static_cast<std::size_t>(k)] > 0) fit.covariance += sys2[static_cast<std::size_t>(k)] * (Hinv * M * Hinv).topLeftCorner<6, 6>();
+      const double sys2 = std::max(obs.line_systematic_px * obs.line_systematic_px, tau2);
+      (k == 0 ? fit.line_systematic_px : fit.line_systematic_tilt_px) = std::sqrt(sys2);
+      if (sys2 > 0) fit.covariance += sys2 * (Hinv * M * Hinv).topLeftCorner<6, 6>();
     }
     // review14 S1: the noise scale's inflation without the shared errors' part of the cost (it is
     // in the term above; counted in s2 too, it was counted twice).
