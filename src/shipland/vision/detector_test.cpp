@@ -731,7 +731,7 @@ TEST(DetectorQuickTry, MarksTooSmallForTheQuickTryAndItsRetryStillSkipTheFullRun
     }
   }
   std::printf("full run skipped after the quick try and its retry: %d of 12 frames\n", skipped);
-  EXPECT_GE(skipped, 1);
+  EXPECT_GE(skipped, 6);  // 7 of 12 when written (review14 S5: not merely one)
 }
 
 // vspeed11: far helipads (6-11.75 sizes, H diagonals ~52-103 px at 640 x 480) where the marks'
@@ -902,6 +902,16 @@ TEST(RangeBias, TheSquaresSidesTakeTheMarksBlurOnThePrintedPad) {
   const BlurAccuracy without = printed_pad_under_blur(scalar, 30);
   EXPECT_GT(without.angle_rms_deg, 0.15);  // the former model's tilt
   EXPECT_GT(without.mean_nees, 50.0);
+  // review14 S5: the same bounds with the defaults, where the lines' shared errors widen the
+  // covariance: review13 S6's guard (not a covariance inflated tenfold) for the configuration
+  // users run.
+  const BlurAccuracy defaults = printed_pad_under_blur(testing::params_for(render::HelipadLook::dark_on_light()), 30);
+  std::printf("printed pad under blur, defaults: found %d, angle RMS %.4f deg, mean NEES %.2f\n", defaults.found, defaults.angle_rms_deg,
+              defaults.mean_nees);
+  EXPECT_EQ(defaults.found, 30);
+  EXPECT_LT(defaults.angle_rms_deg, 0.05);
+  EXPECT_LT(defaults.mean_nees, 12.0);
+  EXPECT_GT(defaults.mean_nees, 0.5);
 }
 
 }  // namespace

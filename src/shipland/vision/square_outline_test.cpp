@@ -501,9 +501,9 @@ void colour_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTr
   cv::fillConvexPoly(img, poly, cv::Scalar(bgr[0], bgr[1], bgr[2]), cv::LINE_AA);
 }
 
-// vocc: a paint-coloured blot of radius r_S x S drawn over a frame at deck (x, y) metres under the
-// true pose, in the ring's paint colour (the BGR at the 3/4 quantile of the ring's centre line).
-void paint_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTruth& truth, double x, double y, double r_S) {
+// vocc: the ring's paint colour in a frame under the true pose: the BGR at the 3/4 quantile (by
+// the channels' sum) of 64 samples on the ring's centre line; false if fewer than 8 are in the image.
+bool ring_paint_colour(const cv::Mat& img, const CameraModel& camera, const render::GroundTruth& truth, cv::Vec3b& paint) {
   const HelipadGeometry g;
   const double r_mid = 0.5 * (g.ring_outer_frac + g.ring_inner_frac) * g.size_m;
   std::vector<cv::Vec3b> ring;
@@ -514,9 +514,18 @@ void paint_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTru
     const cv::Point p(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
     if (p.x >= 0 && p.y >= 0 && p.x < img.cols && p.y < img.rows) ring.push_back(img.at<cv::Vec3b>(p));
   }
-  ASSERT_GE(ring.size(), 8u);
+  if (ring.size() < 8u) return false;
   std::sort(ring.begin(), ring.end(), [](const cv::Vec3b& a, const cv::Vec3b& b) { return a[0] + a[1] + a[2] < b[0] + b[1] + b[2]; });
-  colour_blot(img, camera, truth, x, y, r_S, ring[3 * ring.size() / 4]);
+  paint = ring[3 * ring.size() / 4];
+  return true;
+}
+
+// vocc: a paint-coloured blot of radius r_S x S drawn over a frame at deck (x, y) metres under the
+// true pose, in the ring's paint colour (ring_paint_colour).
+void paint_blot(cv::Mat& img, const CameraModel& camera, const render::GroundTruth& truth, double x, double y, double r_S) {
+  cv::Vec3b paint;
+  ASSERT_TRUE(ring_paint_colour(img, camera, truth, paint));
+  colour_blot(img, camera, truth, x, y, r_S, paint);
 }
 
 // vocc: frames of robust_eval --seed 7 whose H is almost wholly hidden, with the square and the
@@ -636,6 +645,20 @@ TEST(SquareOutline, TheQuarterTestReadsALightOccludersOwnColourAsNoVerdict) {
     blotted = img.clone();
     colour_blot(blotted, camera, truth, at.x(), at.y(), 0.04, bar);
     EXPECT_TRUE(detector.detect(blotted).detected) << "bar-coloured disc at " << at.transpose() / S << " S";
+    // review14 S5: the paint in another light (0.9x and 1.1x its brightness; clamped at 255) is
+    // still nearer the paint than the bar, so it still counts as paint outside the H and the
+    // frame is refused. (At 0.85x and darker the disc leaves the paint test's colour tolerance and
+    // reads as no verdict, which is the paint test's and not the occluder rule's doing: measured
+    // found, and not asserted.)
+    cv::Vec3b paint;
+    ASSERT_TRUE(ring_paint_colour(img, camera, truth, paint));
+    for (const double scale : {0.9, 1.1}) {
+      cv::Vec3b lit;
+      for (int k = 0; k < 3; ++k) lit[k] = cv::saturate_cast<std::uint8_t>(scale * paint[k]);
+      blotted = img.clone();
+      colour_blot(blotted, camera, truth, at.x(), at.y(), 0.04, lit);
+      EXPECT_FALSE(detector.detect(blotted).detected) << "disc in the paint's colour x " << scale << " at " << at.transpose() / S << " S";
+    }
     break;
   }
   EXPECT_EQ(tried, 1) << "no place beside the H clear of the bar";
