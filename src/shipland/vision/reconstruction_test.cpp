@@ -505,13 +505,13 @@ TEST(Reconstruction, TheLinesSharedOffsetsEstimatedFromTheFitWidenTheCovariance)
   const double h = 0.5 * g.size_m;
   const std::array<Vec3, 4> sq{Vec3(h, h, 0), Vec3(-h, h, 0), Vec3(-h, -h, 0), Vec3(h, -h, 0)};
   const Pose T = Pose::from_xyz_rpy(Vec3(0.02, -0.03, 5 * g.size_m), Vec3(0.3, -0.2, 0.7));
-  const auto run = [&](double shared_px, double tilt_px, bool from_fit, double& mean_nees, double& mean_sys_px) {
+  const auto run = [&](double shared_px, double tilt_px, bool from_fit, double& mean_nees, double& mean_sys_px, bool sigmas_known = true) {
     Rng rng(43, 0);
     const int trials = 300;
     mean_nees = mean_sys_px = 0;
     for (int i = 0; i < trials; ++i) {
       PoseObservations obs;
-      obs.sigmas_known = true;
+      obs.sigmas_known = sigmas_known;
       obs.estimate_dilation = true;
       obs.line_systematic_from_fit = from_fit;
       const auto add_line = [&](const Vec3& a, const Vec3& b, int group) {
@@ -562,6 +562,25 @@ TEST(Reconstruction, TheLinesSharedOffsetsEstimatedFromTheFitWidenTheCovariance)
   std::printf("mean NEES: shared offsets 0.15 px %.1f without the estimate, %.2f with it (estimate %.3f px); shared tilts 0.15 px "
               "at the ends %.1f / %.2f (%.3f px); none %.2f / %.2f\n",
               nees_off, nees_on, sys_on, nees_tilt_off, nees_tilt_on, sys_tilt_on, nees_none, nees_none_on);
+  // review14 S5: both shared errors at once, and with the noise scale taken from the fit
+  // (sigmas_known false) instead of the samples' known sigma.
+  double nees_both_off = 0, nees_both_on = 0, sys_both_on = 0, nees_scaled_off = 0, nees_scaled_on = 0, sys_scaled_on = 0, unused = 0;
+  run(0.15, 0.15, false, nees_both_off, unused);
+  run(0.15, 0.15, true, nees_both_on, sys_both_on);
+  run(0.15, 0.0, false, nees_scaled_off, unused, false);
+  run(0.15, 0.0, true, nees_scaled_on, sys_scaled_on, false);
+  std::printf("mean NEES: both shared errors %.1f / %.2f (offset estimate %.3f px); offsets with the fit's noise scale %.1f / %.2f (%.3f px)\n",
+              nees_both_off, nees_both_on, sys_both_on, nees_scaled_off, nees_scaled_on, sys_scaled_on);
+  EXPECT_GT(nees_both_off, 30.0);
+  EXPECT_GT(nees_both_on, 4.0);
+  EXPECT_LT(nees_both_on, 10.0);
+  EXPECT_GT(sys_both_on, 0.08);
+  EXPECT_LT(sys_both_on, 0.2);
+  EXPECT_GT(nees_scaled_off, 30.0);
+  EXPECT_GT(nees_scaled_on, 4.0);
+  EXPECT_LT(nees_scaled_on, 10.0);
+  EXPECT_GT(sys_scaled_on, 0.08);
+  EXPECT_LT(sys_scaled_on, 0.2);
   EXPECT_GT(nees_tilt_off, 15.0);
   EXPECT_GT(nees_tilt_on, 4.0);
   EXPECT_LT(nees_tilt_on, 10.0);
