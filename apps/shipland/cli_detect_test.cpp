@@ -134,6 +134,23 @@ TEST(CliDetect, BadInputExitsTwoWithAMessageNamingIt) {
   r = with_helipad("ratio.yaml", base + "ring_contrast_ratio: 1.5\n");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "ratio.yaml") && contains(r.err, "ring_contrast_ratio")) << r.err;  // the file and its key
+  // review14 N8: the robust pass's settings from --config: read, checked, unknown keys refused.
+  const auto with_config = [&](const std::string& name, const std::string& text) {
+    io::write_text_file(dir / name, text);
+    return run_shipland("detect --config " + (dir / name).string() + " " + (dir / "pad.ppm").string());
+  };
+  r = with_config("robust_ok.yaml", "detector:\n  verify_notch_paint_robust: false\n  square_ramp_cut_px: 2\n  marks_level_min_samples: 4\n"
+                                    "  square_quarter:\n    occluder_colour: false\n    occluder_margin_frac: 0.05\n");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = with_config("ramp.yaml", "detector:\n  square_ramp_cut_px: 9\n");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "ramp.yaml") && contains(r.err, "square_ramp_cut_px")) << r.err;
+  r = with_config("margin.yaml", "detector:\n  square_quarter:\n    occluder_margin_frac: .nan\n");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "occluder_margin_frac")) << r.err;
+  r = with_config("quarter_typo.yaml", "detector:\n  square_quarter:\n    occluder_color: true\n");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "occluder_color")) << r.err;
   r = run_shipland("detect --size-m -1 " + (dir / "pad.ppm").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "size_m")) << r.err;

@@ -147,6 +147,24 @@ void read_detector_params(io::YamlMap& m, vision::DetectorParams& p) {
   m.read("prefer_deck_x_up", p.prefer_deck_x_up);
   m.read("tracking", p.tracking);
   m.read("track_margin_frac", p.track_margin_frac);
+  // The robust pass's switches and the settings of its newer rules (review14 N8), so that a user
+  // can turn each off from the config as robust_eval's --no-* flags do; each is checked by
+  // DetectorParams::check with the file named.
+  m.read("partial_pose", p.partial_pose);
+  m.read("square_outline", p.square_outline);
+  m.read("verify_notch_paint_robust", p.verify_notch_paint_robust);
+  m.read("square_ramp_cut_px", p.square_ramp_cut_px);
+  m.read("square_quarter_completions", p.square_quarter_completions);
+  m.read("marks_level_any_light", p.marks_level_any_light);
+  m.read("marks_level_min_samples", p.marks_level_min_samples);
+  m.read("pad_ray_not_foreign", p.pad_ray_not_foreign);
+  if (m.has("square_quarter")) {
+    io::YamlMap q = m.child("square_quarter");
+    q.read("occluder_colour", p.square_quarter.occluder_colour);
+    q.read("occluder_margin_frac", p.square_quarter.occluder_margin_frac);
+    q.read("occluder_min_area", p.square_quarter.occluder_min_area);
+    q.finish();
+  }
 }
 
 namespace {

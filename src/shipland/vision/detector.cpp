@@ -166,7 +166,9 @@ bool Detector::Impl::attempt_once(const cv::Mat& bgr, cv::Rect region, int dec, 
     // The primary thresholds, then (villum) the second ones where a zone has them, as above.
     for (int pass = 0; pass < (any_split ? 2 : 1); ++pass) {
       t0 = Clock::now();
-      // Both flags are false again on every way out of this block (review13).
+      // Both flags are false again right after the marks' extraction (find_in_blobs runs without
+      // them), and, by the guard, on every other way out of this block, an exception included
+      // (review13; review14 N6).
       struct ClearOnExit {
         bool& a;
         bool& b;
