@@ -605,7 +605,8 @@ struct DetectorParams {
   /// of. Such a place where a mark should be is bare pad, evidence against the pose (robust_eval
   /// --seed 13 --negative-effect shadows --look helideck_green, negative 775: 5 bar samples on the
   /// lit green, colour 44 DN against the limit 32 from the shaded green, read as covered). Acts
-  /// only where the pad's colour model is on (pad_colour_covered).
+  /// only where the pad's ray exists: foreign_colour_covered, pad_colour_covered and
+  /// pad_colour_any_light all on (review14 N2; the helideck's look).
   bool pad_ray_not_foreign = true;
   /// The square-outline poses' H under an occluder (partial_pose.cpp, robust.cpp's H-edge test;
   /// only on a partial pose whose occluded_check is set: a square-outline start, or, vocc5, the

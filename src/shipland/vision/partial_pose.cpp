@@ -140,7 +140,9 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
     // shadow (or more light), not dirt darker than the pad nor something flat over the mark.
     const bool shaded_pad = pad_colour.pad_in_other_light(raw(vi), ep.chroma_in[static_cast<std::size_t>(i)]);
     // vshad6 (pad_ray_not_foreign): the colour limit is absolute, the lit pad beside a shaded one
-    // exceeds it; an inside on the pad's ray is bare pad, not foreign by that limit.
+    // exceeds it; an inside on the pad's ray is bare pad, not foreign by that limit. The pair's
+    // outside is then not foreign by that limit either (review14 N1): the pair is judged, not set
+    // aside, which can only count against the pose.
     const bool over_chroma = (ep.chroma_in[static_cast<std::size_t>(i)] > chroma_limit || ep.chroma_out[static_cast<std::size_t>(i)] > chroma_limit) &&
                              !(params.pad_ray_not_foreign && shaded_pad);
     const bool foreign = over_chroma || pad_colour.foreign(raw(vi), ep.chroma_in[static_cast<std::size_t>(i)]) ||

@@ -207,7 +207,8 @@ struct EvidenceScratch {
 // vshad6: the local 5d's rules for a helipad under a cast shadow (model_check_local only; the yaw
 // searches leave them off). A shadow scales the light of every place it covers, paint and pad
 // alike, and keeps their ratios; it does not make paint of pad nor pad of paint.
-// - pad_ray (DetectorParams::pad_ray_not_foreign; acts where the pad's colour model is on): the
+// - pad_ray (DetectorParams::pad_ray_not_foreign; acts where the pad's ray exists: the colour
+//   model on in any light, foreign_colour_covered, pad_colour_covered, pad_colour_any_light): the
 //   colour limit (foreign_chroma_limit, an absolute colour) is not light-invariant: the lit pad is
 //   more coloured than the shaded pad the medians may be of. A flat or contradicting sample whose
 //   own place lies on the pad's ray (pad_in_other_light) is bare pad in another light where a
