@@ -132,6 +132,7 @@ int main(int argc, char** argv) {
       else if (a == "--notch-min-lines") params.verify_notch_min_lines = std::stoi(argv[++i]);  // vcont: 0 = the notch rule off
       else if (a == "--notch-paint") params.verify_notch_paint = std::stoi(argv[++i]) != 0;  // vcont: 0 = the paint check off
       else if (a == "--remeasure") params.verify_remeasure_off_edges = std::stoi(argv[++i]) != 0;  // vcont: 0 = off edges not measured again
+      else if (a == "--border-tilt") params.partial_border_tilt_deg = std::stod(argv[++i]);  // vocc9: deg; 0 = H lines at an angle to their edges not set aside
       else if (a == "--occluder-corners") params.occluder_corners_set_aside = std::stoi(argv[++i]) != 0;  // vcont3: 0 = corner limit on all corners
       else if (a == "--dense-h") params.verify_dense_h = std::stoi(argv[++i]) != 0;  // vocc4: 0 = the H's minimum counts without the quarter test
       else if (a == "--ramp-cut") params.square_ramp_cut_px = std::stoi(argv[++i]);  // vocc6: 0 = off

@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
   bool no_quarter_occluder = false, no_quarter_completions = false;  // vocc7
   app.add_flag("--no-quarter-occluder", no_quarter_occluder, "the quarter test without the occluder's colour (DetectorParams::square_quarter.occluder_colour false)");
   app.add_flag("--no-quarter-completions", no_quarter_completions, "the quarter test on 4-side quads only (DetectorParams::square_quarter_completions false)");
+  bool no_border_tilt = false;  // vocc9
+  app.add_flag("--no-border-tilt", no_border_tilt, "H lines at an angle to their edges not set aside as an occluder's border (DetectorParams::partial_border_tilt_deg 0)");
   bool no_ramp_cut = false;
   app.add_flag("--no-ramp-cut", no_ramp_cut, "the band readings not traced again without a light occluder's border ramps (DetectorParams::square_ramp_cut_px 0)");
   bool no_marks_any_light = false, no_notch_robust = false, no_pad_ray = false;  // vshad6's rules (lead: the switches here too)
@@ -82,6 +84,7 @@ int main(int argc, char** argv) {
   params.square_quarter.occluder_colour = !no_quarter_occluder;
   params.square_quarter_completions = !no_quarter_completions;
   if (no_ramp_cut) params.square_ramp_cut_px = 0;
+  if (no_border_tilt) params.partial_border_tilt_deg = 0;  // vocc9
   if (no_marks_any_light) params.marks_level_any_light = false;
   if (no_notch_robust) params.verify_notch_paint_robust = false;
   if (no_pad_ray) params.pad_ray_not_foreign = false;

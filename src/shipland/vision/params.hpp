@@ -472,6 +472,17 @@ struct DetectorParams {
   int partial_border_places = 5;
   int partial_border_min_over = 4;
   double partial_border_offset_px = 1.0;
+  /// vocc9 (18 Dec): (2) also holds, whatever lies beside the line, if the measured line crosses
+  /// the pose's edge at >= partial_border_tilt_deg degrees in the image. The H's 12 edges, of the
+  /// canonical H and of any H of other proportions, are parallel to the deck's axes, and the pose
+  /// (its square's sides, the ring, the other H lines) puts them within a fraction of a degree; a
+  /// line at a clear angle to its edge is not the H's edge but the straight border of something
+  /// lying across it (an occluder as light as the paint, which (2)'s colours do not see: robust_eval
+  /// --seed 11 occlusion_25 frame 67, a pale disc beside a bar, 10.9 deg). (1) and no pair against
+  /// still apply. On a pose whose corners were judged without those at an occluder (vcont3) only
+  /// this form of (2) sets an edge aside: the corner there is where the border's line meets the
+  /// next edge. 0 turns it off; else degrees in [2, 45].
+  double partial_border_tilt_deg = 8.0;
 
   // --- vocc: more square-outline hypotheses, tried only when the quads above gave no pose ---
   /// Each side of a quad is also taken for an occluder's edge (a strip of the pad hidden along it,

@@ -613,10 +613,20 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // An H of other proportions (a decoy) has paint and bare pad beside its shifted edge, and fails
   // (2). (1) matters: seed 7 occlusion frame 93's pose, 3.5 deg off, has an off edge with a bar
   // beside it and only 4 of its 8 pairs supporting; with (1) at 4 pairs it passed.
-  const auto set_aside_border_edges = [&]() {
+  // vocc9 (params partial_border_tilt_deg): (2) also holds if the measured line crosses the pose's
+  // edge at a clear angle. Every H edge, of any proportions, is parallel to a deck axis and the
+  // pose puts it within a fraction of a degree, so such a line is the straight border of something
+  // across the edge; a light occluder's border reads as the H's step (paint-bright on one side,
+  // pad on the other) and its colour as paint, which (2)'s places do not tell from the H (robust_eval
+  // --seed 11 occlusion_25 frames 46, 67: lines 10.2 and 10.9 deg off their edges, 7-8 of 8 pairs
+  // supporting; the poses 0.03-0.04 deg from the truth). tilted_only: only this form of (2).
+  const auto set_aside_border_edges = [&](bool tilted_only) {
     int n_set_aside = 0;
     const bool dark = params.polarity == Polarity::kDarkMarks;
     const Mat3 K = camera.K();
+    const Mat3 Hp = homography_of_pose(T);  // vocc9: the pose's edges in undistorted px, as the lines
+    // vocc9: a line is tilted where |cos| of its angle to the edge is at most cos_tilt (-1: never).
+    const double cos_tilt = params.partial_border_tilt_deg > 0 ? std::cos(params.partial_border_tilt_deg * std::numbers::pi / 180.0) : -1.0;
     const double off_px = params.partial_edge_offset_frac * stroke_px + params.partial_border_offset_px;
     for (std::size_t e = 0; e < 12; ++e) {
       EdgeFit& ef = h_edges[e];
@@ -634,9 +644,15 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
         over[0] += over_pad(bgr, image_px(p + off_px * nrm), dark, levels) > 0;
         over[1] += over_pad(bgr, image_px(p - off_px * nrm), dark, levels) > 0;
       }
-      const bool border = over[0] >= params.partial_border_min_over || over[1] >= params.partial_border_min_over;
-      VQ_LOG("  OB edge %zu: rms %.2f n %d pairs ok %d cov %d: over %d %d of %d%s\n", e, line_rms_to_pose(K, T, ef.line),
-             ef.line.count, h_edge_pairs_ok[e], h_edge_pairs_covered[e], over[0], over[1], params.partial_border_places, border ? ": set aside" : "");
+      // vocc9: |cos| of the angle between the measured line and the pose's edge (both unit, undistorted px).
+      const Vec2 edge_dir = (apply_homography(Hp, deck[(e + 1) % 12].head<2>()) - apply_homography(Hp, deck[e].head<2>())).normalized();
+      const double cos_angle = std::abs(edge_dir.dot(ef.d));
+      const bool tilted = cos_angle <= cos_tilt;
+      const bool beside = over[0] >= params.partial_border_min_over || over[1] >= params.partial_border_min_over;
+      const bool border = tilted || (!tilted_only && beside);
+      VQ_LOG("  OB edge %zu: rms %.2f n %d pairs ok %d cov %d: over %d %d of %d, %.1f deg%s\n", e, line_rms_to_pose(K, T, ef.line),
+             ef.line.count, h_edge_pairs_ok[e], h_edge_pairs_covered[e], over[0], over[1], params.partial_border_places,
+             std::acos(std::min(1.0, cos_angle)) * 180.0 / std::numbers::pi, border ? ": set aside" : "");
       if (border) ef.ok = false;
       n_set_aside += border;
     }
@@ -654,8 +670,14 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // lines set aside and the corners left out together leave too little of the H to check it
   // against (detect_eval --paper-frames 300 occlusion_25 frame 59, 4.9 deg off, had an edge set
   // aside here as well as a corner left out).
+  // vocc9: there, only lines at a clear angle to their edges (partial_border_tilt_deg): such a
+  // line is an occluder's border, and the corner left out is where it meets the next edge
+  // (robust_eval --seed 11 occlusion_25 frame 46: a corner at the occluder, edge 9's line 10.2 deg
+  // off its edge, the pose 0.031 deg from the truth).
   bool agree = edges_agree();
-  if (!agree && have_levels && params.partial_border_edges && !corners_deferred && set_aside_border_edges() > 0) agree = edges_agree();
+  if (!agree && have_levels && params.partial_border_edges && (!corners_deferred || params.partial_border_tilt_deg > 0) &&
+      set_aside_border_edges(corners_deferred) > 0)
+    agree = edges_agree();
   if (!agree) return done(kLevelModelCheck);
   // vocc: an H edge set aside by the occluded rule alone: the H corners must agree with the pose.
   // vocc4: that limit too is judged without the corners at an occluder (occluder_corners_set_aside):

@@ -604,6 +604,57 @@ TEST(OccluderBorder, APose3DegreesOffWhoseOffEdgeLiesBesideAnOccluderIsNotAccept
   }
 }
 
+// Frame n of robust_eval --seed S's occlusion_25 case (its stream Rng(S, 100 + 6): 3-8 sizes), 25 %
+// occluded, rendered into img (vocc9: seed7_occlusion_frame at any seed).
+render::GroundTruth occlusion_frame(render::FrameRenderer& renderer, std::uint64_t seed, int n, cv::Mat& img) {
+  Rng rng(seed, 100 + 6);
+  render::FrameSpec spec;
+  for (int i = 0; i <= n; ++i) spec = random_view_in(rng, 3.0, 8.0);
+  spec.effects.occlusion_fraction = 0.25;
+  return renderer.render(spec, img).truth;
+}
+
+// vocc9: the occluder-border rule's condition (2) by the line's angle (partial_border_tilt_deg).
+// robust_eval --cases occlusion_25 at seed 11 frames 46 and 67, seed 3 frame 139, seed 7 frame 77:
+// light occluders (pale discs and bars, as bright as the paint, their colour too near it for (2)'s
+// places) whose straight border crosses an H edge; that edge's line is measured along the border,
+// 10.2-27 deg off the pose's edge, 1.1-3.1 px off it, with 6-8 of its 8 pairs supporting the pose
+// (the light occluder reads as paint). Partial poses 0.03-0.40 deg from the truth (measured),
+// refused by the H-edge test with the rule at 0; found with it (frame 46 also with a corner at the
+// occluder left out, vcont3).
+TEST(OccluderBorder, AnHLineAtAClearAngleToItsEdgeIsSetAsideAsAnOccludersBorder) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  DetectorParams off;
+  off.partial_border_tilt_deg = 0.0;
+  Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
+  cv::Mat img;
+  int found = 0;
+  const std::array<std::pair<std::uint64_t, int>, 4> frames{{{11, 46}, {11, 67}, {3, 139}, {7, 77}}};
+  for (const auto& [seed, n] : frames) {
+    const auto truth = occlusion_frame(renderer, seed, n, img);
+    EXPECT_FALSE(det_off.detect(img).detected) << "seed " << seed << " frame " << n << ", partial_border_tilt_deg 0";
+    const Detection d = det.detect(img);
+    EXPECT_TRUE(d.detected) << "seed " << seed << " frame " << n << ": " << d.reason;
+    if (!d.detected) continue;
+    ++found;
+    EXPECT_TRUE(d.partial_pose) << n;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << n;
+    EXPECT_LT(angle_error_deg(d, truth), 0.5) << n;
+  }
+  EXPECT_EQ(found, 4);
+  DetectorParams bad;
+  bad.partial_border_tilt_deg = 1.0;  // below 2 deg: within a pose's own error
+  EXPECT_THROW(bad.check(), InputError);
+  bad.partial_border_tilt_deg = 60.0;
+  EXPECT_THROW(bad.check(), InputError);
+  bad.partial_border_tilt_deg = std::nan("");
+  EXPECT_THROW(bad.check(), InputError);
+  bad.partial_border_tilt_deg = -8.0;
+  EXPECT_THROW(bad.check(), InputError);
+}
+
 // vcont: a decoy on which the occluder-border rule acts stays refused, by the local 5d. robust_eval
 // --per-case 0 --negatives 5000 --seed 5 --negative-effect contamination, negative 1222: a lone H
 // (no ring) under dirt whose partial pose has 8 H lines, one 1.45 px off along a dirt blob's border
