@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-quarter-occluder", no_quarter_occluder, "the quarter test without the occluder's colour (DetectorParams::square_quarter.occluder_colour false)");
   app.add_flag("--no-quarter-completions", no_quarter_completions, "the quarter test on 4-side quads only (DetectorParams::square_quarter_completions false)");
   bool no_ramp_cut = false;
+  bool no_edge_lines = false;  // vocc8
+  app.add_flag("--no-edge-lines", no_edge_lines, "no square from the pad's sides' edge lines (DetectorParams::square_edge_lines false)");  // vocc8
   app.add_flag("--no-ramp-cut", no_ramp_cut, "the band readings not traced again without a light occluder's border ramps (DetectorParams::square_ramp_cut_px 0)");
   bool no_marks_any_light = false, no_notch_robust = false, no_pad_ray = false;  // vshad6's rules (lead: the switches here too)
   app.add_flag("--no-marks-any-light", no_marks_any_light, "the H-edge pairs' marks level from the marks' median only (DetectorParams::marks_level_any_light false)");
@@ -82,6 +84,7 @@ int main(int argc, char** argv) {
   params.square_quarter.occluder_colour = !no_quarter_occluder;
   params.square_quarter_completions = !no_quarter_completions;
   if (no_ramp_cut) params.square_ramp_cut_px = 0;
+  if (no_edge_lines) params.square_edge_lines = false;  // vocc8
   if (no_marks_any_light) params.marks_level_any_light = false;
   if (no_notch_robust) params.verify_notch_paint_robust = false;
   if (no_pad_ray) params.pad_ray_not_foreign = false;

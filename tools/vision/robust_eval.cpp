@@ -161,6 +161,7 @@ int main(int argc, char** argv) {
   bool no_dense_h = false;                               // vocc4
   bool no_measured_square = false;                       // vocc5
   bool no_ramp_cut = false;                              // vocc6: --no-ramp-cut (square_ramp_cut_px 0)
+  bool no_edge_lines = false;                            // vocc8: --no-edge-lines (square_edge_lines false)
   std::optional<int> ramp_cut_px;                        // lead: --ramp-cut PX (square_ramp_cut_px; off by default)
   bool no_quick_unfiltered = false;                      // vspeed11
   int occ_min_covered = -1, occ_pairs_min = -1, occ_h_min = -1;  // vocc
@@ -234,6 +235,10 @@ int main(int argc, char** argv) {
     }
     if (a == "--no-dense-h") {  // vocc4: the quarter test does not stand for the H's minimum counts (verify_dense_h)
       no_dense_h = true;
+      continue;
+    }
+    if (a == "--no-edge-lines") {  // vocc8: no square from the pad's sides' edge lines (square_edge_lines false)
+      no_edge_lines = true;
       continue;
     }
     if (a == "--no-ramp-cut") {  // vocc6: the band readings are not traced again without a light occluder's border ramps (square_ramp_cut_px 0)
@@ -337,7 +342,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut|--ramp-cut PX] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut|--ramp-cut PX] [--no-edge-lines] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -444,6 +449,7 @@ int main(int argc, char** argv) {
   if (no_dense_h) params.verify_dense_h = false;  // vocc4
   if (no_measured_square) params.occluded_rules_on_measured_square = false;  // vocc5
   if (no_ramp_cut) params.square_ramp_cut_px = 0;                             // vocc6
+  if (no_edge_lines) params.square_edge_lines = false;                        // vocc8
   if (no_quick_unfiltered) params.quick_unfiltered_marks = false;  // vspeed11
   if (no_sides_at_pose) params.square_edges_at_pose = false;    // vcont
   if (max_bias > 0) params.max_square_edge_bias_px = max_bias;

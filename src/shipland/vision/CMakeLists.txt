@@ -1,5 +1,5 @@
 shipland_add_library(vision
-  SOURCES params.cpp shape.cpp classifier.cpp reconstruction.cpp image_ops.cpp contours.cpp zone_marks.cpp classify.cpp detector_pose.cpp detector.cpp robust.cpp partial_pose.cpp quarter_test.cpp square_outline.cpp ellipse_fit.cpp hull_fill.cpp
+  SOURCES params.cpp shape.cpp classifier.cpp reconstruction.cpp image_ops.cpp contours.cpp zone_marks.cpp classify.cpp detector_pose.cpp detector.cpp robust.cpp partial_pose.cpp quarter_test.cpp square_outline.cpp square_edges.cpp ellipse_fit.cpp hull_fill.cpp
   DEPS shipland::core nlohmann_json::nlohmann_json fmt::fmt opencv_core opencv_imgproc opencv_calib3d)
 shipland_add_test(vision_test
   SOURCES shape_test.cpp classifier_test.cpp ellipse_fit_test.cpp reconstruction_test.cpp fast_ops_test.cpp hull_fill_test.cpp

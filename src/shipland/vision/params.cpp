@@ -197,6 +197,8 @@ void DetectorParams::check() const {
   require(std::isfinite(square_merge_max_growth) && square_merge_max_growth >= 1.0 && square_merge_max_growth <= 10.0,
           "square_merge_max_growth", square_merge_max_growth, "[1, 10] (hull area / the pieces' area)");
   require(square_ramp_cut_px >= 0 && square_ramp_cut_px <= 4, "square_ramp_cut_px", square_ramp_cut_px, "0..4 working px (0: off)");  // vocc6
+  require(square_edge_max_lines >= 4 && square_edge_max_lines <= 16, "square_edge_max_lines", square_edge_max_lines, "4..16 lines");  // vocc8
+  require(square_edge_min_votes >= 4 && square_edge_min_votes <= 1000, "square_edge_min_votes", square_edge_min_votes, "4..1000 working px");
   square_quarter.check("square_quarter");
   require(std::isfinite(square_blur_ratio_prior) && square_blur_ratio_prior > 0 && square_blur_ratio_prior <= 100,
           "square_blur_ratio_prior", square_blur_ratio_prior, "(0, 100] (dimensionless prior sigma)");

@@ -516,6 +516,19 @@ struct DetectorParams {
   /// more CPU per negative frame, and its stage also gives the band readings' quads to the quarter
   /// test, which the first band pass does not; 2 turns it on (robust_eval --ramp-cut 2).
   int square_ramp_cut_px = 0;
+  /// vocc8: the pad's square from its sides' edge lines (square_edges.hpp), for a bar (light or
+  /// dark) lying across the pad, whose pieces and hulls give no quad of the square. Last, when
+  /// every hypothesis above failed: the luma steps with the pad's level on one side and the
+  /// deck's on the other (the pad lighter, or darker where the zone's border says so) vote for
+  /// straight lines (a Hough transform of the step's position and its normal's direction, so a
+  /// side's pieces on both sides of a bar are one line); the square_edge_max_lines lines with the
+  /// most votes (at least square_edge_min_votes step pixels each) make quads of 4 lines
+  /// (two pairs of facing sides) and U's of 3 (completed from the three, as a U quad of the
+  /// outline), which go through refine, the yaws, the completions, the partial pose and the
+  /// quarter test as the outline's quads do. Off: no such quad.
+  bool square_edge_lines = true;
+  int square_edge_max_lines = 16;   ///< vocc8: 4..16 lines (a quad needs 4; 8 lost seed 7 occlusion 059: the deck's decoys and hangar have long steps too)
+  int square_edge_min_votes = 16;   ///< vocc8: 4..1000 step pixels on a line (every second working row read)
   /// The quarter test (quarter_test.hpp): last, each square quad with its 4 sides measured is tried
   /// at the quarter turn a dense test of the H's area picks, for an H mostly hidden; the partial
   /// pose then needs no fraction of H evidence, only nothing seen against it. Off: no such pose.

@@ -14,6 +14,7 @@
 #include "shipland/vision/foreign_colour.hpp"
 #include "shipland/vision/ellipse_fit.hpp"
 #include "shipland/vision/reconstruction.hpp"
+#include "shipland/vision/square_edges.hpp"
 
 #include <cstdio>
 #ifdef SHIPLAND_VQ_DEBUG
@@ -1579,6 +1580,95 @@ bool Detector::Impl::square_hypothesis(const cv::Mat& bgr, int n_zones, Detectio
     return found;
   };
   if (quarter_stage(0, 0)) return true;
+  // vocc8 (square_edge_lines): then the square from its sides' edge lines (square_edges.hpp), for
+  // a bar lying across the pad whose pieces and hulls gave no quad of it. The pad's level is the
+  // zone's split (t_pad) up to its marks threshold, the deck's from the split down to its mean
+  // less half the pad's contrast (a dark bar, darker still, is not the deck); below on a pad
+  // darker than its deck (pad_below). Its quads of 4 lines go through refine, the yaws and the
+  // completions, its U's through refine and their completion, as the outline's quads and U's do;
+  // then the quarter test on the new quads with 4 measured sides (not their completions). A step
+  // is read where the luma changes by at least min_mark_contrast over the 4 px of its two
+  // samples (a gradient of 0.25 x min_mark_contrast DN/px).
+  if (params.square_edge_lines) {
+    detail::EdgeLevels& lv = sq_scratch.edges.levels;
+    for (int k = 0; k < detail::kEdgeReadings; ++k) {
+      const std::size_t ki = static_cast<std::size_t>(k);
+      lv.pad_lo[ki].fill(0);
+      lv.pad_hi[ki].fill(0);
+      lv.deck_lo[ki].fill(0);
+      lv.deck_hi[ki].fill(0);
+    }
+    bool any_level = false;
+    for (int z = 1; z <= n_zones; ++z) {
+      const std::size_t zi = static_cast<std::size_t>(z);
+      int t = 0;
+      double m0 = 0, m1 = 0;
+      if (t_pad[zi] == 0 || !otsu_below(zone_hist[zi].data(), t_hi[zi], t, m0, m1)) continue;
+      const int low = std::max(0, static_cast<int>(std::lround(m0 - 0.5 * (m1 - m0))));
+      if (pad_below[zi]) {
+        lv.pad_lo[0][zi] = low, lv.pad_hi[0][zi] = t_pad[zi];
+        lv.deck_lo[0][zi] = t_pad[zi], lv.deck_hi[0][zi] = t_hi[zi];
+      } else {
+        lv.pad_lo[0][zi] = t_pad[zi], lv.pad_hi[0][zi] = t_hi[zi];
+        lv.deck_lo[0][zi] = low, lv.deck_hi[0][zi] = t_pad[zi];
+      }
+      any_level = true;
+      // (2) A dark bar: the split above is the bar's level against the deck's, and the pad may
+      // lie above the marks threshold. The deck is the zone's most frequent level (the zone is
+      // the deck round the pad), so where that mode lies at or above the split, the second
+      // reading is the deck's mode +- half the pad's contrast and the pad's level the most
+      // frequent one at least min_mark_contrast above it (+- half their difference); each level's
+      // count is summed over +- 3 DN.
+      if (pad_below[zi]) continue;
+      const auto& hz = zone_hist[zi];
+      const auto count_near = [&](int v) {
+        int c = 0;
+        for (int u = std::max(0, v - 3); u <= std::min(255, v + 3); ++u) c += hz[static_cast<std::size_t>(u)];
+        return c;
+      };
+      int deck_mode = 0, best = -1;
+      for (int v = 0; v < 256; ++v)
+        if (const int c = count_near(v); c > best) best = c, deck_mode = v;
+      if (deck_mode < t_pad[zi]) continue;
+      const int first_pad = deck_mode + static_cast<int>(std::ceil(contrast));
+      int pad_mode = -1;
+      best = 0;
+      for (int v = first_pad; v < 256; ++v)
+        if (const int c = count_near(v); c > best) best = c, pad_mode = v;
+      if (pad_mode < 0) continue;
+      const int half = (pad_mode - deck_mode) / 2;
+      lv.deck_lo[1][zi] = deck_mode - half, lv.deck_hi[1][zi] = deck_mode + half;
+      lv.pad_lo[1][zi] = pad_mode - half, lv.pad_hi[1][zi] = std::min(256, pad_mode + half);
+    }
+    std::array<detail::EdgeLine, detail::kMaxEdgeLines> lines;
+    const int n_lines = any_level ? detail::edge_lines(gray_open, zone_labels, lv, 0.25 * contrast, params.square_edge_min_votes, params.square_edge_max_lines,
+                                                       sq_scratch.edges, lines)
+                                  : 0;
+    std::array<detail::EdgeQuad, detail::kMaxEdgeQuads> equads;
+    const int n_eq = n_lines >= 3 ? detail::quads_from_edge_lines(lines, n_lines, equads) : 0;
+    VQ_LOG("  SQ: edge lines %d, their quads %d\n", n_lines, n_eq);
+    if (n_eq > 0) {
+      n_hyp = 0;
+      n_done = n_completed = 0;  // the quads and completions above had their quarter test
+      for (int q = 0; q < n_eq; ++q) {
+        RefinedQuad rq;
+        rq.open_side = equads[static_cast<std::size_t>(q)].open_side;
+        if (!refine_quad(equads[static_cast<std::size_t>(q)].corners, rq.cr, rq.measured, rq.open_side)) {
+          VQ_LOG("  SQ: edge quad %d (open %d, votes %d): refined corners moved too far\n", q, equads[static_cast<std::size_t>(q)].open_side,
+                 equads[static_cast<std::size_t>(q)].votes);
+          continue;
+        }
+        rq.o = 500;  // for the trace
+        rq.qi = q;
+        if (rq.open_side < 0) add_yaws(rq.cr, rq.o, q, -1, rq.measured);
+        if (params.square_complete_sides) add_completions(rq.cr, rq.o, q, rq.measured, rq.open_side);
+        if (rq.open_side < 0 && (rq.measured & 0xFu) == 0xFu && n_done < kMaxQuads) done[static_cast<std::size_t>(n_done++)] = rq;
+      }
+      if (n_hyp > 0 && try_poses()) return true;
+      n_completed = 0;  // the quarter test on the new 4-side quads only (their completions cost 0.3 ms per negative, for no frame)
+      if (quarter_stage(0, 0)) return true;
+    }
+  }
   // vocc6: last, when every hypothesis above failed (so a pose found before is found the same
   // way), the pad's two band readings again without the ramps of a light occluder's border
   // (cut_ramps above): their quads with their completions, then their pieces' hulls, then the

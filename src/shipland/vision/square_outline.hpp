@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include "shipland/core/camera.hpp"
+#include "shipland/vision/square_edges.hpp"
 
 namespace shipland::vision::detail {
 
@@ -36,6 +37,7 @@ struct OutlineScratch {
   std::array<std::vector<cv::Point>, kMergePieces * kMergeReadings> piece_hull;
   std::array<double, kMergePieces * kMergeReadings> piece_area{}, piece_hull_area{};
   std::array<int, kMergeReadings> n_pieces{};
+  EdgeScratch edges;  ///< vocc8: edge_lines' buffers (square_edges.hpp)
 };
 
 /// Limits of the quad fit (all lengths in the outline's pixels).

@@ -18,6 +18,7 @@
 #include "shipland/core/pose.hpp"
 #include "shipland/vision/detector.hpp"
 #include "shipland/vision/reconstruction.hpp"
+#include "shipland/vision/square_edges.hpp"
 #include "shipland/vision/square_outline.hpp"
 #include "shipland/vision/testing/campaign_stream.hpp"
 #include "shipland/vision/testing/scene_counts.hpp"
@@ -204,6 +205,7 @@ DetectorParams square_as_vsquare() {
   p.square_complete_sides = false;
   p.square_pad_band = false;
   p.square_merge_pieces = false;  // the hull of two pieces came later (and runs after these)
+  p.square_edge_lines = false;    // vocc8: so did the edge lines
   return p;
 }
 
@@ -214,6 +216,7 @@ TEST(SquareOutline, OccludedHelipadsAreFoundFromThreeSidesAndThePadsBand) {
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
   DetectorParams no_hull;
   no_hull.square_merge_pieces = false;
+  no_hull.square_edge_lines = false;  // vocc8: the edge lines came later (and run after these)
   const Counts before = testing::count_scenes(square_as_vsquare(), 44, 120, occluder);
   const Counts after = testing::count_scenes(no_hull, 44, 120, occluder);
   EXPECT_GE(after.correct, before.correct + 4) << "before " << before.correct;
@@ -364,6 +367,7 @@ TEST(SquareOutline, APadWithOneSideUnderABarIsCompletedFromItsUOfThreeSides) {
   const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
   DetectorParams on;
   on.square_merge_pieces = false;
+  on.square_edge_lines = false;  // vocc8: nor the edge lines' quads (they find 15, 56 and 58 too)
   DetectorParams off = on;
   off.square_open_quads = false;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
@@ -575,8 +579,10 @@ TEST(SquareOutline, TheQuarterTestReadsALightOccludersOwnColourAsNoVerdict) {
   const CameraModel camera = CameraModel::paper_default();
   render::FrameRenderer renderer(camera);
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
-  Detector detector(DetectorParams{}, camera, mlp);
-  DetectorParams p_no_colour, p_no_completions;
+  DetectorParams p_on;
+  p_on.square_edge_lines = false;  // vocc8: the quarter test's rules alone (the edge lines' quads find 145 and 24 too)
+  Detector detector(p_on, camera, mlp);
+  DetectorParams p_no_colour = p_on, p_no_completions = p_on;
   p_no_colour.square_quarter.occluder_colour = false;
   p_no_completions.square_quarter_completions = false;
   Detector no_colour(p_no_colour, camera, mlp), no_completions(p_no_completions, camera, mlp);
@@ -761,6 +767,7 @@ TEST(SquareOutline, APadCutInTwoByABarIsFoundFromItsPiecesHull) {
   DetectorParams off;
   off.square_merge_pieces = false;
   off.square_ramp_cut_px = 0;  // vocc6: the hull rule alone (the ramp cut's band readings also find 169)
+  off.square_edge_lines = false;  // vocc8: and without the edge lines' quads (they find 137, 149 and 180 too)
   Detector no_hull(off, camera, mlp);
   cv::Mat img;
   for (const int index : {137, 149, 169, 180}) {
@@ -795,8 +802,9 @@ TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   DetectorParams on;
   on.square_ramp_cut_px = 2;  // off by default (review14 S3)
+  on.square_edge_lines = false;  // vocc8: the cut alone (the edge lines' quads, tried before it, find 100 and 169 too)
   Detector detector(on, camera, mlp);
-  DetectorParams off;
+  DetectorParams off = on;
   off.square_ramp_cut_px = 0;
   Detector no_cut(off, camera, mlp);
   cv::Mat img;
@@ -820,6 +828,7 @@ TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
     DetectorParams no_merge;
     no_merge.square_merge_pieces = false;
     no_merge.square_ramp_cut_px = 2;
+    no_merge.square_edge_lines = false;
     const auto truth169 = robust_eval_frame(renderer, 7, 6, 169, occluder, img);
     const Detection d169 = Detector(no_merge, camera, mlp).detect(img);
     ASSERT_TRUE(d169.detected) << "frame 169, the hulls off";
@@ -833,6 +842,103 @@ TEST(SquareOutline, ALightBarsBorderRampsAreCutFromThePadsBand) {
     DetectorParams p;
     p.square_ramp_cut_px = bad;
     EXPECT_THROW(p.check(), InputError) << bad;
+  }
+}
+
+// vocc8: the square from its sides' edge lines (square_edges.hpp). A grey square (130 DN) on a
+// darker deck (60 DN), a dark bar (20 DN) across it from edge to edge, blurred: the bar cuts two
+// sides in two and its own borders are steps from a level that is neither the pad's nor the
+// deck's. edge_lines gives the square's 4 sides (each side's two pieces one line, through the
+// side's corners within 2 px: a first guess, which refine_quad measures again on the full image),
+// and quads_from_edge_lines a quad of 4 lines whose corners are the square's within 2 px. Without
+// the deck's level (an empty deck range) no line is read.
+TEST(SquareEdges, ASquaresSidesCutByADarkBarAreFourLinesAndItsQuad) {
+  cv::Mat img(200, 220, CV_8UC1, cv::Scalar(60));
+  const std::vector<cv::Point> square{{50, 40}, {160, 55}, {148, 160}, {40, 146}};
+  cv::fillConvexPoly(img, square, cv::Scalar(130));
+  cv::line(img, cv::Point(100, 5), cv::Point(92, 195), cv::Scalar(20), 18);
+  cv::GaussianBlur(img, img, cv::Size(5, 5), 1.0);
+  const cv::Mat labels(img.size(), CV_8UC1, cv::Scalar(1));
+  detail::EdgeScratch sc;
+  detail::EdgeLevels& lv = sc.levels;
+  lv.pad_lo[0][1] = 95, lv.pad_hi[0][1] = 200, lv.deck_lo[0][1] = 40, lv.deck_hi[0][1] = 95;
+  std::array<detail::EdgeLine, detail::kMaxEdgeLines> lines;
+  const int n = detail::edge_lines(img, labels, lv, 4.0, 16, 16, sc, lines);
+  ASSERT_GE(n, 4);
+  // Each of the square's sides is one line through both of its pieces, its normal inwards.
+  Vec2 centre = Vec2::Zero();
+  for (const cv::Point& p : square) centre += 0.25 * Vec2(p.x, p.y);
+  for (int k = 0; k < 4; ++k) {
+    const Vec2 a(square[static_cast<std::size_t>(k)].x, square[static_cast<std::size_t>(k)].y);
+    const Vec2 b(square[static_cast<std::size_t>((k + 1) % 4)].x, square[static_cast<std::size_t>((k + 1) % 4)].y);
+    bool found = false;
+    for (int i = 0; i < n && !found; ++i) {
+      const detail::EdgeLine& l = lines[static_cast<std::size_t>(i)];
+      found = std::abs((a - l.c).dot(l.n)) < 2.0 && std::abs((b - l.c).dot(l.n)) < 2.0 && l.n.dot(centre - l.c) > 0 &&
+              l.t1 - l.t0 > 0.8 * (b - a).norm();
+    }
+    EXPECT_TRUE(found) << "side " << k;
+  }
+  std::array<detail::EdgeQuad, detail::kMaxEdgeQuads> quads;
+  const int nq = detail::quads_from_edge_lines(lines, n, quads);
+  ASSERT_GE(nq, 1);
+  double best = 1e9;
+  for (int q = 0; q < nq; ++q) {
+    if (quads[static_cast<std::size_t>(q)].open_side >= 0) continue;
+    double worst = 0;  // each true corner to its nearest quad corner
+    for (const cv::Point& p : square) {
+      double d = 1e9;
+      for (const Vec2& c : quads[static_cast<std::size_t>(q)].corners) d = std::min(d, (c - Vec2(p.x, p.y)).norm());
+      worst = std::max(worst, d);
+    }
+    best = std::min(best, worst);
+  }
+  EXPECT_LE(best, 2.0);
+  lv.deck_hi[0][1] = lv.deck_lo[0][1];
+  EXPECT_EQ(detail::edge_lines(img, labels, lv, 4.0, 16, 16, sc, lines), 0) << "no deck level";
+}
+
+// vocc8: seed 7 occlusion frames 059 (a light bar through the H) and 102 (a dark bar through the
+// H; robust_eval --seed 7, occlusion_25, case 6), missed by main f4176aa: the bar joins or splits
+// the pad's pieces so that no outline, U or hull gives the square. From the sides' edge lines
+// (square_edge_lines) each is found within 5 % and 0.5 deg, and refused with them off; with the H
+// painted over (the ring's inside in the pad's colour) each is refused with them on. Bad values of
+// the settings are input errors.
+TEST(SquareOutline, ABarAcrossThePadIsFoundFromTheSidesEdgeLines) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto occluder = [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; };
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  const DetectorParams on;
+  ASSERT_TRUE(on.square_edge_lines);
+  Detector detector(on, camera, mlp);
+  DetectorParams off;
+  off.square_edge_lines = false;
+  Detector no_lines(off, camera, mlp);
+  for (const int index : {59, 102}) {
+    cv::Mat img;
+    const auto truth = robust_eval_frame(renderer, 7, 6, index, occluder, img);
+    EXPECT_FALSE(no_lines.detect(img).detected) << "frame " << index << ", square_edge_lines off";
+    const Detection d = detector.detect(img);
+    ASSERT_TRUE(d.detected) << "frame " << index;
+    EXPECT_TRUE(d.square_outline) << "frame " << index;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << "frame " << index;
+    EXPECT_LE(angle_error_deg(d, truth), 0.5) << "frame " << index;
+    cv::Mat no_h;
+    int painted = 0;
+    ring_inside_in_pad_colour(img, renderer.occluder_mask(), camera, truth, no_h, painted);
+    ASSERT_GT(painted, 100) << "frame " << index;
+    EXPECT_FALSE(detector.detect(no_h).detected) << "frame " << index << ", the H painted over";
+  }
+  for (const int bad : {3, 17}) {
+    DetectorParams p;
+    p.square_edge_max_lines = bad;
+    EXPECT_THROW(p.check(), InputError) << "square_edge_max_lines " << bad;
+  }
+  for (const int bad : {3, 1001}) {
+    DetectorParams p;
+    p.square_edge_min_votes = bad;
+    EXPECT_THROW(p.check(), InputError) << "square_edge_min_votes " << bad;
   }
 }
 
