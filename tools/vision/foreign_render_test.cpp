@@ -232,6 +232,7 @@ TEST(ForeignRender, OccludedRingFallbackPosesWithTheSquaresFourSidesTakeTheOcclu
   const auto mlp = vision::MlpClassifier::load(vision::MlpClassifier::default_path());
   vision::DetectorParams off;
   off.occluded_rules_on_measured_square = false;
+  off.square_edge_lines = false;  // vocc8: the rule alone (the square from its edge lines, tried after, finds both frames too)
   vision::Detector det(vision::DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
   const std::pair<double, double> bands[] = {{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};
   cv::Mat img;
