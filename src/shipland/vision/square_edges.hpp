@@ -76,7 +76,7 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
 /// opposite, each on the other's pad side), a and b within 45 deg of perpendicular, the quad
 /// convex with the pad's side of each line inside it, sides at least 8 px and opposite sides
 /// within a ratio of 2.5, each line's step pixels overlapping its side by at least 0.3 of it and
-/// reaching at most 0.25 of it (+ 3 px) past its corners; then U's of 3 (a base b and its facing
+/// reaching at most one side's length (+ 3 px) past its corners; then U's of 3 (a base b and its facing
 /// arms a, c), if fewer than kMaxEdgeQuads quads of 4 were found, open on the side opposite b
 /// between the arms' far ends.
 int quads_from_edge_lines(const std::array<EdgeLine, kMaxEdgeLines>& lines, int n, std::array<EdgeQuad, kMaxEdgeQuads>& out);
