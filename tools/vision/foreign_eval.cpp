@@ -55,6 +55,9 @@ int main(int argc, char** argv) {
   bool no_marks_any_light = false, no_notch_robust = false, no_pad_ray = false;  // vshad6's rules (lead: the switches here too)
   app.add_flag("--no-marks-any-light", no_marks_any_light, "the H-edge pairs' marks level from the marks' median only (DetectorParams::marks_level_any_light false)");
   app.add_flag("--no-notch-robust", no_notch_robust, "the notch's paint test on partial poses only (DetectorParams::verify_notch_paint_robust false)");
+  bool no_notch_local_light = false;  // vshad7
+  app.add_flag("--no-notch-local-light", no_notch_local_light,
+               "the notch test's bare pad at the ring's ground, not each point's light (DetectorParams::verify_notch_paint_local_light false)");
   app.add_flag("--no-pad-ray", no_pad_ray, "the absolute colour limit also on the pad's ray (DetectorParams::pad_ray_not_foreign false)");
   app.add_option("--dump", dump, "write the missed and wrong frames (PNG) into this folder");
   bool verbose = false;
@@ -84,6 +87,7 @@ int main(int argc, char** argv) {
   if (no_ramp_cut) params.square_ramp_cut_px = 0;
   if (no_marks_any_light) params.marks_level_any_light = false;
   if (no_notch_robust) params.verify_notch_paint_robust = false;
+  if (no_notch_local_light) params.verify_notch_paint_local_light = false;
   if (no_pad_ray) params.pad_ray_not_foreign = false;
   vision::Detector det(params, camera, vision::MlpClassifier::load(vision::MlpClassifier::default_path()));
   const std::vector<std::pair<double, double>> bands{{2, 3}, {3, 4}, {4, 5}, {5, 6}, {6, 8}};

@@ -259,5 +259,40 @@ TEST(ForeignRender, OccludedRingFallbackPosesWithTheSquaresFourSidesTakeTheOcclu
   }
 }
 
+// vshad7: foreign_eval --conditions shadowed (real base), band 1 (3-4 sizes) frame 8: a cast
+// shadow's edge crosses the notch; the ring's medians are shaded (ground 81, paint 113 DN), the
+// notch's lit bare pad is brighter (130 DN) and its penumbra between reads as the ring's paint (9
+// of 72 points). With the bare pad at each point's own light (verify_notch_paint_local_light)
+// it is found; with the ring's ground it is refused by the notch test on every robust pose.
+TEST(ForeignRender, AShadowEdgeAcrossTheNotchIsNoPaintAtTheNotchsOwnLight) {
+  const CameraModel camera = CameraModel::paper_default();
+  const HelipadGeometry pad;
+  ForeignRenderer renderer(camera, pad);  // 2048 px: foreign_eval's texture
+  const auto mlp = vision::MlpClassifier::load(vision::MlpClassifier::default_path());
+  vision::DetectorParams off;
+  off.verify_notch_paint_local_light = false;
+  ASSERT_TRUE(vision::DetectorParams{}.verify_notch_paint_local_light && off.verify_notch_paint_robust);
+  vision::Detector det(vision::DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
+  const int band = 1, frame = 8;
+  Rng rng(1, 1000 * 5 + band);  // foreign_eval's stream of "shadowed" (condition 5), this band
+  Pose T;
+  cv::Mat img;
+  for (int n = 0; n <= frame; ++n) {
+    T = sample_pose(rng, camera, pad, 3.0, 4.0, 45.0, 0.5);
+    const ForeignLook look = ForeignLook::random(rng);
+    const ForeignCamera cam = ForeignCamera::random(rng);
+    ForeignEffects fx;
+    fx.shadow = true;
+    renderer.render(T, look, cam, fx, rng, img);
+  }
+  EXPECT_FALSE(det_off.detect(img).detected) << "rule off";
+  const vision::Detection d = det.detect(img);
+  ASSERT_TRUE(d.detected) << d.reason;
+  const auto truth = renderer.square_corners_px(T);
+  double side = 0;
+  const double worst = worst_corner_error_px(d, truth, side);
+  EXPECT_LE(worst, 0.05 * side);
+}
+
 }  // namespace
 }  // namespace shipland::foreign

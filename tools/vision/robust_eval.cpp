@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
   bool no_marks_any_light = false;                                   // vshad6: --no-marks-any-light
   bool no_pad_ray = false;                                           // vshad6: --no-pad-ray
   bool no_notch_robust = false;                                      // vshad6: --no-notch-robust
+  bool no_notch_local_light = false;                                 // vshad7: --no-notch-local-light
   double border_max_minority = std::nan("");                         // vshad5: --border-max-minority F (else the default; check() refuses a bad one)
   bool no_foreign = false;                                           // vocc: --no-foreign-colour (foreign_colour_covered off)
   bool no_sparse_h = false;                                          // lead
@@ -272,6 +273,10 @@ int main(int argc, char** argv) {
       no_notch_robust = true;
       continue;
     }
+    if (a == "--no-notch-local-light") {  // vshad7: the notch test's bare pad at the ring's ground (verify_notch_paint_local_light)
+      no_notch_local_light = true;
+      continue;
+    }
     if (a == "--no-pad-ray") {  // vshad6: the colour limit also on the pad's ray (pad_ray_not_foreign)
       no_pad_ray = true;
       continue;
@@ -337,7 +342,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut|--ramp-cut PX] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut|--ramp-cut PX] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--no-notch-local-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -475,6 +480,7 @@ int main(int argc, char** argv) {
   if (no_marks_any_light) params.marks_level_any_light = false;
   if (no_pad_ray) params.pad_ray_not_foreign = false;
   if (no_notch_robust) params.verify_notch_paint_robust = false;
+  if (no_notch_local_light) params.verify_notch_paint_local_light = false;
   if (!std::isnan(border_max_minority)) params.square_border_max_minority = border_max_minority;
   // lead: after the helipad file too (printed_dark.yaml: square_blur_share on).
   if (square_bias_isotropic) params.square_edge_bias_anisotropic = false;

@@ -435,6 +435,13 @@ struct DetectorParams {
   /// --negative-effect shadows, negative 4546: H 18/21, corner RMS 0.70 px); its paint fills the
   /// canonical notch.
   bool verify_notch_paint_robust = true;
+  /// vshad7: the notch test's bare pad at each point's own light (partial_pose.cpp's
+  /// notch_paint_ok): between the levels of the bare pad halfway between the H's box and the ring,
+  /// fore and aft of the point at its x, instead of the ring's ground. A cast shadow's edge across
+  /// the notch (the ring's medians shaded, part of the notch lit, and the penumbra between) read
+  /// as paint: foreign_eval --conditions shadowed lost 5 of 200 frames (real base) and 4 (ideal).
+  /// false: the ring's ground for every point (as before).
+  bool verify_notch_paint_local_light = true;
   /// vcont (18 Dec): the heliport square's sides measured again where the fitted pose puts them,
   /// when the H corners' homography (its extrapolation to the square, poor when the corners are
   /// those of one half of the H, the other under an occluder) found fewer than 4 of them; the pose

@@ -194,6 +194,15 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
 // are the ring's centre-line samples that beat both partners (medians). The pose fails if at
 // least verify_notch_paint_min_points points are paint and they are more than
 // verify_notch_paint_max_frac of the points with a verdict. Fixed arrays only (no allocation).
+// vshad7 (verify_notch_paint_local_light): the ground's level is the notch point's own light, not
+// the ring's. The point's references are the bare pad halfway between the H's box and the ring,
+// fore and aft of it at the same x (bare for the helipad and for every odd H, whose paint lies
+// inside the canonical box or, turned, within 0.22 S of the centre). The point lies on the segment
+// between them, so for a straight shadow edge (a light monotone along the segment) bare pad there
+// lies between the two references' levels: paint is at least verify_notch_paint_white_frac of the
+// contrast above the brighter, bare is within verify_notch_paint_grey_frac of the contrast of the
+// range between them. Without it, a shadow edge across the notch (shaded ring, lit notch, or its
+// penumbra) read as paint (foreign_eval --conditions shadowed: 9 frames of 400).
 bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen, int& paint) const {
   seen = paint = 0;
   if (!params.verify_notch_paint) return true;
@@ -260,6 +269,7 @@ bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen
   // distances to the bars' inner sides (|y| = yi), the crossbar's edges (|x| = xc, where |y| < yi)
   // and, at the notch's open end, the bars' ends' corners.
   const int nx = static_cast<int>(xo / step), ny = static_cast<int>(yi / step);
+  const double r_in = g.ring_inner_frac * S;
   for (int i = -nx; i <= nx; ++i)
     for (int k = -ny; k <= ny; ++k) {
       const double x = i * step, y = k * step, ax = std::abs(x), ay = std::abs(y);
@@ -268,8 +278,23 @@ bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen
       if (!px(x, y, uv)) continue;
       const double v = sample_intensity(bgr, uv, dark);
       if (v < 0) continue;
-      const double t = (v - level_ground) / contrast;
-      const bool grey = std::abs(t) <= params.verify_notch_paint_grey_frac;
+      // The bare pad's level at the point: the ring's ground, or (local light) between the levels
+      // of the bare references at y = +-yr (halfway between the box's side |y| = yo and the ring's
+      // inner edge at this x, less the band; only one inside the image: that one).
+      double lo = level_ground, hi = level_ground;
+      if (params.verify_notch_paint_local_light) {
+        const double yr = 0.5 * (yo + std::sqrt(std::max(0.0, r_in * r_in - x * x)) - band);
+        const double b0 = sample(x, yr), b1 = sample(x, -yr);
+        if (b0 >= 0 && b1 >= 0) {
+          lo = std::min(b0, b1);
+          hi = std::max(b0, b1);
+        } else if (b0 >= 0 || b1 >= 0) {
+          lo = hi = std::max(b0, b1);
+        }
+      }
+      const double t = (v - hi) / contrast;
+      const double grey_tol = params.verify_notch_paint_grey_frac * contrast;
+      const bool grey = v >= lo - grey_tol && v <= hi + grey_tol;
       bool white = false;
       if (t >= params.verify_notch_paint_white_frac) {
         const Vec3 d = colour(uv) - paint_bgr;
