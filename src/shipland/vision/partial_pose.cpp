@@ -202,7 +202,10 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
 // lies between the two references' levels: paint is at least verify_notch_paint_white_frac of the
 // contrast above the brighter, bare is within verify_notch_paint_grey_frac of the contrast of the
 // range between them. Without it, a shadow edge across the notch (shaded ring, lit notch, or its
-// penumbra) read as paint (foreign_eval --conditions shadowed: 9 frames of 400).
+// penumbra) read as paint (foreign_eval --conditions shadowed: 9 frames of 400). The references are
+// clamped to the range of the ring's ground partners (a straight shadow edge across the notch
+// crosses the ring's circle too): dirt, or a letter's paint, on a reference is no light (printed
+// pad seed 7 contamination negative 642, a letter in the ring, accepted without the clamp).
 bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen, int& paint) const {
   seen = paint = 0;
   if (!params.verify_notch_paint) return true;
@@ -246,6 +249,16 @@ bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen
     ground_v[static_cast<std::size_t>(n_ground++)] = g1;
   }
   if (n_mark < 8) return true;
+  // The range of the ring's ground partners, their 1/8 and 7/8 quantiles: the lights the pad shows
+  // (local light, below). A straight shadow edge through the H's box (within 0.25 S of the centre)
+  // leaves on each side at least 2 acos(0.25 / r) of the partners' circles (78 degrees at the inner
+  // partners' r = 0.32 S, 114 at the outer's 0.46 S): over 1/4 of the partners, more than 1/8;
+  // dirt on fewer than 1/8 of them does not widen the range.
+  std::array<double, 64> ground_q = ground_v;
+  std::nth_element(ground_q.begin(), ground_q.begin() + n_ground / 8, ground_q.begin() + n_ground);
+  const double ground_min = ground_q[static_cast<std::size_t>(n_ground / 8)];
+  std::nth_element(ground_q.begin(), ground_q.begin() + (7 * n_ground) / 8, ground_q.begin() + n_ground);
+  const double ground_max = ground_q[static_cast<std::size_t>((7 * n_ground) / 8)];
   const auto median = [](double* v, int n) {
     std::nth_element(v, v + n / 2, v + n);
     return v[n / 2];
@@ -291,6 +304,11 @@ bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen
         } else if (b0 >= 0 || b1 >= 0) {
           lo = hi = std::max(b0, b1);
         }
+        // A straight shadow edge through the notch crosses the ring's circle too, so each light
+        // of the notch is one of the ring's partners': the references count within their range
+        // only (dirt on a reference, dark dirt on the printed pad read inverted, is no light).
+        lo = std::clamp(lo, ground_min, ground_max);
+        hi = std::clamp(hi, ground_min, ground_max);
       }
       const double t = (v - hi) / contrast;
       const double grey_tol = params.verify_notch_paint_grey_frac * contrast;

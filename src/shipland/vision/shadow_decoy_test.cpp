@@ -66,6 +66,30 @@ TEST(ShadowDecoys, TheNotchTestOnEveryRobustPoseIsOffOnThePrintedPadOnly) {
   EXPECT_FALSE(testing::params_for(render::HelipadLook::dark_on_light()).verify_notch_paint_robust);
 }
 
+// vshad7 (verify_notch_paint_local_light): the notch's references (the bare pad halfway between
+// the H's box and the ring) count within the range of the ring's ground partners only. Printed
+// pad seed 7 contamination negative 642 is a letter in the ring, partly under dirt: its letter's
+// ink lies on the references, which without that range made its ink in the notch "bare in another
+// light" (accepted: notch points 85, paint 0). It stays refused, with the rule on (the range) as
+// with it off (the ring's ground for every point).
+TEST(ShadowDecoys, ALettersInkOnTheNotchsReferencesIsNoOtherLight) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  const render::HelipadLook look = render::HelipadLook::dark_on_light();
+  const DetectorParams on = testing::params_for(look);
+  ASSERT_TRUE(on.verify_notch_paint_local_light);
+  DetectorParams off = on;
+  off.verify_notch_paint_local_light = false;
+  Detector with(on, camera, mlp), without(off, camera, mlp);
+  render::FrameSpec spec = testing::robust_eval_negative(7, 642, testing::NegativeEffect::kContamination);
+  spec.scene.look = look;
+  cv::Mat img;
+  renderer.render(spec, img);
+  EXPECT_FALSE(with.detect(img).detected);
+  EXPECT_FALSE(without.detect(img).detected);
+}
+
 TEST(ShadowDecoys, TheMarksLevelsMinimumOutsideItsDomainIsAnInputError) {
   DetectorParams p;
   for (const int bad : {-1, 0, 1, 65}) {
