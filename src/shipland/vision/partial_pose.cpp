@@ -196,6 +196,18 @@ bool Detector::Impl::partial_edges_ok(const cv::Mat& bgr, const Pose& T, int& n_
 // are the ring's centre-line samples that beat both partners (medians). The pose fails if at
 // least verify_notch_paint_min_points points are paint and they are more than
 // verify_notch_paint_max_frac of the points with a verdict. Fixed arrays only (no allocation).
+// vshad7 (verify_notch_paint_local_light): the ground's level is the notch point's own light, not
+// the ring's. The point's references are the bare pad halfway between the H's box and the ring,
+// fore and aft of it at the same x (bare for the helipad and for every odd H, whose paint lies
+// inside the canonical box or, turned, within 0.22 S of the centre). The point lies on the segment
+// between them, so for a straight shadow edge (a light monotone along the segment) bare pad there
+// lies between the two references' levels: paint is at least verify_notch_paint_white_frac of the
+// contrast above the brighter, bare is within verify_notch_paint_grey_frac of the contrast of the
+// range between them. Without it, a shadow edge across the notch (shaded ring, lit notch, or its
+// penumbra) read as paint (foreign_eval --conditions shadowed: 9 frames of 400). The references are
+// clamped to the range of the ring's ground partners (a straight shadow edge across the notch
+// crosses the ring's circle too): dirt, or a letter's paint, on a reference is no light (printed
+// pad seed 7 contamination negative 642, a letter in the ring, accepted without the clamp).
 bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen, int& paint) const {
   seen = paint = 0;
   if (!params.verify_notch_paint) return true;
@@ -239,6 +251,16 @@ bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen
     ground_v[static_cast<std::size_t>(n_ground++)] = g1;
   }
   if (n_mark < 8) return true;
+  // The range of the ring's ground partners, their 1/8 and 7/8 quantiles: the lights the pad shows
+  // (local light, below). A straight shadow edge through the H's box (within 0.25 S of the centre)
+  // leaves on each side at least 2 acos(0.25 / r) of the partners' circles (78 degrees at the inner
+  // partners' r = 0.32 S, 114 at the outer's 0.46 S): over 1/4 of the partners, more than 1/8;
+  // dirt on fewer than 1/8 of them does not widen the range.
+  std::array<double, 64> ground_q = ground_v;
+  std::nth_element(ground_q.begin(), ground_q.begin() + n_ground / 8, ground_q.begin() + n_ground);
+  const double ground_min = ground_q[static_cast<std::size_t>(n_ground / 8)];
+  std::nth_element(ground_q.begin(), ground_q.begin() + (7 * n_ground) / 8, ground_q.begin() + n_ground);
+  const double ground_max = ground_q[static_cast<std::size_t>((7 * n_ground) / 8)];
   const auto median = [](double* v, int n) {
     std::nth_element(v, v + n / 2, v + n);
     return v[n / 2];
@@ -262,6 +284,7 @@ bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen
   // distances to the bars' inner sides (|y| = yi), the crossbar's edges (|x| = xc, where |y| < yi)
   // and, at the notch's open end, the bars' ends' corners.
   const int nx = static_cast<int>(xo / step), ny = static_cast<int>(yi / step);
+  const double r_in = g.ring_inner_frac * S;
   for (int i = -nx; i <= nx; ++i)
     for (int k = -ny; k <= ny; ++k) {
       const double x = i * step, y = k * step, ax = std::abs(x), ay = std::abs(y);
@@ -270,8 +293,28 @@ bool Detector::Impl::notch_paint_ok(const cv::Mat& bgr, const Pose& T, int& seen
       if (!px(x, y, uv)) continue;
       const double v = sample_intensity(bgr, uv, dark);
       if (v < 0) continue;
-      const double t = (v - level_ground) / contrast;
-      const bool grey = std::abs(t) <= params.verify_notch_paint_grey_frac;
+      // The bare pad's level at the point: the ring's ground, or (local light) between the levels
+      // of the bare references at y = +-yr (halfway between the box's side |y| = yo and the ring's
+      // inner edge at this x, less the band; only one inside the image: that one).
+      double lo = level_ground, hi = level_ground;
+      if (params.verify_notch_paint_local_light) {
+        const double yr = 0.5 * (yo + std::sqrt(std::max(0.0, r_in * r_in - x * x)) - band);
+        const double b0 = sample(x, yr), b1 = sample(x, -yr);
+        if (b0 >= 0 && b1 >= 0) {
+          lo = std::min(b0, b1);
+          hi = std::max(b0, b1);
+        } else if (b0 >= 0 || b1 >= 0) {
+          lo = hi = std::max(b0, b1);
+        }
+        // A straight shadow edge through the notch crosses the ring's circle too, so each light
+        // of the notch is one of the ring's partners': the references count within their range
+        // only (dirt on a reference, dark dirt on the printed pad read inverted, is no light).
+        lo = std::clamp(lo, ground_min, ground_max);
+        hi = std::clamp(hi, ground_min, ground_max);
+      }
+      const double t = (v - hi) / contrast;
+      const double grey_tol = params.verify_notch_paint_grey_frac * contrast;
+      const bool grey = v >= lo - grey_tol && v <= hi + grey_tol;
       bool white = false;
       if (t >= params.verify_notch_paint_white_frac) {
         const Vec3 d = colour(uv) - paint_bgr;
