@@ -14,7 +14,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr int kThetaBins = 180;  // the normal's direction, 2 deg bins over 360 deg (the pad's side of a step is part of it)
 constexpr double kThetaBin = 2.0 * kPi / kThetaBins;
 constexpr int kRhoBin = 2;         // px
-constexpr int kSample = 2;         // px either side of a step pixel where the two levels are read
+constexpr int kSample = 2;         // px either side of a step pixel where the two levels are read (edge_lines rounds for 2 only)
+static_assert(kSample == 2);
 constexpr int kFitThetaBins = 3;   // a line's step pixels: within 3 bins (6 deg) of its normal
 constexpr double kFitDist = 1.5;   // and 1.5 px of it
 constexpr int kMaxPeaks = 2 * kMaxEdgeLines;
@@ -23,6 +24,14 @@ constexpr int kRowStep = 2;       // every second row is read (half the cost; a 
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 bool in_range(int v, int lo, int hi) { return v >= lo && v < hi; }
+
+// std::lround(v) for |v| < 2^31 (halves away from zero), without the library call: v - trunc(v)
+// is exact in double, so the result is the same integer.
+int round_half_away(double v) {
+  const int r = static_cast<int>(v);  // truncates towards zero
+  const double f = v - r;
+  return r + static_cast<int>(f >= 0.5) - static_cast<int>(f <= -0.5);
+}
 
 bool intersect(const EdgeLine& a, const EdgeLine& b, Vec2& p) {
   const double den = cross2(a.d, b.d);
@@ -64,6 +73,8 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
   if (rows < 2 * kSample + 3 || cols < 2 * kSample + 3 || max_lines <= 0) return 0;
   const int diag = static_cast<int>(std::ceil(std::hypot(rows, cols)));
   const int n_rho = diag / kRhoBin * 2 + 2;  // rho in [-diag, diag]
+  // The accumulator is all 0 between calls (its voted cells are cleared before returning; new
+  // cells are 0), so only the voted rho span of each direction bin is read and cleared.
   sc.acc.resize(static_cast<std::size_t>(kThetaBins) * static_cast<std::size_t>(n_rho));
   sc.px.clear();
   sc.theta.clear();
@@ -74,18 +85,19 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
   }
   const auto rho_bin = [&](int t, double x, double y) {
     const double rho = x * cs[static_cast<std::size_t>(t)] + y * sn[static_cast<std::size_t>(t)];
-    return std::clamp(static_cast<int>(std::lround((rho + diag) / kRhoBin)), 0, n_rho - 1);
+    return std::clamp(round_half_away((rho + diag) / kRhoBin), 0, n_rho - 1);
   };
   const int min_l1 = static_cast<int>(std::ceil(8.0 * min_gradient));  // the Sobel kernel's weights sum to 8 x the gradient
   const int gate = static_cast<int>(std::floor(min_gradient));
   // The step pixels and their votes (each also in its two neighbouring direction bins: the
   // gradient's direction is read to a few degrees).
+  const int x_end = cols - kSample;
   for (int y = kSample; y < rows - kSample; y += kRowStep) {
     const uchar* up = gray.ptr<uchar>(y - 1);
     const uchar* mid = gray.ptr<uchar>(y);
     const uchar* dn = gray.ptr<uchar>(y + 1);
     const uchar* l = labels.ptr<uchar>(y);
-    for (int x = kSample; x < cols - kSample; ++x) {
+    for (int x = kSample; x < x_end; ++x) {
       const int z = l[x];
       if (z == 0) continue;
       const std::size_t zi = static_cast<std::size_t>(z);
@@ -96,10 +108,18 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
       const int gx = (up[x + 1] + 2 * mid[x + 1] + dn[x + 1]) - (up[x - 1] + 2 * mid[x - 1] + dn[x - 1]);  // 8 x DN/px
       const int gy = (dn[x - 1] + 2 * dn[x] + dn[x + 1]) - (up[x - 1] + 2 * up[x] + up[x + 1]);
       if (std::abs(gx) + std::abs(gy) < min_l1) continue;  // |g|_1 >= |g|_2
-      const double mag = std::sqrt(static_cast<double>(gx * gx + gy * gy));
-      const double ux = gx / mag, uy = gy / mag;  // towards the lighter side
-      const int xa = x + static_cast<int>(std::lround(kSample * ux)), ya = y + static_cast<int>(std::lround(kSample * uy));
-      const int xb = x - static_cast<int>(std::lround(kSample * ux)), yb = y - static_cast<int>(std::lround(kSample * uy));
+      // The samples kSample px either side along the gradient, at round(kSample g / |g|) per axis
+      // (halves away from 0), from the integers: for kSample 2, |2 g_x / |g|| >= 0.5 <=> 16 g_x^2 >= |g|^2
+      // and >= 1.5 <=> 16 g_x^2 >= 9 |g|^2. Neither is ever an equality for integer gradients
+      // other than 0 (15 and 7 / 9 are not squares of rationals), and the quotient's double
+      // rounding is far below the gap (>= 1 / (4 |g|^2)), so this is the same as rounding it.
+      const int m2 = gx * gx + gy * gy;
+      const auto offset = [m2](int gc) {
+        const int r = static_cast<int>(16 * gc * gc >= m2) + static_cast<int>(16 * gc * gc >= 9 * m2);
+        return gc < 0 ? -r : r;
+      };
+      const int sx = offset(gx), sy = offset(gy);
+      const int xa = x + sx, ya = y + sy, xb = x - sx, yb = y - sy;
       const int g_light = gray.ptr<uchar>(ya)[xa], g_dark = gray.ptr<uchar>(yb)[xb];
       int reading = -1;
       bool pad_light = true;
@@ -111,6 +131,8 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
         if (in_range(g_pad, lv.pad_lo[ki][zi], lv.pad_hi[ki][zi]) && in_range(g_deck, lv.deck_lo[ki][zi], lv.deck_hi[ki][zi])) reading = k;
       }
       if (reading < 0) continue;
+      const double mag = std::sqrt(static_cast<double>(m2));
+      const double ux = gx / mag, uy = gy / mag;  // towards the lighter side
       double th = pad_light ? std::atan2(uy, ux) : std::atan2(-uy, -ux);  // the normal towards the pad
       if (th < 0) th += 2.0 * kPi;
       const int t = std::min(static_cast<int>(th / kThetaBin), kThetaBins - 1);
@@ -120,29 +142,29 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
   }
   if (static_cast<int>(sc.px.size()) < min_votes) return 0;
   // The step pixels by direction bin, so that a line's fit reads only its own bins; the
-  // accumulator's rows are cleared and scanned only near bins that hold step pixels.
+  // accumulator's rows are scanned only near bins that hold step pixels, over their voted span.
   std::array<int, kThetaBins + 1> bin_start{};
   for (const short t : sc.theta) ++bin_start[static_cast<std::size_t>(t) + 1];
   const auto bin_count = [&](int t) { return bin_start[static_cast<std::size_t>((t + 2 * kThetaBins) % kThetaBins) + 1]; };
-  std::array<unsigned char, kThetaBins> live{}, scan{};
-  for (int t = 0; t < kThetaBins; ++t) {
-    int near = 0;
-    for (int dt = -2; dt <= 2; ++dt) near += bin_count(t + dt);
-    live[static_cast<std::size_t>(t)] = near > 0;  // may hold votes, or be read as a scanned row's neighbour
-    scan[static_cast<std::size_t>(t)] = bin_count(t - 1) + bin_count(t) + bin_count(t + 1) >= min_votes / 2;
-    if (live[static_cast<std::size_t>(t)])
-      std::fill_n(sc.acc.begin() + static_cast<std::ptrdiff_t>(t) * n_rho, n_rho, 0);
-  }
+  std::array<unsigned char, kThetaBins> scan{};
+  for (int t = 0; t < kThetaBins; ++t) scan[static_cast<std::size_t>(t)] = bin_count(t - 1) + bin_count(t) + bin_count(t + 1) >= min_votes / 2;
+  std::array<int, kThetaBins> r_lo, r_hi;  // each direction bin's voted rho bins [r_lo, r_hi] (empty: r_lo > r_hi)
+  r_lo.fill(n_rho);
+  r_hi.fill(-1);
   for (int t = 0; t < kThetaBins; ++t) bin_start[static_cast<std::size_t>(t) + 1] += bin_start[static_cast<std::size_t>(t)];
   for (std::size_t i = 0; i < sc.px.size(); ++i) {
     const int t = sc.theta[i], x = sc.px[i].x, y = sc.px[i].y;
     for (int dt = -1; dt <= 1; ++dt) {
       const int tb = (t + dt + kThetaBins) % kThetaBins;
-      ++sc.acc[static_cast<std::size_t>(tb) * static_cast<std::size_t>(n_rho) + static_cast<std::size_t>(rho_bin(tb, x, y))];
+      const int rb = rho_bin(tb, x, y);
+      ++sc.acc[static_cast<std::size_t>(tb) * static_cast<std::size_t>(n_rho) + static_cast<std::size_t>(rb)];
+      r_lo[static_cast<std::size_t>(tb)] = std::min(r_lo[static_cast<std::size_t>(tb)], rb);
+      r_hi[static_cast<std::size_t>(tb)] = std::max(r_hi[static_cast<std::size_t>(tb)], rb);
     }
   }
   // The accumulator's local maxima (direction bins wrap) with at least min_votes / 2 votes (a
-  // line's pixels spread over a few bins), the kMaxPeaks strongest.
+  // line's pixels spread over a few bins), the kMaxPeaks strongest. A cell outside its row's voted
+  // span holds 0 < min_peak: only the span is read (its neighbours' rows are 0 outside theirs).
   std::array<std::pair<int, int>, kMaxPeaks> peak{};  // (votes, theta bin * n_rho + rho bin)
   int n_peak = 0;
   const int min_peak = std::max(2, min_votes / 2);
@@ -151,7 +173,8 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
     const int* row = &sc.acc[static_cast<std::size_t>(t) * static_cast<std::size_t>(n_rho)];
     const int* prev = &sc.acc[static_cast<std::size_t>((t + kThetaBins - 1) % kThetaBins) * static_cast<std::size_t>(n_rho)];
     const int* next = &sc.acc[static_cast<std::size_t>((t + 1) % kThetaBins) * static_cast<std::size_t>(n_rho)];
-    for (int r = 1; r < n_rho - 1; ++r) {
+    const int r_end = std::min(n_rho - 2, r_hi[static_cast<std::size_t>(t)]);
+    for (int r = std::max(1, r_lo[static_cast<std::size_t>(t)]); r <= r_end; ++r) {
       const int v = row[r];
       if (v < min_peak) continue;
       // ties go to the first cell in scan order
@@ -166,19 +189,25 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
       }
     }
   }
-  sc.order.resize(sc.px.size());
+  for (int t = 0; t < kThetaBins; ++t)  // the accumulator back to all 0 (it is not read below)
+    if (r_lo[static_cast<std::size_t>(t)] <= r_hi[static_cast<std::size_t>(t)])
+      std::fill_n(sc.acc.begin() + static_cast<std::ptrdiff_t>(t) * n_rho + r_lo[static_cast<std::size_t>(t)],
+                  r_hi[static_cast<std::size_t>(t)] - r_lo[static_cast<std::size_t>(t)] + 1, 0);
+  // The step pixels' coordinates by direction bin (a counting sort, stable: within a bin in scan
+  // order), read in place by the fits.
+  sc.px_by_bin.resize(sc.px.size());
   {
     std::array<int, kThetaBins> fill{};
-    for (int i = 0; i < static_cast<int>(sc.px.size()); ++i) {
-      const std::size_t t = static_cast<std::size_t>(sc.theta[static_cast<std::size_t>(i)]);
-      sc.order[static_cast<std::size_t>(bin_start[t] + fill[t]++)] = i;
+    for (std::size_t i = 0; i < sc.px.size(); ++i) {
+      const std::size_t t = static_cast<std::size_t>(sc.theta[i]);
+      sc.px_by_bin[static_cast<std::size_t>(bin_start[t] + fill[t]++)] = cv::Point2d(sc.px[i].x, sc.px[i].y);
     }
   }
-  // Calls f(i) for each step pixel within kFitThetaBins of bin t.
+  // Calls f(p) for each step pixel p within kFitThetaBins of bin t.
   const auto near_bin = [&](int t, auto&& f) {
     for (int dt = -kFitThetaBins; dt <= kFitThetaBins; ++dt) {
       const std::size_t tb = static_cast<std::size_t>((t + dt + kThetaBins) % kThetaBins);
-      for (int k = bin_start[tb]; k < bin_start[tb + 1]; ++k) f(sc.order[static_cast<std::size_t>(k)]);
+      for (int k = bin_start[tb]; k < bin_start[tb + 1]; ++k) f(sc.px_by_bin[static_cast<std::size_t>(k)]);
     }
   };
   std::sort(peak.begin(), peak.begin() + n_peak, [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
@@ -195,8 +224,8 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
     for (int iter = 0; iter < 2 && ok; ++iter) {
       double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
       int cnt = 0;
-      near_bin(t, [&](int i) {
-        const double x = sc.px[static_cast<std::size_t>(i)].x, y = sc.px[static_cast<std::size_t>(i)].y;
+      near_bin(t, [&](const cv::Point2d& pt) {
+        const double x = pt.x, y = pt.y;
         if (std::abs(x * nrm.x() + y * nrm.y() - rho) > dist) return;
         sx += x, sy += y, sxx += x * x, sxy += x * y, syy += y * y;
         ++cnt;
@@ -222,8 +251,8 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
     L.votes = 0;
     L.t0 = 1e18;
     L.t1 = -1e18;
-    near_bin(t, [&](int i) {
-      const Vec2 q(sc.px[static_cast<std::size_t>(i)].x, sc.px[static_cast<std::size_t>(i)].y);
+    near_bin(t, [&](const cv::Point2d& pt) {
+      const Vec2 q(pt.x, pt.y);
       if (std::abs((q - L.c).dot(L.n)) > kFitDist) return;
       const double s = (q - L.c).dot(L.d);
       L.t0 = std::min(L.t0, s);

@@ -37,10 +37,10 @@ struct EdgeLevels {
 
 /// Reused buffers of edge_lines (grown, never shrunk: no allocation once warmed up).
 struct EdgeScratch {
-  std::vector<int> acc;         // the Hough accumulator, theta bins x rho bins
+  std::vector<int> acc;         // the Hough accumulator, theta bins x rho bins (all 0 between calls)
   std::vector<cv::Point> px;    // the step pixels
   std::vector<short> theta;     // each one's normal-direction bin
-  std::vector<int> order;       // the step pixels' indices by direction bin (counting sort)
+  std::vector<cv::Point2d> px_by_bin;  // the step pixels by direction bin (counting sort)
   EdgeLevels levels;
 };
 
