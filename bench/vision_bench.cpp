@@ -1,9 +1,11 @@
 // The helipad detector's speed (issue 5): detection + pose per frame at 640 x 480 and 1920 x 1080,
-// tracking mode, and frames without a helipad; one thread (cv::setNumThreads(1)). Frames are
+// tracking mode, frames without a helipad, and robust_eval's decoy decks (the robust pass's cost
+// on a negative, where every square hypothesis runs and fails); one thread (cv::setNumThreads(1)). Frames are
 // rendered once (shipland::render) at poses over the paper's range, then cycled. The counter
 // `allocs_per_frame` counts heap allocations (malloc, which operator new and OpenCV use) per detect() call after
 // warm-up. Run: ./build/bench/bench_vision --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -12,8 +14,10 @@
 #include <opencv2/core.hpp>
 
 #include "shipland/core/testing/allocation_counter.hpp"  // malloc_calls(): every malloc (operator new, cv::fastMalloc)
+#include "shipland/render/frame.hpp"
 #include "shipland/render/helipad_renderer.hpp"
 #include "shipland/vision/detector.hpp"
+#include "shipland/vision/testing/campaign_stream.hpp"  // robust_eval's negatives
 
 
 namespace {
@@ -124,6 +128,34 @@ void BM_NoHelipad640x480(benchmark::State& state) {
   run(state, f, false);
 }
 BENCHMARK(BM_NoHelipad640x480)->Unit(benchmark::kMillisecond);
+
+// vspeed12: robust_eval's first 24 negatives at `--seed 3 [--negative-effect E]`
+// (testing::next_robust_eval_negative): a deck without the helipad and 1-4 decoys, the first
+// under nothing (arg effect 0), dirt (1), a 25 % occluder (2), or the scene under 2 cast shadows
+// (3); the default DetectorParams, tracking off. Nothing is found, so every stage of the robust
+// pass runs to its end, the square hypothesis's last ones (vocc8's edge lines) included: the cost
+// per negative frame of robust_eval's "median ms CPU", here the mean over the 24 frames.
+Frames make_decoy_frames(vision::testing::NegativeEffect effect) {
+  Frames f;
+  f.camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(f.camera);
+  Rng rng(3, 99);  // robust_eval --seed 3's negatives stream
+  for (int k = 0; k < 24; ++k) {
+    const render::FrameSpec spec = vision::testing::next_robust_eval_negative(rng, effect);
+    cv::Mat img;
+    renderer.render(spec, img);
+    f.images.push_back(img);
+  }
+  return f;
+}
+
+void BM_RobustPassOnDecoyDecks640x480(benchmark::State& state) {
+  using vision::testing::NegativeEffect;
+  static const std::array<Frames, 4> f{make_decoy_frames(NegativeEffect::kNone), make_decoy_frames(NegativeEffect::kContamination),
+                                       make_decoy_frames(NegativeEffect::kOcclusion), make_decoy_frames(NegativeEffect::kShadows)};
+  run(state, f[static_cast<std::size_t>(state.range(0))], false);
+}
+BENCHMARK(BM_RobustPassOnDecoyDecks640x480)->DenseRange(0, 3)->ArgName("effect")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
