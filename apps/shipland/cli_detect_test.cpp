@@ -142,6 +142,12 @@ TEST(CliDetect, BadInputExitsTwoWithAMessageNamingIt) {
   r = with_config("robust_ok.yaml", "detector:\n  verify_notch_paint_robust: false\n  square_ramp_cut_px: 2\n  marks_level_min_samples: 4\n"
                                     "  square_quarter:\n    occluder_colour: false\n    occluder_margin_frac: 0.05\n");
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = with_config("session19_ok.yaml", "detector:\n  partial_border_tilt_deg: 10\n  partial_border_tilt_others_deg: 3\n  square_edge_lines: false\n"
+                                       "  square_edge_max_lines: 8\n  square_edge_min_votes: 20\n  verify_notch_paint_local_light: false\n");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = with_config("tilt.yaml", "detector:\n  partial_border_tilt_others_deg: 0\n");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "partial_border_tilt_others_deg")) << r.err;
   r = with_config("ramp.yaml", "detector:\n  square_ramp_cut_px: 9\n");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.err, "ramp.yaml") && contains(r.err, "square_ramp_cut_px")) << r.err;

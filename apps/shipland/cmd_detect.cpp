@@ -158,6 +158,12 @@ void read_detector_params(io::YamlMap& m, vision::DetectorParams& p) {
   m.read("marks_level_any_light", p.marks_level_any_light);
   m.read("marks_level_min_samples", p.marks_level_min_samples);
   m.read("pad_ray_not_foreign", p.pad_ray_not_foreign);
+  m.read("partial_border_tilt_deg", p.partial_border_tilt_deg);                  // vocc9
+  m.read("partial_border_tilt_others_deg", p.partial_border_tilt_others_deg);    // review15 S2
+  m.read("square_edge_lines", p.square_edge_lines);                              // vocc8
+  m.read("square_edge_max_lines", p.square_edge_max_lines);
+  m.read("square_edge_min_votes", p.square_edge_min_votes);
+  m.read("verify_notch_paint_local_light", p.verify_notch_paint_local_light);    // vshad7
   if (m.has("square_quarter")) {
     io::YamlMap q = m.child("square_quarter");
     q.read("occluder_colour", p.square_quarter.occluder_colour);

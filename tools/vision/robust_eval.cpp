@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
   bool no_open_quads = false;                                        // vocc: --no-open-quads (square_open_quads off)
   bool no_merge = false, no_quarter = false, no_border = false;      // lead: --no-merge, --no-quarter, --no-border-edges
   bool no_border_tilt = false;                                          // vocc9: --no-border-tilt
+  std::optional<double> border_tilt_others_deg;                         // review15 S2: --border-tilt-others DEG
   bool no_ring_local = false;                                        // lead: --no-ring-local-ground (verify_ring_local_ground off)
   bool no_quarter_occluder = false, no_quarter_completions = false;  // vocc7: --no-quarter-occluder, --no-quarter-completions
   int pad_colour = -1;                                               // vcont4: --no-pad-colour 0, lead: --pad-colour 1, else the look's file
@@ -352,7 +353,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-border-tilt] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut|--ramp-cut PX] [--no-edge-lines] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--no-notch-local-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-border-tilt] [--border-tilt-others DEG] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut|--ramp-cut PX] [--no-edge-lines] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--no-notch-local-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -405,6 +406,7 @@ int main(int argc, char** argv) {
         size_max = std::stod(v[1]);
       }
       else if (a == "--suspect-angle-deg") suspect_angle_deg = std::stod(argv[++i]);  // lead: deg, > 0
+      else if (a == "--border-tilt-others") border_tilt_others_deg = std::stod(argv[++i]);  // review15 S2: checked by check()
       else if (a == "--out") out = argv[++i];
       else return std::fprintf(stderr, "robust_eval: unknown option %s\n", a.c_str()), 2;
     } catch (const std::exception&) {
@@ -439,6 +441,7 @@ int main(int argc, char** argv) {
   if (no_quarter_completions) params.square_quarter_completions = false;
   if (no_border) params.partial_border_edges = false;
   if (no_border_tilt) params.partial_border_tilt_deg = 0.0;  // vocc9
+  if (border_tilt_others_deg) params.partial_border_tilt_others_deg = *border_tilt_others_deg;  // review15 S2 (45: off in effect)
   if (no_foreign) params.foreign_colour_covered = false;
   if (no_sparse_h) params.sparse_h_evidence = false;
   if (occ_min_covered >= 0) params.occluded_edge_min_covered = occ_min_covered;

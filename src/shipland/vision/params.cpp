@@ -185,6 +185,8 @@ void DetectorParams::check() const {
           "partial_border_offset_px", partial_border_offset_px, "[0, 5] px");
   require(partial_border_tilt_deg == 0 || (std::isfinite(partial_border_tilt_deg) && partial_border_tilt_deg >= 2 && partial_border_tilt_deg <= 45),
           "partial_border_tilt_deg", partial_border_tilt_deg, "0 (off) or in [2, 45] deg");  // vocc9
+  require(std::isfinite(partial_border_tilt_others_deg) && partial_border_tilt_others_deg > 0 && partial_border_tilt_others_deg <= 45,
+          "partial_border_tilt_others_deg", partial_border_tilt_others_deg, "in (0, 45] deg");  // review15 S2
   require(std::isfinite(square_max_corner_rms_px) && square_max_corner_rms_px > 0, "square_max_corner_rms_px", square_max_corner_rms_px, "> 0 px");
   // vocc
   require(std::isfinite(square_complete_min_frac) && square_complete_min_frac >= 0 && square_complete_min_frac < square_complete_max_frac,

@@ -490,6 +490,11 @@ struct DetectorParams {
   /// this form of (2) sets an edge aside: the corner there is where the border's line meets the
   /// next edge. 0 turns it off; else degrees in [2, 45].
   double partial_border_tilt_deg = 8.0;
+  /// review15 S2: a line counts as tilted only where the pose's other measured H lines that are not
+  /// tilted themselves agree with it: their median signed angle to their edges within this many
+  /// degrees (a pose error turns every line alike, an occluder's border one). (0, 45] deg; 45 keeps
+  /// any pose with such lines (off in effect).
+  double partial_border_tilt_others_deg = 2.0;
 
   // --- vocc: more square-outline hypotheses, tried only when the quads above gave no pose ---
   /// Each side of a quad is also taken for an occluder's edge (a strip of the pad hidden along it,

@@ -665,6 +665,13 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   // pad on the other) and its colour as paint, which (2)'s places do not tell from the H (robust_eval
   // --seed 11 occlusion_25 frames 46, 67: lines 10.2 and 10.9 deg off their edges, 7-8 of 8 pairs
   // supporting; the poses 0.03-0.04 deg from the truth). tilted_only: only this form of (2).
+  // review15 S2: a pose error turns every H line against its edge alike (a yaw error by its own
+  // angle), an occluder's border turns one. A line counts as tilted only where the median signed
+  // angle of the pose's other measured H lines that are not tilted themselves is within
+  // partial_border_tilt_others_deg: the rest of the H agrees with the pose (seed 7 occlusion 093's
+  // pose, 3.5 deg off, has its lines 5.7-5.9 deg off alike; a pose 8 deg or more off has no line left
+  // to agree).
+  int n_tilted_only = 0;  // review15 S1: lines set aside by the tilt alone (none beside them over the pad)
   const auto set_aside_border_edges = [&](bool tilted_only) {
     int n_set_aside = 0;
     const bool dark = params.polarity == Polarity::kDarkMarks;
@@ -673,6 +680,26 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
     // vocc9: a line is tilted where |cos| of its angle to the edge is at most cos_tilt (-1: never).
     const double cos_tilt = params.partial_border_tilt_deg > 0 ? std::cos(params.partial_border_tilt_deg * std::numbers::pi / 180.0) : -1.0;
     const double off_px = params.partial_edge_offset_frac * stroke_px + params.partial_border_offset_px;
+    // review15 S2: each measured line's signed angle to the pose's edge (rad, in (-pi/2, pi/2]).
+    std::array<double, 12> signed_angle{};
+    std::array<bool, 12> measured{};
+    for (std::size_t e = 0; e < 12; ++e) {
+      if (!h_edges[e].ok) continue;
+      const Vec2 edge_dir = (apply_homography(Hp, deck[(e + 1) % 12].head<2>()) - apply_homography(Hp, deck[e].head<2>())).normalized();
+      Vec2 d = h_edges[e].d;
+      if (edge_dir.dot(d) < 0) d = -d;
+      signed_angle[e] = std::atan2(edge_dir.x() * d.y() - edge_dir.y() * d.x(), edge_dir.dot(d));
+      measured[e] = true;
+    }
+    const double others_limit = params.partial_border_tilt_others_deg * std::numbers::pi / 180.0;
+    const auto others_agree = [&](std::size_t e) {
+      std::array<double, 12> a{};
+      int n = 0;
+      for (std::size_t k = 0; k < 12; ++k)
+        if (k != e && measured[k] && std::cos(signed_angle[k]) > cos_tilt) a[static_cast<std::size_t>(n++)] = signed_angle[k];
+      if (n == 0) return false;
+      return std::abs(detail::median_of(a.data(), n)) <= others_limit;
+    };
     for (std::size_t e = 0; e < 12; ++e) {
       EdgeFit& ef = h_edges[e];
       if (!ef.ok || h_edge_pairs_bad[e] != 0) continue;
@@ -692,9 +719,10 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
       // vocc9: |cos| of the angle between the measured line and the pose's edge (both unit, undistorted px).
       const Vec2 edge_dir = (apply_homography(Hp, deck[(e + 1) % 12].head<2>()) - apply_homography(Hp, deck[e].head<2>())).normalized();
       const double cos_angle = std::abs(edge_dir.dot(ef.d));
-      const bool tilted = cos_angle <= cos_tilt;
+      const bool tilted = cos_angle <= cos_tilt && others_agree(e);
       const bool beside = over[0] >= params.partial_border_min_over || over[1] >= params.partial_border_min_over;
       const bool border = tilted || (!tilted_only && beside);
+      n_tilted_only += border && !(!tilted_only && beside);
       VQ_LOG("  OB edge %zu: rms %.2f n %d pairs ok %d cov %d: over %d %d of %d, %.1f deg%s\n", e, line_rms_to_pose(K, T, ef.line),
              ef.line.count, h_edge_pairs_ok[e], h_edge_pairs_covered[e], over[0], over[1], params.partial_border_places,
              std::acos(std::min(1.0, cos_angle)) * 180.0 / std::numbers::pi, border ? ": set aside" : "");
@@ -705,8 +733,10 @@ int Detector::Impl::partial_pose(const cv::Mat& bgr, Mat3 Hu, double diag_full, 
   };
   // vocc: in quarter mode, no H line left (none measured, or all set aside as covered) is no
   // disagreement.
+  // review15 S1: not where the tilt alone set lines aside: then at least one H line must be left
+  // to check the pose against.
   const auto edges_agree = [&]() {
-    return edge_consistency_ok(T, std::numeric_limits<double>::infinity()) || (quarter_decides && last_h_lines == 0);
+    return edge_consistency_ok(T, std::numeric_limits<double>::infinity()) || (quarter_decides && last_h_lines == 0 && n_tilted_only == 0);
   };
   // vcont: the occluder-border edges are set aside only where the test refuses the pose with them
   // counted (set aside always, a notch edge off by a border but tolerated by the test was lost to

@@ -76,7 +76,9 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
     const double rho = x * cs[static_cast<std::size_t>(t)] + y * sn[static_cast<std::size_t>(t)];
     return std::clamp(static_cast<int>(std::lround((rho + diag) / kRhoBin)), 0, n_rho - 1);
   };
-  const int min_l1 = static_cast<int>(std::ceil(8.0 * min_gradient));  // the Sobel kernel's weights sum to 8 x the gradient
+  // The Sobel kernel's weights sum to 8 x the gradient; at least 1, so that a pixel that passes has a
+  // direction (review15 S6: min_mark_contrast 0 is valid and let flat pixels through).
+  const int min_l1 = std::max(1, static_cast<int>(std::ceil(8.0 * min_gradient)));
   const int gate = static_cast<int>(std::floor(min_gradient));
   // The step pixels and their votes (each also in its two neighbouring direction bins: the
   // gradient's direction is read to a few degrees).

@@ -648,6 +648,19 @@ TEST(SquareOutline, TheQuarterTestReadsALightOccludersOwnColourAsNoVerdict) {
     cv::Mat blotted = img.clone();
     paint_blot(blotted, camera, truth, at.x(), at.y(), 0.04);
     EXPECT_FALSE(detector.detect(blotted).detected) << "paint-coloured disc at " << at.transpose() / S << " S";
+    {
+      // review15 M3: with the defaults (the edge lines' quads on) the same decoy frame may be found
+      // by another path, whose H evidence decides; it is the real pad, so a pose is no false
+      // positive, but it must be the right one.
+      Detector defaults(DetectorParams{}, camera, mlp);
+      const Detection dd = defaults.detect(blotted);
+      std::printf("paint-coloured disc, defaults: %s (angle %.3f deg)\n", dd.detected ? "found" : "refused",
+                  dd.detected ? angle_error_deg(dd, truth) : 0.0);
+      if (dd.detected) {
+        EXPECT_LE(corner_error_px(dd, truth), 0.05 * side_px(truth));
+        EXPECT_LE(angle_error_deg(dd, truth), 0.5);
+      }
+    }
     blotted = img.clone();
     colour_blot(blotted, camera, truth, at.x(), at.y(), 0.04, bar);
     EXPECT_TRUE(detector.detect(blotted).detected) << "bar-coloured disc at " << at.transpose() / S << " S";
