@@ -76,6 +76,14 @@ int edge_lines(const cv::Mat& gray, const cv::Mat& labels, const EdgeLevels& lv,
   // The accumulator is all 0 between calls (its voted cells are cleared before returning; new
   // cells are 0), so only the voted rho span of each direction bin is read and cleared.
   sc.acc.resize(static_cast<std::size_t>(kThetaBins) * static_cast<std::size_t>(n_rho));
+  // review15 S7: room for every pixel the scan can keep (every kRowStep-th row), taken once per
+  // image size, so that a frame with more step pixels than the warm-up frames allocates nothing.
+  const std::size_t max_px = static_cast<std::size_t>(rows / kRowStep + 1) * static_cast<std::size_t>(cols);
+  if (sc.px.capacity() < max_px) {
+    sc.px.reserve(max_px);
+    sc.theta.reserve(max_px);
+    sc.px_by_bin.reserve(max_px);
+  }
   sc.px.clear();
   sc.theta.clear();
   std::array<double, kThetaBins> cs{}, sn{};
