@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
   bool no_colour_any_light = false;                                  // vshad5: --no-colour-any-light
   bool no_marks_any_light = false;                                   // vshad6: --no-marks-any-light
   bool no_pad_ray = false;                                           // vshad6: --no-pad-ray
+  bool no_pair_dirt = false;                                         // vpair1: --no-pair-dirt
   bool no_notch_robust = false;                                      // vshad6: --no-notch-robust
   bool no_notch_local_light = false;                                 // vshad7: --no-notch-local-light
   double border_max_minority = std::nan("");                         // vshad5: --border-max-minority F (else the default; check() refuses a bad one)
@@ -283,6 +284,10 @@ int main(int argc, char** argv) {
       no_notch_local_light = true;
       continue;
     }
+    if (a == "--no-pair-dirt") {  // vpair1: dark off-colour insides of the H-edge pairs contradict (pair_dirt_covered)
+      no_pair_dirt = true;
+      continue;
+    }
     if (a == "--no-pad-ray") {  // vshad6: the colour limit also on the pad's ray (pad_ray_not_foreign)
       no_pad_ray = true;
       continue;
@@ -352,7 +357,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (a == "--help") {
-      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-border-tilt] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut|--ramp-cut PX] [--no-edge-lines] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-notch-robust] [--no-notch-local-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
+      std::printf("robust_eval [--per-case N] [--negatives N] [--seed S] [--baseline] [--no-partial] [--no-square] [--no-complete] [--no-band] [--no-occluded] [--no-open-quads] [--no-merge] [--no-quarter] [--no-quarter-occluder] [--no-quarter-completions] [--no-border-edges] [--no-border-tilt] [--no-ring-local-ground] [--no-foreign-colour] [--no-sparse-h] [--zone-hull|--no-zone-hull] [--occluded-min-covered N] [--occluded-pairs-min N] [--occluded-max-rms PX] [--occluded-h-min N] [--ring-fit conic|direct|opencv] [--no-square-bias] [--no-square-edges] [--no-dilation] [--square-bias-isotropic|--square-blur-share] [--max-anisotropy PX] [--max-square-bias PX] [--line-systematic PX] [--no-line-systematic-fit] [--max-ring-ellipticity F] [--no-ring-shape] [--notch-min-lines N] [--no-notch-paint] [--notch-paint-min N] [--no-remeasure] [--no-sides-at-pose] [--no-occluder-corners] [--no-dense-h] [--no-measured-square] [--no-ramp-cut|--ramp-cut PX] [--no-edge-lines] [--no-quick-unfiltered] [--no-pad-colour|--pad-colour] [--no-pad-by-border|--pad-by-border] [--border-max-minority F] [--no-colour-any-light] [--no-marks-any-light] [--no-pad-ray] [--no-pair-dirt] [--no-notch-robust] [--no-notch-local-light] [--negative-effect contamination|occlusion|shadows] [--look paper|helideck_green|dark_on_light] [--square-bad-lines F] [--square-covered-min F] [--square-corner-rms PX] [--square-yaw-all F] [--suspect-angle-deg DEG] [--verbose] [--cases a,b] [--frames n,m] [--negative-frames n,m] [--dump DIR] [--dump-max N] [--dump-found] [--out FILE]\n");
       return 0;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "robust_eval: %s needs a value\n", a.c_str()), 2;
@@ -491,6 +496,7 @@ int main(int argc, char** argv) {
   if (no_colour_any_light) params.pad_colour_any_light = false;
   if (no_marks_any_light) params.marks_level_any_light = false;
   if (no_pad_ray) params.pad_ray_not_foreign = false;
+  if (no_pair_dirt) params.pair_dirt_covered = false;
   if (no_notch_robust) params.verify_notch_paint_robust = false;
   if (no_notch_local_light) params.verify_notch_paint_local_light = false;
   if (!std::isnan(border_max_minority)) params.square_border_max_minority = border_max_minority;

@@ -204,6 +204,10 @@ void DetectorParams::check() const {
   square_quarter.check("square_quarter");
   require(std::isfinite(square_blur_ratio_prior) && square_blur_ratio_prior > 0 && square_blur_ratio_prior <= 100,
           "square_blur_ratio_prior", square_blur_ratio_prior, "(0, 100] (dimensionless prior sigma)");
+  require(std::isfinite(pair_dirt_min_dark_dn) && pair_dirt_min_dark_dn > 0 && pair_dirt_min_dark_dn <= 64, "pair_dirt_min_dark_dn",
+          pair_dirt_min_dark_dn, "(0, 64] DN");
+  require(std::isfinite(pair_dirt_min_chroma_dn) && pair_dirt_min_chroma_dn > 0 && pair_dirt_min_chroma_dn <= foreign_chroma_margin_dn,
+          "pair_dirt_min_chroma_dn", pair_dirt_min_chroma_dn, "(0, foreign_chroma_margin_dn] DN");
   require(marks_level_min_samples >= 2 && marks_level_min_samples <= 64, "marks_level_min_samples", marks_level_min_samples,
           "[2, 64] (supporting samples)");
   require(std::isfinite(square_border_max_minority) && square_border_max_minority > 0 && square_border_max_minority <= 1.0 / 3.0,

@@ -639,6 +639,21 @@ struct DetectorParams {
   /// only where the pad's ray exists: foreign_colour_covered, pad_colour_covered and
   /// pad_colour_any_light all on (review14 N2; the helideck's look).
   bool pad_ray_not_foreign = true;
+  /// vpair1: in the H-edge pair test (partial_pose.cpp h_edge_pairs), a pair that would contradict
+  /// the pose is covered instead when its inside is dirt, not bare pad: darker (raw luma, whatever
+  /// the marks' polarity) than the pad's ground by at least pair_dirt_min_dark_dn and off the pad's
+  /// colour at that luma (the pad's ray from the origin through (ground, the supporting outsides'
+  /// median colour)) by at least pair_dirt_min_chroma_dn (colour = max - min of B, G, R). A shadow
+  /// scales luma and colour alike and keeps bare pad on that ray; an odd-H decoy's bare pad is at
+  /// the pad's level and colour: both still contradict. Measured (robust_eval --seed 3 --cases
+  /// contamination, frames 002, 066, 105, 135: quarter mode refused for 1-12 such pairs): the dirt
+  /// read 7.4-29 DN darker than the pad with colour 4.6-12 DN on a grey pad (colour 0); the defaults
+  /// lie between those least values and 0. Needs foreign_colour_covered (the colours are sampled
+  /// there). Units DN; pair_dirt_min_dark_dn in (0, 64], pair_dirt_min_chroma_dn in
+  /// (0, foreign_chroma_margin_dn] (above the margin, pad_colour_covered's test already covers it).
+  bool pair_dirt_covered = true;
+  double pair_dirt_min_dark_dn = 5.0;
+  double pair_dirt_min_chroma_dn = 4.0;
   /// The square-outline poses' H under an occluder (partial_pose.cpp, robust.cpp's H-edge test;
   /// only on a partial pose whose occluded_check is set: a square-outline start, or, vocc5, the
   /// square's 4 sides in the fit, occluded_rules_on_measured_square): (1) an H edge whose line lies off

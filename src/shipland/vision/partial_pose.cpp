@@ -29,7 +29,9 @@ using namespace detail;
 // it is covered (0: dirt, an occluder, no evidence) if the inside is darker than the pad's ground
 // level (the median outside of the supporting pairs) by the contrast, or the pair is flat at
 // neither the ground's nor the marks' level; anything else (bare pad or mark paint on both sides, a
-// dark inside against a bright outside) contradicts (-1). Returns false when no pair supports.
+// dark inside against a bright outside) contradicts (-1), unless (vpair1, pair_dirt_covered) its
+// inside is darker than the pad and off the pad's colour: dirt, covered. Returns false when no
+// pair supports.
 bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edge, EdgePairs& ep) const {
   const auto& g = params.helipad;
   const auto deck = g.h_corners_D();
@@ -129,6 +131,26 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
                                             params.pad_colour_any_light);
   }
   const auto raw = [&](double v) { return dark ? 255.0 - v : v; };
+  // vpair1 (pair_dirt_covered): the pad's raw luma and colour (the ground and the supporting
+  // outsides' median colour), the point of the pad's ray (luma, colour) from the origin; set only
+  // from at least kMinPadColourPairs supporting pairs.
+  double pad_y = 0, pad_c = 0;
+  bool pad_ray_known = false;
+  if (params.foreign_colour_covered && params.pair_dirt_covered && n_ok >= kMinPadColourPairs) {
+    int k = 0;
+    for (int i = 0; i < ep.n; ++i)
+      if (ep.verdict[static_cast<std::size_t>(i)] > 0) gl[static_cast<std::size_t>(k++)] = ep.chroma_out[static_cast<std::size_t>(i)];
+    pad_y = raw(ground);
+    pad_c = detail::median_of(gl.data(), k);
+    pad_ray_known = pad_y > 0;
+  }
+  // Dirt, not bare pad: darker than the pad by pair_dirt_min_dark_dn and off the pad's ray by
+  // pair_dirt_min_chroma_dn (a shadow keeps bare pad on the ray; see DetectorParams).
+  const auto dirt = [&](double v, double c) {
+    if (!pad_ray_known || c < 0) return false;
+    const double y = raw(v);
+    return pad_y - y >= params.pair_dirt_min_dark_dn && std::abs(c - pad_c * y / pad_y) >= params.pair_dirt_min_chroma_dn;
+  };
   for (int i = 0; i < ep.n; ++i) {
     auto& v = ep.verdict[static_cast<std::size_t>(i)];
     if (v > 0) continue;
@@ -147,7 +169,8 @@ bool Detector::Impl::h_edge_pairs(const cv::Mat& bgr, const Pose& T, int per_edg
                              !(params.pad_ray_not_foreign && shaded_pad);
     const bool foreign = over_chroma || pad_colour.foreign(raw(vi), ep.chroma_in[static_cast<std::size_t>(i)]) ||
                          pad_colour.foreign(raw(vo), ep.chroma_out[static_cast<std::size_t>(i)]);
-    v = (((dark_inside || (flat && !at_level)) && !shaded_pad) || foreign) ? 0 : -1;
+    const bool dirt_inside = dirt(vi, ep.chroma_in[static_cast<std::size_t>(i)]);
+    v = (((dark_inside || (flat && !at_level)) && !shaded_pad) || foreign || (dirt_inside && !shaded_pad)) ? 0 : -1;
   }
   return true;
 }
