@@ -847,5 +847,47 @@ TEST(OccluderCorners, TheOccludedEdgesCornerLimitLeavesOutTheCornersAtTheOcclude
   EXPECT_LT(angle_error_deg(d, truth), 0.5);
 }
 
+// vpair1: dirt where the H should be is not bare pad (pair_dirt_covered). robust_eval --seed 3
+// --cases contamination frame 135 (stream Rng(3, 100 + 7)): a quarter-mode partial pose refused by
+// its H-edge pairs for 3 pairs whose insides read 110 DN, colour 10.7 DN, on the grey pad (128 DN,
+// colour 0): dirt within the level tolerance (19.2 DN) and under the colour limit (12 DN), read as
+// bare pad. robust_eval --seed 11 --cases contamination frame 146 likewise. Both found with the
+// rule (measured 0.003 and 0.016 deg from the truth), refused without it.
+TEST(PairDirt, DirtDarkerThanThePadAndOffItsColourIsCoveredNotBarePad) {
+  const CameraModel camera = CameraModel::paper_default();
+  render::FrameRenderer renderer(camera);
+  const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
+  DetectorParams off;
+  off.pair_dirt_covered = false;
+  Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
+  cv::Mat img;
+  for (const auto& [seed, n] : std::array<std::pair<std::uint64_t, int>, 2>{{{3, 135}, {11, 146}}}) {
+    Rng rng(seed, 100 + 7);  // robust_eval's contamination case: 3-8 sizes
+    render::FrameSpec spec;
+    for (int i = 0; i <= n; ++i) spec = random_view_in(rng, 3.0, 8.0);
+    spec.scene.dirt_blobs = 6;
+    const auto truth = renderer.render(spec, img).truth;
+    EXPECT_FALSE(det_off.detect(img).detected) << "seed " << seed << " frame " << n << ", pair_dirt_covered off";
+    const Detection d = det.detect(img);
+    EXPECT_TRUE(d.detected) << "seed " << seed << " frame " << n << ": " << d.reason;
+    if (!d.detected) continue;
+    EXPECT_TRUE(d.partial_pose) << n;
+    EXPECT_LE(corner_error_px(d, truth), 0.05 * side_px(truth)) << n;
+    EXPECT_LT(angle_error_deg(d, truth), 0.5) << n;
+  }
+  DetectorParams bad;
+  bad.pair_dirt_min_dark_dn = 0.0;
+  EXPECT_THROW(bad.check(), InputError);
+  bad = DetectorParams{};
+  bad.pair_dirt_min_dark_dn = std::nan("");
+  EXPECT_THROW(bad.check(), InputError);
+  bad = DetectorParams{};
+  bad.pair_dirt_min_chroma_dn = bad.foreign_chroma_margin_dn + 1.0;  // above the margin: pad_colour's test
+  EXPECT_THROW(bad.check(), InputError);
+  bad = DetectorParams{};
+  bad.pair_dirt_min_chroma_dn = -1.0;
+  EXPECT_THROW(bad.check(), InputError);
+}
+
 }  // namespace
 }  // namespace shipland::vision
