@@ -74,6 +74,9 @@ TEST(PadColour, DirtOnAGreenHelideckIsCoveredNotBarePad) {
   const render::HelipadLook look = render::HelipadLook::helideck_green();
   DetectorParams off = testing::params_for(look);
   off.pad_colour_covered = false;
+  // vpair1: the H-edge pairs' dirt rule (darker than the green and off its colour) covers the same
+  // brown dirt in the pair test; the model is what decides these frames only with it off.
+  off.pair_dirt_covered = false;
   const auto mlp = MlpClassifier::load(MlpClassifier::default_path());
   Detector with(testing::params_for(look), camera, mlp), without(off, camera, mlp);
   cv::Mat img;

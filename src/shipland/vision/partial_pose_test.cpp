@@ -107,6 +107,9 @@ DetectorParams without_dirt_verification() {
   p.partial_dirty_edges_covered = false;
   p.sparse_h_evidence = false;
   p.verify_max_chi2_per_dof = 0.0;
+  // vpair1: the pairs' dirt rule covers the same dirt (with it on, 5 of the 8 views of
+  // AVisiblePieceOfTheHUnderDirt... were found without the three rules above).
+  p.pair_dirt_covered = false;
   return p;
 }
 
