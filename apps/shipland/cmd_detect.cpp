@@ -164,6 +164,9 @@ void read_detector_params(io::YamlMap& m, vision::DetectorParams& p) {
   m.read("square_edge_max_lines", p.square_edge_max_lines);
   m.read("square_edge_min_votes", p.square_edge_min_votes);
   m.read("verify_notch_paint_local_light", p.verify_notch_paint_local_light);    // vshad7
+  m.read("pair_dirt_covered", p.pair_dirt_covered);                              // vpair1
+  m.read("pair_dirt_min_dark_dn", p.pair_dirt_min_dark_dn);
+  m.read("pair_dirt_min_chroma_dn", p.pair_dirt_min_chroma_dn);
   if (m.has("square_quarter")) {
     io::YamlMap q = m.child("square_quarter");
     q.read("occluder_colour", p.square_quarter.occluder_colour);
