@@ -552,15 +552,18 @@ TEST(Remeasure, AnOddHDecoyUnderDirtWhoseOffEdgeIsMeasuredAgainIsStillRefused) {
   EXPECT_FALSE(det.detect(img).detected);
 }
 
-// Frame n of robust_eval --seed 7's occlusion_25 case (its stream Rng(7, 100 + 6): 3-8 sizes),
-// 25 % occluded, rendered into img.
-render::GroundTruth seed7_occlusion_frame(render::FrameRenderer& renderer, int n, cv::Mat& img) {
-  Rng rng(7, 100 + 6);
+// Frame n of robust_eval --seed S's occlusion_25 case (its stream Rng(S, 100 + 6): 3-8 sizes), 25 %
+// occluded, rendered into img.
+render::GroundTruth occlusion_frame(render::FrameRenderer& renderer, std::uint64_t seed, int n, cv::Mat& img) {
+  Rng rng(seed, 100 + 6);
   render::FrameSpec spec;
   for (int i = 0; i <= n; ++i) spec = random_view_in(rng, 3.0, 8.0);
   spec.effects.occlusion_fraction = 0.25;
   return renderer.render(spec, img).truth;
 }
+
+// The same at seed 7 (robust_eval's default seed).
+render::GroundTruth seed7_occlusion_frame(render::FrameRenderer& renderer, int n, cv::Mat& img) { return occlusion_frame(renderer, 7, n, img); }
 
 // vcont: the occluder-border rule (partial_pose.cpp, set_aside_border_edges). robust_eval --seed 7
 // occlusion_25 frames 47 (a pale green bar along the H's bars) and 57 (a dark disc against the
@@ -607,15 +610,6 @@ TEST(OccluderBorder, APose3DegreesOffWhoseOffEdgeLiesBesideAnOccluderIsNotAccept
   }
 }
 
-// Frame n of robust_eval --seed S's occlusion_25 case (its stream Rng(S, 100 + 6): 3-8 sizes), 25 %
-// occluded, rendered into img (vocc9: seed7_occlusion_frame at any seed).
-render::GroundTruth occlusion_frame(render::FrameRenderer& renderer, std::uint64_t seed, int n, cv::Mat& img) {
-  Rng rng(seed, 100 + 6);
-  render::FrameSpec spec;
-  for (int i = 0; i <= n; ++i) spec = random_view_in(rng, 3.0, 8.0);
-  spec.effects.occlusion_fraction = 0.25;
-  return renderer.render(spec, img).truth;
-}
 
 // vocc9: the occluder-border rule's condition (2) by the line's angle (partial_border_tilt_deg).
 // robust_eval --cases occlusion_25 at seed 11 frames 46 and 67, seed 3 frame 139, seed 7 frame 77:
