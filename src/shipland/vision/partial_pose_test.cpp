@@ -552,14 +552,20 @@ TEST(Remeasure, AnOddHDecoyUnderDirtWhoseOffEdgeIsMeasuredAgainIsStillRefused) {
   EXPECT_FALSE(det.detect(img).detected);
 }
 
-// Frame n of robust_eval --seed S's occlusion_25 case (its stream Rng(S, 100 + 6): 3-8 sizes), 25 %
-// occluded, rendered into img.
-render::GroundTruth occlusion_frame(render::FrameRenderer& renderer, std::uint64_t seed, int n, cv::Mat& img) {
-  Rng rng(seed, 100 + 6);
+// Frame n of robust_eval --seed S's case k (its stream Rng(S, 100 + k): 3-8 sizes), with the case's
+// effect set by `effect`, rendered into img.
+template <class Effect>
+render::GroundTruth robust_case_frame(render::FrameRenderer& renderer, std::uint64_t seed, int k, int n, Effect&& effect, cv::Mat& img) {
+  Rng rng(seed, static_cast<std::uint64_t>(100 + k));
   render::FrameSpec spec;
   for (int i = 0; i <= n; ++i) spec = random_view_in(rng, 3.0, 8.0);
-  spec.effects.occlusion_fraction = 0.25;
+  effect(spec);
   return renderer.render(spec, img).truth;
+}
+
+// Frame n of robust_eval --seed S's occlusion_25 case (case 6), 25 % occluded.
+render::GroundTruth occlusion_frame(render::FrameRenderer& renderer, std::uint64_t seed, int n, cv::Mat& img) {
+  return robust_case_frame(renderer, seed, 6, n, [](render::FrameSpec& s) { s.effects.occlusion_fraction = 0.25; }, img);
 }
 
 // The same at seed 7 (robust_eval's default seed).
@@ -859,11 +865,8 @@ TEST(PairDirt, DirtDarkerThanThePadAndOffItsColourIsCoveredNotBarePad) {
   Detector det(DetectorParams{}, camera, mlp), det_off(off, camera, mlp);
   cv::Mat img;
   for (const auto& [seed, n] : std::array<std::pair<std::uint64_t, int>, 2>{{{3, 135}, {11, 146}}}) {
-    Rng rng(seed, 100 + 7);  // robust_eval's contamination case: 3-8 sizes
-    render::FrameSpec spec;
-    for (int i = 0; i <= n; ++i) spec = random_view_in(rng, 3.0, 8.0);
-    spec.scene.dirt_blobs = 6;
-    const auto truth = renderer.render(spec, img).truth;
+    // robust_eval's contamination case (case 7).
+    const auto truth = robust_case_frame(renderer, seed, 7, n, [](render::FrameSpec& s) { s.scene.dirt_blobs = 6; }, img);
     EXPECT_FALSE(det_off.detect(img).detected) << "seed " << seed << " frame " << n << ", pair_dirt_covered off";
     const Detection d = det.detect(img);
     EXPECT_TRUE(d.detected) << "seed " << seed << " frame " << n << ": " << d.reason;
